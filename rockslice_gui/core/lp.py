@@ -1,0 +1,301 @@
+"""Every linear program of the method, solved with HiGHS.
+
+* Eq. 7 / Eq. 16 — does a joint cut a block? ``minimise s`` subject to ``a_i . x - d_i <= s``
+  for the block's faces, ``a_j,bound . x - d_j,bound <= s`` for a non-persistent joint's polygon
+  edges, and ``a_new . x = d_new`` on the joint plane. ``s < 0`` means the joint (its polygon)
+  passes through the block's interior; the optimum ``x`` is a witness point.
+* Eq. 8 — is a face redundant? ``maximise c . x`` over the block's other faces (Caron et al.);
+  see ``LPSolver.redundant_faces`` for why the face itself is left out.
+* Eq. 17 — extents: ``maximise +/- e_k . x`` over the faces, giving the bounding sphere.
+* Eq. 18 — Chebyshev centre: ``minimise t`` subject to ``a_i . x - d_i <= t``; ``-t`` is the
+  radius of the largest inscribed sphere.
+
+Eq. 17, Eq. 18 and Eq. 8 share one constraint set, so ``LPSolver.analyse`` passes it to HiGHS
+once and re-solves it warm with a new objective or one bound changed (about 0.04 ms a re-solve
+against 0.2 ms for a fresh model). Problems are solved in coordinates centred on the domain and
+divided by its diagonal (``Tolerances``). A solve that does not end optimal is returned with its
+status and never taken as a decision: the slicer records it (the paper's self-defence, section 2.2).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import highspy
+import numpy as np
+
+from .block import Faces
+from .tolerance import Tolerances
+
+__all__ = ["BlockMeasures", "LPResult", "LPSolver"]
+
+_INF = highspy.kHighsInf
+_COLWISE = 1
+_MINIMISE = 1
+
+
+@dataclass(frozen=True)
+class LPResult:
+    """Outcome of one LP: HiGHS's status, the optimal objective and point (global coordinates).
+
+    ``objective`` and ``point`` are NaN unless ``status == "optimal"``.
+    """
+
+    status: str
+    objective: float
+    point: np.ndarray
+
+    @property
+    def optimal(self) -> bool:
+        return self.status == "optimal"
+
+
+@dataclass(frozen=True)
+class BlockMeasures:
+    """A block's LP measures: Chebyshev centre and inscribed radius (Eq. 18), extents (Eq. 17).
+
+    ``lower`` / ``upper`` are the block's extents along each axis; the bounding sphere of
+    section 2.6 has centre ``(lower + upper) / 2`` and radius ``|upper - lower| / 2``.
+    ``status`` is ``"optimal"`` only if every one of the LPs was.
+    """
+
+    status: str
+    chebyshev_centre: np.ndarray
+    inscribed_radius: float
+    lower: np.ndarray
+    upper: np.ndarray
+
+    @property
+    def optimal(self) -> bool:
+        return self.status == "optimal"
+
+    @property
+    def sphere_centre(self) -> np.ndarray:
+        return (self.lower + self.upper) / 2.0
+
+    @property
+    def sphere_radius(self) -> float:
+        return float(np.linalg.norm(self.upper - self.lower) / 2.0)
+
+
+def _quiet_highs() -> highspy.Highs:
+    """A HiGHS instance that prints nothing (its banner is written to fd 1 on construction)."""
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), 1)
+            highs = highspy.Highs()
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+    highs.setOptionValue("output_flag", False)
+    return highs
+
+
+def _status_name(status: highspy.HighsModelStatus) -> str:
+    if status == highspy.HighsModelStatus.kOptimal:
+        return "optimal"
+    name = status.name.removeprefix("k")
+    return "".join("-" + c.lower() if c.isupper() else c for c in name).lstrip("-")
+
+
+class LPSolver:
+    """Solves the method's LPs for blocks of one domain, counting every solve.
+
+    ``solves`` counts objectives optimised (a warm re-solve counts as one LP, as in the paper).
+    """
+
+    def __init__(self, tolerances: Tolerances) -> None:
+        self.tolerances = tolerances
+        self._origin = np.asarray(tolerances.origin, dtype=float)
+        self._scale = tolerances.length
+        self._highs = _quiet_highs()
+        self.solves = 0
+
+    # ---- scaling -------------------------------------------------------------------------
+    def _scaled_offsets(self, normals: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+        """Offsets of ``normals @ x <= offsets`` in the centred, unit-diagonal coordinates."""
+        return (offsets - normals @ self._origin) / self._scale
+
+    def _global_point(self, scaled: np.ndarray) -> np.ndarray:
+        return self._origin + self._scale * scaled
+
+    # ---- model handling ------------------------------------------------------------------
+    def _pass_model(
+        self,
+        cost: np.ndarray,
+        matrix: np.ndarray,
+        row_lower: np.ndarray,
+        row_upper: np.ndarray,
+        col_lower: np.ndarray,
+        col_upper: np.ndarray,
+    ) -> None:
+        """Give HiGHS ``min cost . y`` s.t. ``row_lower <= matrix @ y <= row_upper`` (dense matrix)."""
+        by_column = matrix.T
+        rows_in_col = [np.flatnonzero(column) for column in by_column]
+        counts = np.array([r.size for r in rows_in_col], dtype=np.int32)
+        start = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int32)
+        index = np.concatenate(rows_in_col).astype(np.int32)
+        value = np.concatenate([col[r] for col, r in zip(by_column, rows_in_col, strict=True)])
+        num_col, num_row = by_column.shape
+        self._highs.clearModel()
+        self._highs.passModel(
+            num_col,
+            num_row,
+            int(index.size),
+            _COLWISE,
+            _MINIMISE,
+            0.0,
+            np.ascontiguousarray(cost, dtype=float),
+            col_lower,
+            col_upper,
+            row_lower,
+            row_upper,
+            start,
+            index,
+            value,
+            np.zeros(num_col, dtype=np.int32),
+        )
+
+    def _run(self) -> tuple[str, float, np.ndarray]:
+        self.solves += 1
+        try:
+            self._highs.run()
+            status = _status_name(self._highs.getModelStatus())
+        except Exception as error:  # HiGHS raising is a failed LP, reported like any other
+            return f"error: {error}", float("nan"), np.array([])
+        if status != "optimal":
+            return status, float("nan"), np.array([])
+        objective = float(self._highs.getInfo().objective_function_value)
+        return status, objective, np.asarray(self._highs.getSolution().col_value, dtype=float)
+
+    # ---- Eq. 7 / Eq. 16 ------------------------------------------------------------------
+    def intersection(
+        self,
+        faces: Faces,
+        plane_normal: np.ndarray,
+        plane_offset: float,
+        edge_normals: np.ndarray | None = None,
+        edge_offsets: np.ndarray | None = None,
+    ) -> LPResult:
+        """Eq. 7 (persistent joint) or Eq. 16 (with the polygon's edges): the most negative
+        slack ``s`` of a point on the plane ``plane_normal . x = plane_offset``.
+
+        Returns ``s`` (a length, in global units) and the witness point ``x``.
+        """
+        normals = faces.normals
+        offsets = faces.offsets
+        if edge_normals is not None and len(edge_normals):
+            normals = np.vstack([normals, edge_normals])
+            offsets = np.concatenate([offsets, edge_offsets])
+        count, dim = normals.shape
+        matrix = np.zeros((count + 1, dim + 1))
+        matrix[:count, :dim] = normals
+        matrix[:count, dim] = -1.0
+        matrix[count, :dim] = plane_normal
+        plane = self._scaled_offsets(plane_normal[None, :], np.array([plane_offset]))
+        row_upper = np.concatenate([self._scaled_offsets(normals, offsets), plane])
+        row_lower = np.concatenate([np.full(count, -_INF), plane])
+        cost = np.zeros(dim + 1)
+        cost[dim] = 1.0
+        free = np.full(dim + 1, _INF)
+        self._pass_model(cost, matrix, row_lower, row_upper, -free, free)
+        status, objective, solution = self._run()
+        if status != "optimal":
+            return LPResult(status, float("nan"), np.full(dim, np.nan))
+        return LPResult(status, objective * self._scale, self._global_point(solution[:dim]))
+
+    # ---- Eq. 18, Eq. 17 and Eq. 8 on one constraint set --------------------------------------
+    def _pass_block(self, faces: Faces) -> None:
+        """Pass ``a_i . x - t <= d_i`` with ``t`` free: Eq. 18's constraints. Fixing ``t = 0``
+        turns them into the block itself, for Eq. 17 and Eq. 8."""
+        count, dim = faces.normals.shape
+        matrix = np.hstack([faces.normals, -np.ones((count, 1))])
+        cost = np.zeros(dim + 1)
+        cost[dim] = 1.0
+        free = np.full(dim + 1, _INF)
+        upper = self._scaled_offsets(faces.normals, faces.offsets)
+        self._pass_model(cost, matrix, np.full(count, -_INF), upper, -free, free)
+
+    def _set_cost(self, cost: np.ndarray) -> None:
+        for column, value in enumerate(cost):
+            self._highs.changeColCost(column, float(value))
+
+    def chebyshev(self, faces: Faces) -> LPResult:
+        """Eq. 18 alone: ``objective`` is the inscribed radius, ``point`` the Chebyshev centre."""
+        self._pass_block(faces)
+        return self._chebyshev_on_passed(faces.dimension)
+
+    def _chebyshev_on_passed(self, dim: int) -> LPResult:
+        status, objective, solution = self._run()
+        if status != "optimal":
+            return LPResult(status, float("nan"), np.full(dim, np.nan))
+        return LPResult(status, -objective * self._scale, self._global_point(solution[:dim]))
+
+    def _extents_on_passed(self, dim: int) -> tuple[str, np.ndarray, np.ndarray]:
+        """Eq. 17 along +/- each axis, with ``t`` already fixed at 0."""
+        lower = np.full(dim, np.nan)
+        upper = np.full(dim, np.nan)
+        status = "optimal"
+        for axis in range(dim):
+            for sign, out in ((1.0, lower), (-1.0, upper)):
+                cost = np.zeros(dim + 1)
+                cost[axis] = sign
+                self._set_cost(cost)
+                run_status, objective, _ = self._run()
+                if run_status != "optimal":
+                    status = run_status
+                    continue
+                out[axis] = self._origin[axis] + self._scale * sign * objective
+        return status, lower, upper
+
+    def measures(self, faces: Faces) -> BlockMeasures:
+        """Eq. 18 then Eq. 17 on one warm model: Chebyshev centre, inscribed radius, extents."""
+        measures, _ = self.analyse(faces, redundancy=False)
+        return measures
+
+    def analyse(self, faces: Faces, redundancy: bool) -> tuple[BlockMeasures, np.ndarray | None]:
+        """Measures (Eq. 18, Eq. 17) and, if asked, the redundant-face mask (Eq. 8), on one model."""
+        dim = faces.dimension
+        self._pass_block(faces)
+        centre = self._chebyshev_on_passed(dim)
+        self._highs.changeColBounds(dim, 0.0, 0.0)  # t = 0: the block itself
+        status, lower, upper = self._extents_on_passed(dim)
+        if not centre.optimal:
+            status = centre.status
+        measures = BlockMeasures(status, centre.point, centre.objective, lower, upper)
+        mask = self._redundant_on_passed(faces) if redundancy else None
+        return measures, mask
+
+    def redundant_faces(self, faces: Faces) -> np.ndarray:
+        """Eq. 8 for every face: a boolean mask of the geometrically redundant ones.
+
+        Face ``i`` is redundant when, with face ``i`` itself left out, ``max a_i . x`` over the
+        remaining faces does not exceed ``d_i`` (Caron et al. 1989). Eq. 8 as printed keeps
+        face ``i`` in the constraints and tests ``|c . x* - d| < eps``; that reads a face which
+        touches the block only along an edge or at a vertex, or a second copy of a face, as
+        non-redundant. Faces are tested in order and a redundant one stays out of the later
+        tests, so of two coincident faces exactly one is kept.
+        """
+        self._pass_block(faces)
+        self._highs.changeColBounds(faces.dimension, 0.0, 0.0)
+        return self._redundant_on_passed(faces)
+
+    def _redundant_on_passed(self, faces: Faces) -> np.ndarray:
+        count, dim = faces.normals.shape
+        upper = self._scaled_offsets(faces.normals, faces.offsets)
+        threshold = self.tolerances.relative_redundancy
+        redundant = np.zeros(count, dtype=bool)
+        for i in range(count):
+            self._highs.changeRowBounds(i, -_INF, _INF)
+            cost = np.zeros(dim + 1)
+            cost[:dim] = -faces.normals[i]
+            self._set_cost(cost)
+            status, objective, _ = self._run()
+            # Unbounded without face i (or any failure): face i is kept — the safe side.
+            if status == "optimal" and -objective <= upper[i] + threshold:
+                redundant[i] = True
+            else:
+                self._highs.changeRowBounds(i, -_INF, float(upper[i]))
+        return redundant

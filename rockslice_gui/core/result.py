@@ -1,0 +1,77 @@
+"""What a slicing run leaves behind: every block ever made, and the step log."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .block import Block
+from .joint import Joint
+from .settings import SliceSettings
+from .steplog import ClusterStep, ExcavationStep, JointStep, Step
+from .tolerance import Tolerances
+
+__all__ = ["SliceResult"]
+
+
+@dataclass
+class SliceResult:
+    """The blocks (``blocks[i].id == i``, the domain is block 0) and the steps that made them.
+
+    ``joints`` are in slicing order: step k introduced ``joints[k - 1]``. ``steps[k - 1]`` is the
+    record of step k. Because every block knows the step it was born and the step it died,
+    the blocks after any step are a filter (``alive_after``), not a re-run.
+    """
+
+    dimension: int
+    settings: SliceSettings
+    tolerances: Tolerances
+    joints: tuple[Joint, ...]
+    blocks: list[Block]
+    steps: list[Step]
+    lp_solves: int
+    seconds: float
+    stopped: str | None = None
+
+    @property
+    def joint_steps(self) -> int:
+        """How many joints were introduced (fewer than ``len(joints)`` if the run stopped early)."""
+        return sum(1 for step in self.steps if isinstance(step, JointStep))
+
+    @property
+    def last_step(self) -> int:
+        return len(self.steps)
+
+    def alive_after(self, step: int) -> list[Block]:
+        """The blocks that exist once step ``step`` is done, in id order."""
+        return [block for block in self.blocks if block.alive_after(step)]
+
+    def final_blocks(self) -> list[Block]:
+        """The blocks of the finished rock mass: alive after the last step, excavated ones gone."""
+        return self.alive_after(self.last_step)
+
+    def removed_blocks(self) -> list[Block]:
+        return [block for block in self.blocks if block.removed]
+
+    def candidates(self, step: int) -> list[Block]:
+        """The blocks a joint step looked at: those alive before it."""
+        return self.alive_after(step - 1)
+
+    def culled(self, step: int) -> list[Block]:
+        """The candidates of joint step ``step`` whose bounding sphere ruled out an LP (Fig. 18)."""
+        record = self.steps[step - 1]
+        assert isinstance(record, JointStep)
+        tested = {solve.block for solve in record.solves}
+        return [block for block in self.candidates(step) if block.id not in tested]
+
+    @property
+    def cluster_count(self) -> int:
+        return sum(len(step.clusters) for step in self.steps if isinstance(step, ClusterStep))
+
+    @property
+    def removed_count(self) -> int:
+        return sum(len(step.removed) for step in self.steps if isinstance(step, ExcavationStep))
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        found = tuple(warning for step in self.steps for warning in step.warnings)
+        return found + ((self.stopped,) if self.stopped else ())

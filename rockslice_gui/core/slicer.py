@@ -1,0 +1,374 @@
+"""Sequential subdivision (section 2, Fig. 12): joints are introduced one at a time and every block
+a joint passes through is cut in two.
+
+For each joint, in the sequence's order:
+
+1. The blocks alive are the candidates. With bounding spheres on, a candidate whose sphere
+   cannot reach the joint is culled without an LP (Fig. 18): for a persistent joint, the
+   distance from the sphere's centre to the plane exceeds its radius (Fig. 18b); for a
+   non-persistent one, also the two spheres do not overlap (Fig. 18a).
+2. For every other candidate, Eq. 7 (persistent) or Eq. 16 (with the polygon's edges) is
+   solved. ``s < -cut`` cuts the block; anything but an optimal LP never cuts (section 2.2).
+3. The children inherit the parent's faces plus ``+n . x <= d`` and ``-n . x <= -d``. In
+   ``min-size`` mode, or with ``max_aspect``, the children's inscribed spheres (Eq. 18) and
+   bounding spheres (Eq. 17) are measured and the cut is refused — the parent stays — if a
+   child is too small or too elongated (section 2.6).
+4. A boundary joint's child on the side it names is a boundary block and is never cut again;
+   construction joints cut like persistent joints, and are never refused (section 3.4).
+
+Then, once: the final blocks' measures and redundant faces (Eq. 8), removal of the blocks whose
+Chebyshev centre lies in an excavation zone, and clustering across construction faces.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .block import Block, Faces
+from .clustering import cluster_construction_faces
+from .excavation import excavate
+from .joint import FaceKind, Joint
+from .lp import BlockMeasures, LPSolver
+from .result import SliceResult
+from .settings import SliceSettings
+from .steplog import Cut, JointStep, LPSolve, RedundancyStep, Refusal, Step
+from .tolerance import Tolerances
+
+__all__ = ["SliceResult", "SliceSettings", "resume_slice", "slice_blocks"]
+
+
+def _set_measures(block: Block, measures: BlockMeasures) -> None:
+    block.chebyshev_centre = measures.chebyshev_centre
+    block.inscribed_radius = measures.inscribed_radius
+    block.sphere_centre = measures.sphere_centre
+    block.sphere_radius = measures.sphere_radius
+
+
+@dataclass
+class _Alive:
+    """The alive blocks in id order, with their bounding spheres as arrays for vectorised culling."""
+
+    blocks: list[Block]
+    centres: np.ndarray = field(init=False)
+    radii: np.ndarray = field(init=False)
+
+    def __post_init__(self) -> None:
+        self._rebuild()
+
+    def _rebuild(self) -> None:
+        dim = self.blocks[0].dimension if self.blocks else 0
+        known = [b.sphere_centre is not None for b in self.blocks]
+        self.centres = np.array(
+            [b.sphere_centre if k else np.zeros(dim) for b, k in zip(self.blocks, known, strict=True)]
+        ).reshape(len(self.blocks), dim)
+        # A block without a measured sphere is never culled.
+        self.radii = np.array(
+            [b.sphere_radius if k else np.inf for b, k in zip(self.blocks, known, strict=True)]
+        )
+
+    def replace(self, cut_ids: set[int], children: list[Block]) -> None:
+        if not cut_ids:
+            return
+        self.blocks = [b for b in self.blocks if b.id not in cut_ids] + children
+        self._rebuild()
+
+    def reachable(self, joint: Joint, use_extent: bool, slack: float) -> np.ndarray:
+        """Mask of the alive blocks whose bounding sphere may reach the joint (Fig. 18)."""
+        distance_to_plane = np.abs(self.centres @ joint.normal - joint.offset)
+        reach = distance_to_plane <= self.radii + slack
+        if use_extent:
+            between_centres = np.linalg.norm(self.centres - joint.centre, axis=1)
+            reach &= between_centres <= self.radii + joint.extent.radius + slack
+        return reach | ~np.isfinite(self.radii)
+
+
+class _Slicer:
+    """One slicing run's state: the solver, the block store and the steps so far."""
+
+    def __init__(
+        self,
+        settings: SliceSettings,
+        tolerances: Tolerances,
+        blocks: list[Block],
+        steps: list[Step],
+    ) -> None:
+        self.settings = settings
+        self.tol = tolerances
+        self.lp = LPSolver(tolerances)
+        self.blocks = blocks
+        self.steps = steps
+        self.stopped: str | None = None
+        self.alive = _Alive([b for b in blocks if b.died is None])
+
+    def measure_domain(self) -> None:
+        """Bounding sphere and inscribed sphere of the domain block, before the first joint."""
+        _set_measures(self.blocks[0], self.lp.measures(self.blocks[0].faces))
+        self.alive = _Alive([self.blocks[0]])
+
+    # ---- one joint ----------------------------------------------------------------------
+    def introduce(self, joint: Joint, step: int, total: int) -> None:
+        settings = self.settings
+        solves_before = self.lp.solves
+        use_extent = (
+            settings.uses_extents and joint.extent is not None and joint.kind != FaceKind.CONSTRUCTION
+        )
+        candidates = self.alive.blocks
+        if settings.bounding_spheres:
+            reach = self.alive.reachable(joint, use_extent, self.tol.cut)
+            tested = [b for b, r in zip(candidates, reach, strict=True) if r]
+        else:
+            tested = list(candidates)
+        edges_n = joint.extent.edge_normals if use_extent else None
+        edges_d = joint.extent.edge_offsets if use_extent else None
+        solves: list[LPSolve] = []
+        cuts: list[Cut] = []
+        refusals: list[Refusal] = []
+        warnings: list[str] = []
+        children: list[Block] = []
+        cut_ids: set[int] = set()
+        for block in tested:
+            result = self.lp.intersection(block.faces, joint.normal, joint.offset, edges_n, edges_d)
+            solves.append(
+                LPSolve(
+                    block.id,
+                    result.objective,
+                    tuple(result.point.tolist()),
+                    result.status,
+                    0 if edges_n is None else len(edges_n),
+                )
+            )
+            if not result.optimal:
+                warnings.append(
+                    f"joint {joint.index}: the LP for block {block.id} ended {result.status!r}; "
+                    "the block was left uncut"
+                )
+                refusals.append(Refusal(block.id, "lp-not-optimal", f"Eq. 7/16 status {result.status}"))
+                continue
+            if result.objective >= -self.tol.cut:
+                continue
+            if block.boundary:
+                refusals.append(Refusal(block.id, "boundary-block", "boundary blocks are never cut again"))
+                continue
+            pair = self._cut(block, joint, step, refusals, warnings)
+            if pair is None:
+                continue
+            cuts.append(pair[0])
+            children.extend(pair[1])
+            cut_ids.add(block.id)
+            block.died = step
+            if len(self.alive.blocks) - len(cut_ids) + len(children) >= settings.max_blocks:
+                self.stopped = (
+                    f"stopped at {settings.max_blocks} blocks (settings.max_blocks) during joint step "
+                    f"{step} of {total}; raise settings.max_blocks to slice further"
+                )
+                warnings.append(self.stopped)
+                break
+        self.alive.replace(cut_ids, children)
+        self.steps.append(
+            JointStep(
+                step=step,
+                joint=joint.index,
+                candidates=len(candidates),
+                culled=len(candidates) - len(tested),
+                solves=tuple(solves),
+                cuts=tuple(cuts),
+                refusals=tuple(refusals),
+                warnings=tuple(warnings),
+                lp_solves=self.lp.solves - solves_before,
+            )
+        )
+
+    def _cut(
+        self, parent: Block, joint: Joint, step: int, refusals: list[Refusal], warnings: list[str]
+    ) -> tuple[Cut, list[Block]] | None:
+        """Make the two children, or refuse the cut (returning None) for size or aspect."""
+        settings = self.settings
+        conditioned = joint.kind != FaceKind.CONSTRUCTION
+        faces = [parent.faces.with_joint_face(joint, sign) for sign in (1.0, -1.0)]
+        measures: list[BlockMeasures | None] = [None, None]
+        dropped = [0, 0]
+        if settings.needs_child_measures or settings.redundancy == "each-step":
+            for i in range(2):
+                measure, redundant = self.lp.analyse(faces[i], redundancy=settings.redundancy == "each-step")
+                measures[i] = measure
+                if redundant is not None:
+                    dropped[i] = int(redundant.sum())
+                    faces[i] = faces[i].subset(~redundant)
+            failed = [m for m in measures if not m.optimal]
+            if failed:
+                warnings.append(
+                    f"joint {joint.index}: measuring a child of block {parent.id} ended "
+                    f"{failed[0].status!r}; the cut was refused"
+                )
+                refusals.append(Refusal(parent.id, "lp-not-optimal", f"Eq. 17/18 status {failed[0].status}"))
+                return None
+            if conditioned and self._refuse_for_size(parent, measures, refusals):
+                return None
+        below = 1 if joint.below_sign() > 0 else 0
+        boundary_child = below if joint.boundary_side == "below" else 1 - below
+        first_id = len(self.blocks)
+        pair = []
+        for i in range(2):
+            child = Block(
+                id=first_id + i,
+                faces=faces[i],
+                born=step,
+                parent=parent.id,
+                side=1 if i == 0 else -1,
+                boundary=joint.kind == FaceKind.BOUNDARY and i == boundary_child,
+            )
+            if measures[i] is not None:
+                _set_measures(child, measures[i])
+            pair.append(child)
+        self.blocks.extend(pair)
+        return Cut(parent.id, (pair[0].id, pair[1].id), (dropped[0], dropped[1])), pair
+
+    def _refuse_for_size(self, parent: Block, measures: list[BlockMeasures], refusals: list[Refusal]) -> bool:
+        settings = self.settings
+        diameters = [2.0 * m.inscribed_radius for m in measures]
+        if settings.checks_min_size and min(diameters) < settings.min_size:
+            refusals.append(
+                Refusal(
+                    parent.id,
+                    "min-size",
+                    f"child inscribed diameters {diameters[0]:.4g} and {diameters[1]:.4g}; "
+                    f"min_size is {settings.min_size:g}",
+                )
+            )
+            return True
+        if settings.max_aspect is not None:
+            ratios = [
+                m.sphere_radius / m.inscribed_radius if m.inscribed_radius > 0 else np.inf for m in measures
+            ]
+            if max(ratios) > settings.max_aspect:
+                refusals.append(
+                    Refusal(
+                        parent.id,
+                        "aspect",
+                        f"child aspect ratios {ratios[0]:.4g} and {ratios[1]:.4g}; "
+                        f"max_aspect is {settings.max_aspect:g}",
+                    )
+                )
+                return True
+        return False
+
+    # ---- after the last joint -----------------------------------------------------------------
+    def finish(self, excavations: Sequence[Faces]) -> None:
+        """Measures and redundancy of the final blocks, then excavation, then clustering."""
+        final = self.alive.blocks
+        solves_before = self.lp.solves
+        check_redundancy = self.settings.redundancy == "end"
+        for block in final:
+            redundant = None
+            if block.chebyshev_centre is None:
+                measures, redundant = self.lp.analyse(block.faces, redundancy=check_redundancy)
+                _set_measures(block, measures)
+            elif check_redundancy:
+                redundant = self.lp.redundant_faces(block.faces)
+            if self.settings.redundancy == "each-step":
+                redundant = np.zeros(len(block.faces), dtype=bool)  # dropped as the block was made
+            block.redundant = redundant
+        measuring = self.lp.solves - solves_before
+        if excavations:
+            self.steps.append(excavate(final, excavations, len(self.steps) + 1, self.tol))
+            final = [b for b in final if not b.removed]
+        if any((b.faces.kinds == FaceKind.CONSTRUCTION).any() for b in final):
+            self.steps.append(cluster_construction_faces(final, len(self.steps) + 1, self.lp))
+        if check_redundancy:
+            self.steps.append(
+                RedundancyStep(
+                    step=len(self.steps) + 1,
+                    blocks=tuple(b.id for b in final),
+                    redundant=tuple(int(b.redundant.sum()) for b in final),
+                    lp_solves=measuring,
+                )
+            )
+
+
+def _run(
+    slicer: _Slicer,
+    joints: Sequence[Joint],
+    first_step: int,
+    excavations: Sequence[Faces],
+    stop_after: int | None,
+    started: float,
+    dimension: int,
+) -> SliceResult:
+    last = len(joints) if stop_after is None else min(stop_after, len(joints))
+    for k in range(first_step, last + 1):
+        slicer.introduce(joints[k - 1], k, len(joints))
+        if slicer.stopped:
+            break
+    if stop_after is None:
+        slicer.finish(excavations)
+    return SliceResult(
+        dimension=dimension,
+        settings=slicer.settings,
+        tolerances=slicer.tol,
+        joints=tuple(joints),
+        blocks=slicer.blocks,
+        steps=slicer.steps,
+        # The solver counted every LP of this run; earlier steps of a resumed run count their own.
+        lp_solves=sum(step.lp_solves for step in slicer.steps[: first_step - 1]) + slicer.lp.solves,
+        seconds=time.perf_counter() - started,
+        stopped=slicer.stopped,
+    )
+
+
+def slice_blocks(
+    domain: Faces,
+    joints: Sequence[Joint],
+    settings: SliceSettings,
+    excavations: Sequence[Faces] = (),
+    tolerances: Tolerances | None = None,
+    stop_after: int | None = None,
+) -> SliceResult:
+    """Slice the convex ``domain`` by ``joints``, introduced in the given order.
+
+    ``stop_after=k`` introduces only the first k joints and skips the final passes, so the
+    result's blocks are exactly those alive after step k of a full run.
+    """
+    started = time.perf_counter()
+    if tolerances is None:
+        lower, upper = _box_of(domain)
+        tolerances = Tolerances.for_domain(lower, upper)
+    slicer = _Slicer(settings, tolerances, [Block(id=0, faces=domain)], [])
+    if settings.needs_child_measures:
+        slicer.measure_domain()
+    return _run(slicer, joints, 1, excavations, stop_after, started, domain.dimension)
+
+
+def resume_slice(
+    previous: SliceResult,
+    step: int,
+    joints: Sequence[Joint],
+    excavations: Sequence[Faces] = (),
+    stop_after: int | None = None,
+) -> SliceResult:
+    """Re-slice from step ``step`` of ``previous`` with a new joint sequence.
+
+    ``joints[:step]`` must be the joints ``previous`` introduced in its first ``step`` steps
+    (a stereonet drag changes one joint: resume from the step before it). The result is the
+    same as a fresh ``slice_blocks`` run — same blocks, same ids — for a fraction of the LPs.
+    ``previous`` is not changed.
+    """
+    started = time.perf_counter()
+    if step > previous.joint_steps:
+        raise ValueError(
+            f"cannot resume from step {step}: the previous run introduced {previous.joint_steps}"
+        )
+    kept = [b.revived() if b.alive_after(step) else b for b in previous.blocks if b.born <= step]
+    slicer = _Slicer(previous.settings, previous.tolerances, kept, list(previous.steps[:step]))
+    return _run(slicer, joints, step + 1, excavations, stop_after, started, previous.dimension)
+
+
+def _box_of(domain: Faces) -> tuple[np.ndarray, np.ndarray]:
+    """The extents of a domain given as faces (Eq. 17), for scaling the tolerances."""
+    dim = domain.dimension
+    rough = Tolerances(length=1.0, origin=tuple([0.0] * dim))
+    measures = LPSolver(rough).measures(domain)
+    return measures.lower, measures.upper

@@ -1,0 +1,139 @@
+"""The step log: immutable records of what the slicer decided, one record per step.
+
+Step 0 is the domain. Step k (1 <= k <= number of joints introduced) introduces one joint
+(``JointStep``). After the joints come, in this order and only when they apply, an
+``ExcavationStep`` (blocks removed), a ``ClusterStep`` (blocks joined across construction
+faces) and a ``RedundancyStep`` (Eq. 8 at the end). The user interface, the step player, the LP
+inspector and the tests all read these records; nothing re-runs the slicer to explain itself.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = [
+    "REFUSAL_REASONS",
+    "ClusterStep",
+    "Cut",
+    "ExcavationStep",
+    "JointStep",
+    "LPSolve",
+    "RedundancyStep",
+    "Refusal",
+    "Step",
+]
+
+REFUSAL_REASONS = ("min-size", "aspect", "boundary-block", "lp-not-optimal")
+
+
+@dataclass(frozen=True)
+class LPSolve:
+    """One intersection LP (Eq. 7, or Eq. 16 when ``edges`` > 0) between the joint and a block.
+
+    ``s`` is the optimal slack (negative: the joint passes through the block), ``point`` the
+    witness point on the joint plane, ``edges`` the number of polygon edges in the LP.
+    """
+
+    block: int
+    s: float
+    point: tuple[float, ...]
+    status: str
+    edges: int
+
+    @property
+    def equation(self) -> str:
+        return "Eq. 16" if self.edges else "Eq. 7"
+
+
+@dataclass(frozen=True)
+class Cut:
+    """A block cut in two: ``children[0]`` keeps ``n . x <= d``, ``children[1]`` ``-n . x <= -d``.
+
+    ``dropped`` counts the inherited faces found redundant in each child when redundancy is
+    checked at each step (``(0, 0)`` otherwise).
+    """
+
+    parent: int
+    children: tuple[int, int]
+    dropped: tuple[int, int] = (0, 0)
+
+
+@dataclass(frozen=True)
+class Refusal:
+    """A block the joint reached but did not cut, with the reason (one of ``REFUSAL_REASONS``)."""
+
+    block: int
+    reason: str
+    detail: str
+
+
+@dataclass(frozen=True)
+class JointStep:
+    """Step ``step``: joint ``joint`` (its index in the project) was introduced.
+
+    The candidates are the blocks alive before the step (``SliceResult.candidates``);
+    ``culled`` of them had a bounding sphere that could not reach the joint (Fig. 18) and so
+    no LP (``SliceResult.culled`` lists them). ``solves`` are the LPs run, in block order, and
+    ``cuts`` and ``refusals`` what came of them. Only counts are stored for candidates and culled
+    blocks: with 20,000 blocks and 20,000 joints the lists themselves would not fit in memory.
+    ``lp_solves`` counts every LP of the step, the children's measures included.
+    """
+
+    step: int
+    joint: int
+    candidates: int
+    culled: int
+    solves: tuple[LPSolve, ...]
+    cuts: tuple[Cut, ...]
+    refusals: tuple[Refusal, ...]
+    warnings: tuple[str, ...]
+    lp_solves: int
+
+    kind = "joint"
+
+
+@dataclass(frozen=True)
+class ExcavationStep:
+    """Blocks whose Chebyshev centre lies in an excavation zone were removed: ``removed[i]``
+    was in zone ``zones[i]``."""
+
+    step: int
+    removed: tuple[int, ...]
+    zones: tuple[int, ...]
+    warnings: tuple[str, ...] = ()
+    lp_solves: int = 0
+
+    kind = "excavation"
+
+
+@dataclass(frozen=True)
+class ClusterStep:
+    """Blocks that share a construction face of positive area were joined into concave blocks.
+
+    ``pairs`` lists every pair found touching (block, block, construction joint); ``clusters``
+    the resulting groups of two or more blocks, each sorted, numbered by position.
+    """
+
+    step: int
+    pairs: tuple[tuple[int, int, int], ...]
+    clusters: tuple[tuple[int, ...], ...]
+    warnings: tuple[str, ...] = ()
+    lp_solves: int = 0
+
+    kind = "cluster"
+
+
+@dataclass(frozen=True)
+class RedundancyStep:
+    """Eq. 8 run on every final block: ``redundant[i]`` faces of block ``blocks[i]`` are redundant."""
+
+    step: int
+    blocks: tuple[int, ...]
+    redundant: tuple[int, ...]
+    warnings: tuple[str, ...] = ()
+    lp_solves: int = 0
+
+    kind = "redundancy"
+
+
+Step = JointStep | ExcavationStep | ClusterStep | RedundancyStep

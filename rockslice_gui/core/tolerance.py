@@ -1,0 +1,55 @@
+"""Numerical tolerances, scaled to the domain.
+
+Every LP is solved in coordinates centred on the domain and divided by its diagonal
+(``LPSolver`` does this), so the thresholds below are fractions of the domain size and behave
+the same for a 1 m laboratory sample and a 1 km slope in map coordinates.
+
+* ``cut``: a joint cuts a block when Eq. 7 / Eq. 16 gives ``s < -cut``. The authors' C++ code
+  cuts when ``s <= -1e-12`` (absolute); a relative 1e-9 keeps the same meaning (a joint that
+  touches a block only at a vertex, an edge, or lies in one of its faces gives ``s = 0`` up to
+  rounding, Fig. 10a) while staying clear of HiGHS's own 1e-7 feasibility tolerance on the
+  scaled problem.
+* ``redundancy``: a face is redundant when, without it, the block reaches no further than
+  ``d + redundancy`` along its normal (Eq. 8).
+* ``vertex``: vertices closer than this are one vertex (display geometry only).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Tolerances"]
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Tolerances for one domain. ``length`` is the domain's diagonal; the rest are lengths too."""
+
+    length: float
+    origin: tuple[float, ...]
+    relative_cut: float = 1e-9
+    relative_redundancy: float = 1e-9
+    relative_vertex: float = 1e-7
+
+    @classmethod
+    def for_domain(cls, lower: np.ndarray, upper: np.ndarray) -> Tolerances:
+        lower = np.asarray(lower, dtype=float)
+        upper = np.asarray(upper, dtype=float)
+        return cls(
+            length=float(np.linalg.norm(upper - lower)),
+            origin=tuple(float(v) for v in (lower + upper) / 2.0),
+        )
+
+    @property
+    def cut(self) -> float:
+        return self.relative_cut * self.length
+
+    @property
+    def redundancy(self) -> float:
+        return self.relative_redundancy * self.length
+
+    @property
+    def vertex(self) -> float:
+        return self.relative_vertex * self.length
