@@ -1,0 +1,72 @@
+"""Write blocks (and joints) as VTK XML files that ParaView reads: ``.vtu`` or ``.vtm``.
+
+Files are written under a temporary name in the target directory and moved into place with
+``os.replace``, so a reader never sees a half-written file.
+
+A ``.vtm`` is an index file plus a sibling data folder named after it (``out.vtm`` refers to
+``out/out_0.vtu`` and ``out/out_1.vtp``). Both are written into a temporary directory next to
+the target; then any existing data folder is moved aside, the new folder renamed into place
+and the ``.vtm`` replaced. Each step is an atomic rename, but the pair is not: for a moment a
+reader may see the old index with the new folder, or no folder. Stale files of an earlier,
+larger write never survive, because the whole folder is replaced.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+import uuid
+from pathlib import Path
+
+import pyvista as pv
+
+__all__ = ["write_vtk"]
+
+
+def write_vtk(
+    path: Path, grid_blocks: pv.UnstructuredGrid, joints_polydata: pv.PolyData | None = None
+) -> None:
+    """Write the blocks grid to ``path``.
+
+    ``.vtu``: the blocks grid alone (``joints_polydata`` is not written: a ``.vtu`` holds one
+    unstructured grid). ``.vtm``: a multiblock with ``"blocks"`` and, when given, ``"joints"``.
+    The extension is matched case-insensitively; any other raises ``ValueError``.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix == ".vtu":
+        _write_vtu(path, grid_blocks)
+    elif suffix == ".vtm":
+        blocks = {"blocks": grid_blocks}
+        if joints_polydata is not None:
+            blocks["joints"] = joints_polydata
+        _write_vtm(path, pv.MultiBlock(blocks))
+    else:
+        raise ValueError(f"{path}: cannot write VTK with extension {path.suffix!r}; use .vtu or .vtm")
+
+
+def _write_vtu(path: Path, grid: pv.UnstructuredGrid) -> None:
+    # not mkstemp: its 0600 mode would stick to the final file; VTK creates this one normally
+    temporary = path.with_name(f".{path.stem}.{uuid.uuid4().hex}{path.suffix}")
+    try:
+        grid.save(temporary)
+        os.replace(temporary, path)
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+
+
+def _write_vtm(path: Path, multiblock: pv.MultiBlock) -> None:
+    staging = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}."))
+    try:
+        written = staging / "new"  # the index and its data folder, as pyvista lays them out
+        written.mkdir()
+        multiblock.save(written / path.name)
+        folder = path.with_suffix("")  # pyvista's data folder: the file name without extension
+        if folder.is_dir():
+            os.rename(folder, staging / "old")
+        os.rename(written / folder.name, folder)
+        os.replace(written / path.name, path)
+    finally:
+        shutil.rmtree(staging)
