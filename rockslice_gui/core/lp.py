@@ -90,6 +90,10 @@ def _quiet_highs() -> highspy.Highs:
         os.dup2(saved, 1)
         os.close(saved)
     highs.setOptionValue("output_flag", False)
+    # These LPs have 3-4 columns and tens of rows: presolve costs more than it saves (0.30 ->
+    # 0.12 ms a cold solve here), and the simplex method is what the authors found robust.
+    highs.setOptionValue("presolve", "off")
+    highs.setOptionValue("solver", "simplex")
     return highs
 
 
@@ -131,19 +135,16 @@ class LPSolver:
         col_lower: np.ndarray,
         col_upper: np.ndarray,
     ) -> None:
-        """Give HiGHS ``min cost . y`` s.t. ``row_lower <= matrix @ y <= row_upper`` (dense matrix)."""
-        by_column = matrix.T
-        rows_in_col = [np.flatnonzero(column) for column in by_column]
-        counts = np.array([r.size for r in rows_in_col], dtype=np.int32)
-        start = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int32)
-        index = np.concatenate(rows_in_col).astype(np.int32)
-        value = np.concatenate([col[r] for col, r in zip(by_column, rows_in_col, strict=True)])
-        num_col, num_row = by_column.shape
-        self._highs.clearModel()
+        """Give HiGHS ``min cost . y`` s.t. ``row_lower <= matrix @ y <= row_upper``.
+
+        The matrix is passed dense, column by column: with a handful of columns that is cheaper
+        to build than a sparse pattern, and HiGHS drops the zeros itself.
+        """
+        num_row, num_col = matrix.shape
         self._highs.passModel(
             num_col,
             num_row,
-            int(index.size),
+            num_row * num_col,
             _COLWISE,
             _MINIMISE,
             0.0,
@@ -152,9 +153,9 @@ class LPSolver:
             col_upper,
             row_lower,
             row_upper,
-            start,
-            index,
-            value,
+            np.arange(0, num_row * num_col, num_row, dtype=np.int32),
+            np.tile(np.arange(num_row, dtype=np.int32), num_col),
+            np.ascontiguousarray(matrix.T).ravel(),
             np.zeros(num_col, dtype=np.int32),
         )
 
@@ -219,8 +220,7 @@ class LPSolver:
         self._pass_model(cost, matrix, np.full(count, -_INF), upper, -free, free)
 
     def _set_cost(self, cost: np.ndarray) -> None:
-        for column, value in enumerate(cost):
-            self._highs.changeColCost(column, float(value))
+        self._highs.changeColsCost(cost.size, np.arange(cost.size, dtype=np.int32), cost.astype(float))
 
     def chebyshev(self, faces: Faces) -> LPResult:
         """Eq. 18 alone: ``objective`` is the inscribed radius, ``point`` the Chebyshev centre."""
