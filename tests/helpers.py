@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from rockslice_gui.core.block import Block
-from rockslice_gui.core.geometry import block_geometry
+from rockslice_gui.core.geometry import geometry_of
 from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
 from rockslice_gui.core.result import SliceResult
 
 
 def volume(block: Block, result: SliceResult) -> float:
     """Volume (area in 2-D) of a finished block, from its vertices."""
-    return block_geometry(block.faces, block.chebyshev_centre, result.tolerances.vertex).volume
+    return geometry_of(block, result.tolerances).volume
 
 
 def total_volume(result: SliceResult) -> float:

@@ -27,13 +27,15 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError, cKDTree
 
-from .block import Faces
+from .block import Block, Faces
+from .tolerance import Tolerances
 
 __all__ = [
     "BlockGeometry",
     "DegenerateBlockError",
     "block_geometry",
     "face_has_area",
+    "geometry_of",
     "order_face_vertices",
 ]
 
@@ -108,6 +110,17 @@ def block_geometry(faces: Faces, interior_point: np.ndarray, tol: float) -> Bloc
     centroid.setflags(write=False)
     polygon = _angular_order(vertices) if vertices.shape[1] == 2 else ()
     return BlockGeometry(vertices, tuple(loops), polygon, volume, centroid)
+
+
+def geometry_of(block: Block, tolerances: Tolerances) -> BlockGeometry:
+    """The geometry of a finished block, seeded at its Chebyshev centre (Eq. 18).
+
+    The vertex tolerance is the domain's, or a hundredth of the block's inscribed radius if that
+    is smaller: the slicer may legitimately leave a sliver thinner than the domain's vertex
+    tolerance (it cuts whenever Eq. 7 gives ``s < -cut``), and its vertices must not be merged.
+    """
+    tol = min(tolerances.vertex, 0.01 * block.inscribed_radius)
+    return block_geometry(block.faces, block.chebyshev_centre, tol)
 
 
 def _check_interior(normals: np.ndarray, offsets: np.ndarray, point: np.ndarray) -> None:

@@ -73,5 +73,5 @@ class SliceResult:
 
     @property
     def warnings(self) -> tuple[str, ...]:
-        found = tuple(warning for step in self.steps for warning in step.warnings)
-        return found + ((self.stopped,) if self.stopped else ())
+        """Every step's warnings, in step order (a stop for ``max_blocks`` is one of them)."""
+        return tuple(warning for step in self.steps for warning in step.warnings)
