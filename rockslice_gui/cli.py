@@ -1,0 +1,192 @@
+"""The headless command line: ``rockslice slice PROJECT ...`` (DESIGN.md section 4).
+
+``rockslice slice`` slices a project file, prints one summary line such as
+``hudson.rockslice.json: 27 blocks, 0 clusters, 0 removed, 412 LP solves, 0.21 s`` and exits 0.
+Bad input (a file, a field, an option value) prints one line ``rockslice: <problem>`` on stderr
+and exits 2, like argparse's own usage errors; a file that cannot be written exits 1. Warnings of
+the run (an LP that was not optimal, for example) go to stderr, one line each.
+
+Each subcommand is a function that adds its parser and one that runs it; ``main`` dispatches.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from . import __version__
+from .core.block import Block
+from .core.blocksfile import blocks_document, final_geometries, write_blocks
+from .core.errors import InputError
+from .core.geometry import BlockGeometry
+from .core.project import Project, check_setting, load_project, run_project, with_settings
+from .core.result import SliceResult
+from .core.settings import MODES
+
+__all__ = ["build_parser", "main", "summary_line"]
+
+PROGRAM = "rockslice"
+_VTK_SUFFIXES = (".vtu", ".vtm")
+_EXIT_BAD_INPUT = 2
+_EXIT_WRITE_FAILED = 1
+
+
+def number(text: str) -> int | float:
+    """An option's number as written: ``-1`` stays an int, so messages show what was typed."""
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
+def summary_line(source: str, result: SliceResult) -> str:
+    """The one line ``rockslice slice`` prints."""
+    line = (
+        f"{source}: {len(result.final_blocks())} blocks, {result.cluster_count} clusters, "
+        f"{result.removed_count} removed, {result.lp_solves} LP solves, {result.seconds:.2f} s"
+    )
+    return f"{line}; {result.stopped}" if result.stopped else line
+
+
+# --- rockslice slice ----------------------------------------------------------------------------
+
+
+def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
+    parser = commands.add_parser(
+        "slice",
+        help="slice a project's rock mass into blocks",
+        description="Slice the domain of a project file by its joints and print one summary line.",
+    )
+    parser.add_argument("project", metavar="PROJECT", help="a *.rockslice.json project file")
+    parser.add_argument("--mode", metavar="M", help=f"slicing mode: {', '.join(MODES)}")
+    parser.add_argument(
+        "--min-size",
+        metavar="D",
+        type=number,
+        help="minimum inscribed diameter of a block; implies --mode min-size unless --mode is given",
+    )
+    parser.add_argument(
+        "--max-aspect", metavar="R", type=number, help="maximum bounding/inscribed radius ratio"
+    )
+    parser.add_argument(
+        "--no-bounding-spheres",
+        action="store_true",
+        help="solve an LP for every block instead of culling by bounding spheres (same blocks, slower)",
+    )
+    parser.add_argument("--seed", metavar="N", type=int, help="random seed for generated joint sets")
+    parser.add_argument("--out", metavar="BLOCKS.json", help="write the blocks (rockslice-blocks format)")
+    parser.add_argument("--vtk", metavar="OUT.vtm", help="write the blocks (and joints, .vtm) for ParaView")
+    parser.set_defaults(run=_run_slice)
+
+
+def _slice_overrides(args: argparse.Namespace) -> dict[str, Any]:
+    """The settings the options replace, each checked and named by its option in messages."""
+    given = {
+        "mode": ("--mode", args.mode),
+        "min_size": ("--min-size", args.min_size),
+        "max_aspect": ("--max-aspect", args.max_aspect),
+        "bounding_spheres": ("--no-bounding-spheres", False if args.no_bounding_spheres else None),
+        "seed": ("--seed", args.seed),
+    }
+    overrides = {
+        name: check_setting(name, value, path=option)
+        for name, (option, value) in given.items()
+        if value is not None
+    }
+    if "min_size" in overrides and "mode" not in overrides:
+        overrides["mode"] = "min-size"
+    return overrides
+
+
+def _output_path(option: str, value: str | None, suffixes: Sequence[str] = ()) -> Path | None:
+    """An output file option, checked before any slicing is done."""
+    if value is None:
+        return None
+    path = Path(value)
+    if suffixes and path.suffix.lower() not in suffixes:
+        raise InputError("", option, value, f"must end in {' or '.join(suffixes)}")
+    if not path.parent.is_dir():
+        raise InputError("", option, value, "is in a directory that does not exist")
+    return path
+
+
+def _cell_data(block: Block, geometry: BlockGeometry) -> dict[str, float | int]:
+    """What ParaView can colour a block by."""
+    cluster = -1 if block.cluster is None else block.cluster
+    return {"id": block.id, "volume": geometry.volume, "cluster": cluster, "boundary": int(block.boundary)}
+
+
+def _write_vtk(
+    path: Path, project: Project, result: SliceResult, geometries: list[tuple[Block, BlockGeometry]]
+) -> None:
+    """Blocks (one cell each) and joints as drawn in the mode used: persistent mode draws planes."""
+    from .viz import blocks_grid, joint_polydata, write_vtk  # pyvista is only needed here
+
+    grid = blocks_grid(
+        [(geometry, _cell_data(block, geometry)) for block, geometry in geometries], project.dimension
+    )
+    joints = result.joints
+    if not result.settings.uses_extents:
+        joints = tuple(replace(joint, extent=None) for joint in joints)
+    write_vtk(path, grid, joint_polydata(joints, project.domain_lower, project.domain_upper))
+
+
+def _run_slice(args: argparse.Namespace) -> int:
+    overrides = _slice_overrides(args)
+    out = _output_path("--out", args.out)
+    vtk = _output_path("--vtk", args.vtk, _VTK_SUFFIXES)
+    project = load_project(args.project)
+    if overrides:
+        project = with_settings(project, overrides)
+    result = run_project(project)
+    geometries = final_geometries(result) if out or vtk else []
+    try:
+        if out:
+            write_blocks(out, blocks_document(result, project, geometries))
+        if vtk:
+            _write_vtk(vtk, project, result, geometries)
+    except OSError as error:
+        print(f"{PROGRAM}: {error.filename or out or vtk}: cannot write ({error.strerror})", file=sys.stderr)
+        return _EXIT_WRITE_FAILED
+    print(summary_line(project.source, result))
+    for warning in result.warnings:
+        if warning != result.stopped:  # already on the summary line
+            print(f"{PROGRAM}: warning: {warning}", file=sys.stderr)
+    return 0
+
+
+# --- the program --------------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand."""
+    parser = argparse.ArgumentParser(
+        prog=PROGRAM,
+        description="The rock slicing method of Boon, Houlsby & Utili (2012), on the command line.",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    _add_slice_parser(commands)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status (0 success, 2 bad input, 1 write failure)."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exit_:  # --help, --version and usage errors (status 2) end here
+        return int(exit_.code or 0)
+    try:
+        return args.run(args)
+    except InputError as error:
+        print(f"{PROGRAM}: {error}", file=sys.stderr)
+        return _EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

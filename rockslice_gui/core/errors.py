@@ -1,0 +1,59 @@
+"""The one error a user's input can raise: which file, which field, which value, what is wrong.
+
+``str(error)`` is the single line the command line prints, for example
+``hudson.rockslice.json: joints[3].dip: 95 is not in [0, 90]``. The file is shown as it was given
+(a path on the command line, or a label such as ``--min-size`` for an option); the field path uses
+JSON keys joined by dots and list positions in brackets; the value is shown as JSON, shortened if
+long.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+__all__ = ["MISSING", "InputError", "show_value"]
+
+_SHOWN_CHARACTERS = 60
+
+
+class _Missing:
+    """The value of a field that is absent (there is no value to show)."""
+
+    def __repr__(self) -> str:
+        return "MISSING"
+
+
+MISSING: Any = _Missing()
+
+
+def show_value(value: Any) -> str:
+    """A value as the user wrote it in JSON (``95``, ``"fast"``, ``true``, ``NaN``), cut to one line."""
+    try:
+        text = json.dumps(value, ensure_ascii=False)
+    except (TypeError, ValueError):
+        text = repr(value)
+    if len(text) > _SHOWN_CHARACTERS:
+        text = text[: _SHOWN_CHARACTERS - 3] + "..."
+    return text
+
+
+class InputError(Exception):
+    """A problem with user input, located exactly.
+
+    ``file`` is the file as given (or ``""`` when the input is not a file, e.g. a command-line
+    option, whose name is then the ``path``); ``path`` the field path such as ``joints[3].dip``
+    (``""`` for the file as a whole); ``value`` the offending value (``MISSING`` when the field is
+    absent or no single value is at fault); ``problem`` what is wrong, phrased to follow the value.
+    """
+
+    def __init__(self, file: str, path: str, value: Any, problem: str) -> None:
+        super().__init__(file, path, value, problem)
+        self.file = file
+        self.path = path
+        self.value = value
+        self.problem = problem
+
+    def __str__(self) -> str:
+        message = self.problem if self.value is MISSING else f"{show_value(self.value)} {self.problem}"
+        return ": ".join(part for part in (self.file, self.path, message) if part)

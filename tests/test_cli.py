@@ -1,0 +1,252 @@
+"""The command line: the summary line, one-line errors with exit 2, blocks and VTK files."""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import pyvista as pv
+
+from rockslice_gui.cli import main
+
+SAMPLES = Path(__file__).resolve().parent.parent / "samples"
+SAMPLE_2D = SAMPLES / "classroom-2d.rockslice.json"
+SAMPLE_3D = SAMPLES / "classroom-3d.rockslice.json"
+SUMMARY = r"(\d+) blocks, (\d+) clusters, (\d+) removed, (\d+) LP solves, \d+\.\d\d s"
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    status = main([str(arg) for arg in argv])
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
+
+
+def summary_blocks(source: Path, out: str) -> int:
+    """The block count of the one summary line, which must have the documented form."""
+    match = re.fullmatch(re.escape(str(source)) + ": " + SUMMARY + "\n", out)
+    assert match, out
+    return int(match.group(1))
+
+
+def sample_with(tmp_path: Path, sample: Path, **changes) -> Path:
+    """A copy of a sample with some top-level keys or settings changed."""
+    data = json.loads(sample.read_text(encoding="utf-8"))
+    settings = changes.pop("settings", {})
+    data.update(changes)
+    data["settings"].update(settings)
+    path = tmp_path / sample.name
+    path.write_text(json.dumps(data), encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("sample", "options", "blocks"),
+    [
+        (SAMPLE_2D, [], 15),
+        (SAMPLE_2D, ["--mode", "persistent"], 17),
+        (SAMPLE_3D, [], 21),
+        (SAMPLE_3D, ["--mode", "persistent", "--no-bounding-spheres"], 36),
+        (SAMPLE_3D, ["--min-size", "1.8"], 19),  # --min-size alone implies min-size mode
+        (SAMPLE_3D, ["--min-size", "1.8", "--mode", "non-persistent"], 21),  # an explicit mode wins
+        # only the joint y = 5 leaves children no more elongated than 3: radii 7.5 / 2.5
+        (SAMPLE_3D, ["--max-aspect", "3"], 2),
+        (SAMPLE_3D, ["--seed", "4"], 21),
+    ],
+)
+def test_slice_prints_one_summary_line(capsys, sample, options, blocks):
+    status, out, err = run(capsys, "slice", sample, *options)
+    assert (status, err) == (0, "")
+    assert summary_blocks(sample, out) == blocks
+
+
+def test_the_summary_line_reports_a_stop_at_max_blocks(tmp_path, capsys):
+    project = sample_with(tmp_path, SAMPLE_3D, settings={"max_blocks": 5})
+    status, out, err = run(capsys, "slice", project)
+    assert (status, err) == (0, "")
+    assert re.fullmatch(re.escape(str(project)) + ": " + SUMMARY + "; stopped at 5 blocks .*\n", out), out
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (["--min-size", "-1"], "--min-size: -1 must be >= 0"),
+        (["--min-size", "nan"], "--min-size: NaN must be a finite number"),
+        (["--mode", "fast"], '--mode: "fast" is not one of persistent, non-persistent, min-size'),
+        (["--max-aspect", "0.5"], "--max-aspect: 0.5 must be > 1"),
+        (["--seed", "-2"], "--seed: -2 must be >= 0"),
+        (["--vtk", "blocks.png"], '--vtk: "blocks.png" must end in .vtu or .vtm'),
+        (
+            ["--out", "no/such/dir/b.json"],
+            '--out: "no/such/dir/b.json" is in a directory that does not exist',
+        ),
+    ],
+)
+def test_bad_options_give_one_line_and_exit_2(capsys, options, message):
+    status, out, err = run(capsys, "slice", SAMPLE_3D, *options)
+    assert (status, out, err) == (2, "", f"rockslice: {message}\n")
+
+
+def test_a_bad_file_gives_one_line_naming_file_path_and_value(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    data = json.loads(SAMPLE_3D.read_text(encoding="utf-8"))
+    data["joints"][3]["dip"] = 95
+    Path("hudson.rockslice.json").write_text(json.dumps(data), encoding="utf-8")
+    status, out, err = run(capsys, "slice", "hudson.rockslice.json")
+    assert (status, out, err) == (
+        2,
+        "",
+        "rockslice: hudson.rockslice.json: joints[3].dip: 95 is not in [0, 90]\n",
+    )
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (None, "no such file"),
+        (
+            '{"format": "rockslice-project",\n "version": }',
+            "line 2, column 13: is not valid JSON (Expecting value)",
+        ),
+        (
+            '{"format": "rockslice-project", "version": 2}',
+            "version: 2 is newer than this program understands (1)",
+        ),
+    ],
+)
+def test_unreadable_files_exit_2_without_a_traceback(tmp_path, capsys, text, message):
+    path = tmp_path / "p.rockslice.json"
+    if text is not None:
+        path.write_text(text, encoding="utf-8")
+    status, out, err = run(capsys, "slice", path)
+    assert (status, out, err) == (2, "", f"rockslice: {path}: {message}\n")
+
+
+@pytest.mark.parametrize(
+    "argv", [[], ["slice"], ["carve", "x"], ["slice", str(SAMPLE_3D), "--min-size", "abc"]]
+)
+def test_usage_errors_exit_2_without_a_traceback(capsys, argv):
+    status, out, err = run(capsys, *argv)
+    assert (status, out) == (2, "")
+    assert err.startswith("usage: rockslice") and "Traceback" not in err
+
+
+def test_help_exits_0(capsys):
+    status, out, _ = run(capsys, "slice", "--help")
+    assert status == 0 and "--no-bounding-spheres" in out
+
+
+def test_an_output_that_cannot_be_written_exits_1(tmp_path, capsys):
+    (tmp_path / "taken").mkdir()
+    status, out, err = run(capsys, "slice", SAMPLE_2D, "--out", tmp_path / "taken")
+    assert (status, out) == (1, "")
+    assert err.startswith("rockslice: ") and "cannot write" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(("sample", "volume"), [(SAMPLE_2D, 60.0), (SAMPLE_3D, 1000.0)])
+def test_out_writes_a_blocks_file_whose_volumes_fill_the_domain(tmp_path, capsys, sample, volume):
+    out_path = tmp_path / "blocks.json"
+    status, out, _ = run(capsys, "slice", sample, "--out", out_path)
+    assert status == 0
+    blocks_file = json.loads(out_path.read_text(encoding="utf-8"))
+    assert list(blocks_file) == ["format", "version", "dimension", "summary", "blocks"]
+    assert (blocks_file["format"], blocks_file["version"]) == ("rockslice-blocks", 1)
+    summary, blocks = blocks_file["summary"], blocks_file["blocks"]
+    assert list(summary) == ["blocks", "clusters", "removed", "lp_solves", "seconds", "warnings"]
+    assert summary["blocks"] == len(blocks) == summary_blocks(sample, out)
+    assert sum(block["volume"] for block in blocks) == pytest.approx(volume, rel=1e-9)
+    dimension = blocks_file["dimension"]
+    for block in blocks:
+        check_block(block, dimension)
+
+
+def check_block(block: dict, dimension: int) -> None:
+    """A block of the blocks file is self-consistent: its centres lie inside its faces."""
+    assert list(block) == [
+        "id",
+        "faces",
+        "volume",
+        "centroid",
+        "chebyshev_centre",
+        "inscribed_radius",
+        "bounding_radius",
+        "boundary",
+        "cluster",
+    ]
+    normals = np.array([face["normal"] for face in block["faces"]])
+    offsets = np.array([face["d"] for face in block["faces"]])
+    assert normals.shape == (len(offsets), dimension)
+    np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0)
+    for centre in ("centroid", "chebyshev_centre"):
+        assert np.all(normals @ np.array(block[centre]) < offsets)
+    slack = offsets - normals @ np.array(block["chebyshev_centre"])
+    assert slack.min() == pytest.approx(block["inscribed_radius"], rel=1e-6)
+    assert 0 < block["inscribed_radius"] < block["bounding_radius"]
+    for face in block["faces"]:
+        assert face["kind"] in ("domain", "joint", "boundary", "construction")
+        assert (face["joint"] is None) == (face["kind"] == "domain")
+        assert isinstance(face["redundant"], bool)
+    essential = [face for face in block["faces"] if not face["redundant"]]
+    assert len(essential) >= dimension + 1
+    assert (block["boundary"], block["cluster"]) == (False, None)
+
+
+def test_redundancy_off_writes_null_for_unknown_redundancy(tmp_path, capsys):
+    project = sample_with(tmp_path, SAMPLE_2D, settings={"redundancy": "off"})
+    out_path = tmp_path / "blocks.json"
+    assert run(capsys, "slice", project, "--out", out_path)[0] == 0
+    faces = [face for block in json.loads(out_path.read_text())["blocks"] for face in block["faces"]]
+    assert {face["redundant"] for face in faces} == {None}
+
+
+def test_vtm_holds_blocks_and_joints_for_paraview(tmp_path, capsys):
+    blocks_path, vtk_path = tmp_path / "blocks.json", tmp_path / "cube.vtm"
+    status, _, _ = run(capsys, "slice", SAMPLE_3D, "--out", blocks_path, "--vtk", vtk_path)
+    assert status == 0
+    data = pv.read(vtk_path)
+    assert isinstance(data, pv.MultiBlock) and list(data.keys()) == ["blocks", "joints"]
+    ids = [block["id"] for block in json.loads(blocks_path.read_text())["blocks"]]
+    np.testing.assert_array_equal(data["blocks"].cell_data["id"], ids)
+    assert data["blocks"].n_cells == 21 and data["joints"].n_cells == 7
+
+
+@pytest.mark.parametrize(("mode", "square_area"), [("non-persistent", 4.0), ("persistent", 100.0)])
+def test_vtk_joints_are_drawn_as_the_mode_uses_them(tmp_path, capsys, mode, square_area):
+    vtk_path = tmp_path / "cube.vtm"
+    assert run(capsys, "slice", SAMPLE_3D, "--mode", mode, "--vtk", vtk_path)[0] == 0
+    joints = pv.read(vtk_path)["joints"].compute_cell_sizes()
+    square = list(joints.cell_data["joint"]).index(5)
+    assert joints.cell_data["Area"][square] == pytest.approx(square_area)
+
+
+def test_vtu_holds_the_2d_blocks(tmp_path, capsys):
+    vtk_path = tmp_path / "section.vtu"
+    assert run(capsys, "slice", SAMPLE_2D, "--vtk", vtk_path)[0] == 0
+    grid = pv.read(vtk_path)
+    assert isinstance(grid, pv.UnstructuredGrid) and grid.n_cells == 15
+    assert grid.compute_cell_sizes()["Area"].sum() == pytest.approx(60.0)
+
+
+def test_the_installed_entry_point_runs(tmp_path):
+    rockslice = Path(sys.executable).with_name("rockslice")
+    completed = subprocess.run(
+        [str(rockslice), "slice", str(SAMPLE_3D)], capture_output=True, text=True, check=False, timeout=120
+    )
+    assert (completed.returncode, completed.stderr) == (0, "")
+    assert summary_blocks(SAMPLE_3D, completed.stdout) == 21
+
+
+def test_python_dash_m_runs_the_command_line():
+    completed = subprocess.run(
+        [sys.executable, "-m", "rockslice_gui.cli", "slice", str(SAMPLE_2D), "--min-size", "-1"],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=120,
+    )
+    assert (completed.returncode, completed.stdout) == (2, "")
+    assert completed.stderr == "rockslice: --min-size: -1 must be >= 0\n"
