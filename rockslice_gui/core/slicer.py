@@ -18,6 +18,10 @@ For each joint, in the sequence's order:
 
 Then, once: the final blocks' measures and redundant faces (Eq. 8), removal of the blocks whose
 Chebyshev centre lies in an excavation zone, and clustering across construction faces.
+
+Block ids follow the order of a sequential run: step by step, and within a step in the order of
+the blocks cut. Whether a joint cuts a block depends only on that block, so a block's
+descendants can be sliced apart from the rest (``parallel``) and still get the same ids.
 """
 
 from __future__ import annotations
@@ -49,7 +53,7 @@ def _set_measures(block: Block, measures: BlockMeasures) -> None:
 
 
 @dataclass
-class _Alive:
+class AliveBlocks:
     """The alive blocks in id order, with their bounding spheres as arrays for vectorised culling."""
 
     blocks: list[Block]
@@ -86,8 +90,13 @@ class _Alive:
         return reach | ~np.isfinite(self.radii)
 
 
-class _Slicer:
-    """One slicing run's state: the solver, the block store and the steps so far."""
+class Slicer:
+    """One slicing run's state: the solver, the blocks made so far and the steps so far.
+
+    ``blocks`` holds every block this slicer made or was given, ``alive`` those not yet cut;
+    new blocks get ids from ``next_id`` on. ``max_blocks`` is the settings' limit unless a
+    caller slicing part of the rock mass sets it otherwise.
+    """
 
     def __init__(
         self,
@@ -95,22 +104,26 @@ class _Slicer:
         tolerances: Tolerances,
         blocks: list[Block],
         steps: list[Step],
+        next_id: int,
     ) -> None:
         self.settings = settings
         self.tol = tolerances
         self.lp = LPSolver(tolerances)
         self.blocks = blocks
         self.steps = steps
+        self.next_id = next_id
+        self.max_blocks = settings.max_blocks
         self.stopped: str | None = None
-        self.alive = _Alive([b for b in blocks if b.died is None])
+        self.alive = AliveBlocks([b for b in blocks if b.died is None])
 
     def measure_domain(self) -> None:
         """Bounding sphere and inscribed sphere of the domain block, before the first joint."""
         _set_measures(self.blocks[0], self.lp.measures(self.blocks[0].faces))
-        self.alive = _Alive([self.blocks[0]])
+        self.alive = AliveBlocks([self.blocks[0]])
 
     # ---- one joint ----------------------------------------------------------------------
     def introduce(self, joint: Joint, step: int, total: int) -> None:
+        """Introduce ``joint`` as step ``step`` (of ``total``) and record the step."""
         settings = self.settings
         solves_before = self.lp.solves
         use_extent = (
@@ -127,45 +140,34 @@ class _Slicer:
         solves: list[LPSolve] = []
         cuts: list[Cut] = []
         refusals: list[Refusal] = []
-        warnings: list[str] = []
         children: list[Block] = []
         cut_ids: set[int] = set()
         for block in tested:
             result = self.lp.intersection(block.faces, joint.normal, joint.offset, edges_n, edges_d)
+            edges = 0 if edges_n is None else len(edges_n)
             solves.append(
-                LPSolve(
-                    block.id,
-                    result.objective,
-                    tuple(result.point.tolist()),
-                    result.status,
-                    0 if edges_n is None else len(edges_n),
-                )
+                LPSolve(block.id, result.objective, tuple(result.point.tolist()), result.status, edges)
             )
             if not result.optimal:
-                warnings.append(
-                    f"joint {joint.index}: the LP for block {block.id} ended {result.status!r}; "
-                    "the block was left uncut"
-                )
-                refusals.append(Refusal(block.id, "lp-not-optimal", f"Eq. 7/16 status {result.status}"))
+                refusals.append(Refusal(block.id, "lp-not-optimal", f"Eq. 7/16 ended {result.status!r}"))
                 continue
             if result.objective >= -self.tol.cut:
                 continue
             if block.boundary:
                 refusals.append(Refusal(block.id, "boundary-block", "boundary blocks are never cut again"))
                 continue
-            pair = self._cut(block, joint, step, refusals, warnings)
+            pair = self._cut(block, joint, step, refusals)
             if pair is None:
                 continue
             cuts.append(pair[0])
             children.extend(pair[1])
             cut_ids.add(block.id)
             block.died = step
-            if len(self.alive.blocks) - len(cut_ids) + len(children) >= settings.max_blocks:
+            if len(self.alive.blocks) - len(cut_ids) + len(children) >= self.max_blocks:
                 self.stopped = (
-                    f"stopped at {settings.max_blocks} blocks (settings.max_blocks) during joint step "
+                    f"stopped at {self.max_blocks} blocks (settings.max_blocks) during joint step "
                     f"{step} of {total}; raise settings.max_blocks to slice further"
                 )
-                warnings.append(self.stopped)
                 break
         self.alive.replace(cut_ids, children)
         self.steps.append(
@@ -177,17 +179,16 @@ class _Slicer:
                 solves=tuple(solves),
                 cuts=tuple(cuts),
                 refusals=tuple(refusals),
-                warnings=tuple(warnings),
                 lp_solves=self.lp.solves - solves_before,
+                stopped=self.stopped,
             )
         )
 
     def _cut(
-        self, parent: Block, joint: Joint, step: int, refusals: list[Refusal], warnings: list[str]
+        self, parent: Block, joint: Joint, step: int, refusals: list[Refusal]
     ) -> tuple[Cut, list[Block]] | None:
         """Make the two children, or refuse the cut (returning None) for size or aspect."""
         settings = self.settings
-        conditioned = joint.kind != FaceKind.CONSTRUCTION
         faces = [parent.faces.with_joint_face(joint, sign) for sign in (1.0, -1.0)]
         measures: list[BlockMeasures | None] = [None, None]
         dropped = [0, 0]
@@ -200,21 +201,17 @@ class _Slicer:
                     faces[i] = faces[i].subset(~redundant)
             failed = [m for m in measures if not m.optimal]
             if failed:
-                warnings.append(
-                    f"joint {joint.index}: measuring a child of block {parent.id} ended "
-                    f"{failed[0].status!r}; the cut was refused"
-                )
-                refusals.append(Refusal(parent.id, "lp-not-optimal", f"Eq. 17/18 status {failed[0].status}"))
+                refusals.append(Refusal(parent.id, "lp-not-optimal", f"Eq. 17/18 ended {failed[0].status!r}"))
                 return None
+            conditioned = joint.kind != FaceKind.CONSTRUCTION
             if conditioned and self._refuse_for_size(parent, measures, refusals):
                 return None
         below = 1 if joint.below_sign() > 0 else 0
         boundary_child = below if joint.boundary_side == "below" else 1 - below
-        first_id = len(self.blocks)
         pair = []
         for i in range(2):
             child = Block(
-                id=first_id + i,
+                id=self.next_id + i,
                 faces=faces[i],
                 born=step,
                 parent=parent.id,
@@ -224,6 +221,7 @@ class _Slicer:
             if measures[i] is not None:
                 _set_measures(child, measures[i])
             pair.append(child)
+        self.next_id += 2
         self.blocks.extend(pair)
         return Cut(parent.id, (pair[0].id, pair[1].id), (dropped[0], dropped[1])), pair
 
@@ -231,38 +229,30 @@ class _Slicer:
         settings = self.settings
         diameters = [2.0 * m.inscribed_radius for m in measures]
         if settings.checks_min_size and min(diameters) < settings.min_size:
-            refusals.append(
-                Refusal(
-                    parent.id,
-                    "min-size",
-                    f"child inscribed diameters {diameters[0]:.4g} and {diameters[1]:.4g}; "
-                    f"min_size is {settings.min_size:g}",
-                )
+            detail = (
+                f"child inscribed diameters {diameters[0]:.4g} and {diameters[1]:.4g}; "
+                f"min_size is {settings.min_size:g}"
             )
+            refusals.append(Refusal(parent.id, "min-size", detail))
             return True
         if settings.max_aspect is not None:
             ratios = [
                 m.sphere_radius / m.inscribed_radius if m.inscribed_radius > 0 else np.inf for m in measures
             ]
             if max(ratios) > settings.max_aspect:
-                refusals.append(
-                    Refusal(
-                        parent.id,
-                        "aspect",
-                        f"child aspect ratios {ratios[0]:.4g} and {ratios[1]:.4g}; "
-                        f"max_aspect is {settings.max_aspect:g}",
-                    )
+                detail = (
+                    f"child aspect ratios {ratios[0]:.4g} and {ratios[1]:.4g}; "
+                    f"max_aspect is {settings.max_aspect:g}"
                 )
+                refusals.append(Refusal(parent.id, "aspect", detail))
                 return True
         return False
 
     # ---- after the last joint -----------------------------------------------------------------
-    def finish(self, excavations: Sequence[Faces]) -> None:
-        """Measures and redundancy of the final blocks, then excavation, then clustering."""
-        final = self.alive.blocks
-        solves_before = self.lp.solves
+    def measure_final(self) -> None:
+        """Measures (Eq. 17, 18) and redundant faces (Eq. 8) of every alive block that lacks them."""
         check_redundancy = self.settings.redundancy == "end"
-        for block in final:
+        for block in self.alive.blocks:
             redundant = None
             if block.chebyshev_centre is None:
                 measures, redundant = self.lp.analyse(block.faces, redundancy=check_redundancy)
@@ -272,48 +262,69 @@ class _Slicer:
             if self.settings.redundancy == "each-step":
                 redundant = np.zeros(len(block.faces), dtype=bool)  # dropped as the block was made
             block.redundant = redundant
-        measuring = self.lp.solves - solves_before
+
+    def finish(self, excavations: Sequence[Faces], measuring_lps: int) -> None:
+        """Excavation, clustering and the redundancy record, once the final blocks are measured."""
+        final = self.alive.blocks
         if excavations:
             self.steps.append(excavate(final, excavations, len(self.steps) + 1, self.tol))
             final = [b for b in final if not b.removed]
         if any((b.faces.kinds == FaceKind.CONSTRUCTION).any() for b in final):
             self.steps.append(cluster_construction_faces(final, len(self.steps) + 1, self.lp))
-        if check_redundancy:
+        if self.settings.redundancy == "end":
             self.steps.append(
                 RedundancyStep(
                     step=len(self.steps) + 1,
                     blocks=tuple(b.id for b in final),
                     redundant=tuple(int(b.redundant.sum()) for b in final),
-                    lp_solves=measuring,
+                    lp_solves=measuring_lps,
                 )
             )
 
 
-def _run(
-    slicer: _Slicer,
+def slice_sequentially(slicer: Slicer, joints: Sequence[Joint], first_step: int, last_step: int) -> None:
+    """Introduce ``joints[first_step - 1 : last_step]`` as steps ``first_step..last_step``."""
+    for k in range(first_step, last_step + 1):
+        slicer.introduce(joints[k - 1], k, len(joints))
+        if slicer.stopped:
+            break
+
+
+def _complete(
+    slicer: Slicer,
     joints: Sequence[Joint],
     first_step: int,
     excavations: Sequence[Faces],
     stop_after: int | None,
     started: float,
-    dimension: int,
+    workers: int,
+    earlier_lps: int,
 ) -> SliceResult:
     last = len(joints) if stop_after is None else min(stop_after, len(joints))
-    for k in range(first_step, last + 1):
-        slicer.introduce(joints[k - 1], k, len(joints))
-        if slicer.stopped:
-            break
+    if workers > 1:
+        from .parallel import slice_in_parallel  # processes are only started when asked for
+
+        measured_lps = slice_in_parallel(slicer, joints, first_step, last, workers, final=stop_after is None)
+    else:
+        slice_sequentially(slicer, joints, first_step, last)
+        before = slicer.lp.solves
+        if stop_after is None:
+            slicer.measure_final()
+        measured_lps = slicer.lp.solves - before
     if stop_after is None:
-        slicer.finish(excavations)
+        slicer.finish(excavations, measured_lps)
+    # Every LP belongs to a step but the domain's measures and, unless a redundancy step took
+    # them, the final blocks' measures.
+    in_redundancy_step = slicer.settings.redundancy == "end" and stop_after is None
+    outside_steps = earlier_lps + (0 if in_redundancy_step else measured_lps)
     return SliceResult(
-        dimension=dimension,
+        dimension=slicer.blocks[0].dimension,
         settings=slicer.settings,
         tolerances=slicer.tol,
         joints=tuple(joints),
         blocks=slicer.blocks,
         steps=slicer.steps,
-        # The solver counted every LP of this run; earlier steps of a resumed run count their own.
-        lp_solves=sum(step.lp_solves for step in slicer.steps[: first_step - 1]) + slicer.lp.solves,
+        lp_solves=sum(step.lp_solves for step in slicer.steps) + outside_steps,
         seconds=time.perf_counter() - started,
         stopped=slicer.stopped,
     )
@@ -326,20 +337,22 @@ def slice_blocks(
     excavations: Sequence[Faces] = (),
     tolerances: Tolerances | None = None,
     stop_after: int | None = None,
+    workers: int = 1,
 ) -> SliceResult:
     """Slice the convex ``domain`` by ``joints``, introduced in the given order.
 
     ``stop_after=k`` introduces only the first k joints and skips the final passes, so the
-    result's blocks are exactly those alive after step k of a full run.
+    result's blocks are exactly those alive after step k of a full run. ``workers > 1`` slices
+    independent lineages in that many processes; the result is the same, block for block.
     """
     started = time.perf_counter()
     if tolerances is None:
         lower, upper = _box_of(domain)
         tolerances = Tolerances.for_domain(lower, upper)
-    slicer = _Slicer(settings, tolerances, [Block(id=0, faces=domain)], [])
+    slicer = Slicer(settings, tolerances, [Block(id=0, faces=domain)], [], next_id=1)
     if settings.needs_child_measures:
         slicer.measure_domain()
-    return _run(slicer, joints, 1, excavations, stop_after, started, domain.dimension)
+    return _complete(slicer, joints, 1, excavations, stop_after, started, workers, slicer.lp.solves)
 
 
 def resume_slice(
@@ -362,8 +375,11 @@ def resume_slice(
             f"cannot resume from step {step}: the previous run introduced {previous.joint_steps}"
         )
     kept = [b.revived() if b.alive_after(step) else b for b in previous.blocks if b.born <= step]
-    slicer = _Slicer(previous.settings, previous.tolerances, kept, list(previous.steps[:step]))
-    return _run(slicer, joints, step + 1, excavations, stop_after, started, previous.dimension)
+    slicer = Slicer(
+        previous.settings, previous.tolerances, kept, list(previous.steps[:step]), next_id=len(kept)
+    )
+    domain_lps = 2 * previous.dimension + 1 if previous.settings.needs_child_measures else 0  # Eq. 18, Eq. 17
+    return _complete(slicer, joints, step + 1, excavations, stop_after, started, 1, domain_lps)
 
 
 def _box_of(domain: Faces) -> tuple[np.ndarray, np.ndarray]:

@@ -74,9 +74,10 @@ class JointStep:
     The candidates are the blocks alive before the step (``SliceResult.candidates``);
     ``culled`` of them had a bounding sphere that could not reach the joint (Fig. 18) and so
     no LP (``SliceResult.culled`` lists them). ``solves`` are the LPs run, in block order, and
-    ``cuts`` and ``refusals`` what came of them. Only counts are stored for candidates and culled
-    blocks: with 20,000 blocks and 20,000 joints the lists themselves would not fit in memory.
-    ``lp_solves`` counts every LP of the step, the children's measures included.
+    ``cuts`` and ``refusals`` what came of them, in block order too. Only counts are stored for
+    candidates and culled blocks: with 20,000 blocks and 20,000 joints the lists themselves
+    would not fit in memory. ``lp_solves`` counts every LP of the step, the children's measures
+    included. ``stopped`` is the message of a run that reached ``max_blocks`` during this step.
     """
 
     step: int
@@ -86,10 +87,20 @@ class JointStep:
     solves: tuple[LPSolve, ...]
     cuts: tuple[Cut, ...]
     refusals: tuple[Refusal, ...]
-    warnings: tuple[str, ...]
     lp_solves: int
+    stopped: str | None = None
 
     kind = "joint"
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """LPs that did not end optimal (the paper's self-defence, section 2.2), then a stop."""
+        failed = tuple(
+            f"joint {self.joint}: block {r.block}: {r.detail}; the block was left uncut"
+            for r in self.refusals
+            if r.reason == "lp-not-optimal"
+        )
+        return failed + ((self.stopped,) if self.stopped else ())
 
 
 @dataclass(frozen=True)

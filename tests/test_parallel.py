@@ -1,0 +1,91 @@
+"""Slicing lineages in parallel gives the sequential result, block for block (DESIGN.md section 5)."""
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from rockslice_gui.core.block import box_faces
+from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
+from rockslice_gui.core.parallel import BLOCKS_PER_WORKER
+from rockslice_gui.core.slicer import SliceSettings, slice_blocks
+
+
+def _fingerprint(result):
+    blocks = [
+        (
+            b.id,
+            b.parent,
+            b.born,
+            b.died,
+            b.boundary,
+            b.removed,
+            b.cluster,
+            b.faces.normals.tobytes(),
+            b.faces.offsets.tobytes(),
+            b.faces.joints.tobytes(),
+            None if b.redundant is None else b.redundant.tobytes(),
+            b.chebyshev_centre.tobytes() if b.chebyshev_centre is not None else None,
+            b.inscribed_radius,
+            b.sphere_radius,
+        )
+        for b in result.blocks
+    ]
+    return blocks, result.steps, result.lp_solves
+
+
+def _grid_and_fractures(seed):
+    rng = np.random.default_rng(seed)
+    joints = [joint_3d(0, 0, [5, 5, z], index=i) for i, z in enumerate((2.5, 5.0, 7.5))]
+    joints += [joint_3d(90, 0, [x, 5, 5], index=3 + i) for i, x in enumerate((2.5, 5.0, 7.5))]
+    for i in range(40):
+        joints.append(
+            joint_3d(
+                rng.uniform(40, 90),
+                rng.uniform(0, 360),
+                rng.uniform(0.5, 9.5, 3),
+                extent={"shape": "square", "length": rng.uniform(1.5, 4)},
+                index=6 + i,
+            )
+        )
+    return joints
+
+
+@pytest.mark.parametrize("mode", ["non-persistent", "min-size"])
+def test_two_workers_give_the_sequential_result(mode):
+    joints = _grid_and_fractures(3)
+    domain = box_faces(np.zeros(3), np.full(3, 10.0))
+    options = SliceSettings(mode=mode, min_size=0.6)
+    sequential = slice_blocks(domain, joints, options)
+    parallel = slice_blocks(domain, joints, options, workers=2)
+    assert len(sequential.final_blocks()) > 2 * BLOCKS_PER_WORKER  # the parallel path really ran
+    assert _fingerprint(parallel) == _fingerprint(sequential)
+
+
+def test_parallel_run_that_reaches_max_blocks_stops_where_a_sequential_one_does():
+    joints = _grid_and_fractures(5)
+    domain = box_faces(np.zeros(3), np.full(3, 10.0))
+    options = SliceSettings(mode="non-persistent", max_blocks=60)
+    sequential = slice_blocks(domain, joints, options)
+    parallel = slice_blocks(domain, joints, options, workers=2)
+    assert sequential.stopped and len(sequential.final_blocks()) == 60
+    assert _fingerprint(parallel) == _fingerprint(sequential)
+
+
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), workers=st.sampled_from([2, 3]))
+def test_result_does_not_depend_on_the_number_of_workers(seed, workers):
+    rng = np.random.default_rng(seed)
+    joints = [joint_2d(0.0, [5, 5], index=0, kind=FaceKind.BOUNDARY)]
+    joints += [joint_2d(float(rng.uniform(0, 180)), rng.uniform(0, 10, 2), index=i) for i in range(1, 12)]
+    joints += [
+        joint_2d(float(rng.uniform(0, 180)), rng.uniform(0, 10, 2), length=float(rng.uniform(1, 4)), index=i)
+        for i in range(12, 60)
+    ]
+    joints.append(joint_2d(90.0, [5, 5], index=60, kind=FaceKind.CONSTRUCTION))
+    domain = box_faces(np.zeros(2), np.full(2, 10.0))
+    zone = box_faces(np.array([0.0, 8.0]), np.array([3.0, 10.0]))
+    options = SliceSettings(mode="non-persistent")
+    one = slice_blocks(domain, joints, options, excavations=[zone])
+    many = slice_blocks(domain, joints, options, excavations=[zone], workers=workers)
+    assert _fingerprint(many) == _fingerprint(one)
