@@ -1,7 +1,10 @@
-"""The headless command line: ``rockslice slice PROJECT ...`` (DESIGN.md section 4).
+"""The headless command line: ``rockslice slice|generate|stats ...`` (DESIGN.md section 4).
 
 ``rockslice slice`` slices a project file, prints one summary line such as
 ``hudson.rockslice.json: 27 blocks, 0 clusters, 0 removed, 412 LP solves, 0.21 s`` and exits 0.
+``rockslice generate PROJECT [--out JOINTS.json]`` writes the explicit joints a project's joint
+sets generate (a ``rockslice-joints`` document) and prints a summary line and the joint statistics;
+``rockslice stats BLOCKS.json`` prints the statistics of a blocks file.
 Bad input (a file, a field, an option value) prints one line ``rockslice: <problem>`` on stderr
 and exits 2, like argparse's own usage errors; a file that cannot be written exits 1. Warnings of
 the run (an LP that was not optimal, for example) go to stderr, one line each.
@@ -23,9 +26,12 @@ from .core.block import Block
 from .core.blocksfile import blocks_document, final_geometries, write_blocks
 from .core.errors import InputError
 from .core.geometry import BlockGeometry
+from .core.jointsets import generation_seed, joints_document
+from .core.jsonfile import read_json, write_json_atomic
 from .core.project import Project, check_setting, load_project, run_project, with_settings
 from .core.result import SliceResult
 from .core.settings import MODES
+from .core.statistics import block_statistics, format_statistics, joint_statistics
 
 __all__ = ["build_parser", "main", "summary_line"]
 
@@ -102,6 +108,11 @@ def _slice_overrides(args: argparse.Namespace) -> dict[str, Any]:
     return overrides
 
 
+def _cannot_write(error: OSError, path: Path | None) -> int:
+    print(f"{PROGRAM}: {error.filename or path}: cannot write ({error.strerror})", file=sys.stderr)
+    return _EXIT_WRITE_FAILED
+
+
 def _output_path(option: str, value: str | None, suffixes: Sequence[str] = ()) -> Path | None:
     """An output file option, checked before any slicing is done."""
     if value is None:
@@ -150,12 +161,67 @@ def _run_slice(args: argparse.Namespace) -> int:
         if vtk:
             _write_vtk(vtk, project, result, geometries)
     except OSError as error:
-        print(f"{PROGRAM}: {error.filename or out or vtk}: cannot write ({error.strerror})", file=sys.stderr)
-        return _EXIT_WRITE_FAILED
+        return _cannot_write(error, out or vtk)
     print(summary_line(project.source, result))
     for warning in result.warnings:
         if warning != result.stopped:  # already on the summary line
             print(f"{PROGRAM}: warning: {warning}", file=sys.stderr)
+    return 0
+
+
+# --- rockslice generate -------------------------------------------------------------------------
+
+
+def _add_generate_parser(commands: argparse._SubParsersAction) -> None:
+    parser = commands.add_parser(
+        "generate",
+        help="write the joints a project's joint sets generate",
+        description="Generate the joints of a project's joint sets, print a summary line and their "
+        "statistics, and write them as explicit joints (rockslice-joints format).",
+    )
+    parser.add_argument("project", metavar="PROJECT", help="a *.rockslice.json project file")
+    parser.add_argument("--seed", metavar="N", type=int, help="random seed (default: the project's, else 0)")
+    parser.add_argument("--out", metavar="JOINTS.json", help="write the generated joints here")
+    parser.set_defaults(run=_run_generate)
+
+
+def _run_generate(args: argparse.Namespace) -> int:
+    overrides = {} if args.seed is None else {"seed": check_setting("seed", args.seed, path="--seed")}
+    out = _output_path("--out", args.out)
+    project = load_project(args.project)
+    if overrides:
+        project = with_settings(project, overrides)
+    if out:
+        try:
+            write_json_atomic(out, joints_document(project))
+        except OSError as error:
+            return _cannot_write(error, out)
+    line = (
+        f"{project.source}: {len(project.generated_joints)} joints from {len(project.joint_sets)} joint sets"
+        f" (seed {generation_seed(project.seed)}), {project.explicit_count} explicit joints"
+    )
+    print(f"{line}, written to {out}" if out else line)
+    print(format_statistics(joint_statistics(project)))
+    return 0
+
+
+# --- rockslice stats ----------------------------------------------------------------------------
+
+
+def _add_stats_parser(commands: argparse._SubParsersAction) -> None:
+    parser = commands.add_parser(
+        "stats",
+        help="print the statistics of a blocks file",
+        description="Print block count, clusters, removed blocks, total volume and the percentiles of "
+        "block volume and inscribed diameter of a blocks file (written by rockslice slice --out).",
+    )
+    parser.add_argument("blocks", metavar="BLOCKS.json", help="a rockslice-blocks file")
+    parser.set_defaults(run=_run_stats)
+
+
+def _run_stats(args: argparse.Namespace) -> int:
+    statistics = block_statistics(read_json(args.blocks), args.blocks)
+    print(f"{args.blocks}: {format_statistics(statistics)}")
     return 0
 
 
@@ -171,6 +237,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     _add_slice_parser(commands)
+    _add_generate_parser(commands)
+    _add_stats_parser(commands)
     return parser
 
 

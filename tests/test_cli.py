@@ -250,3 +250,173 @@ def test_python_dash_m_runs_the_command_line():
     )
     assert (completed.returncode, completed.stdout) == (2, "")
     assert completed.stderr == "rockslice: --min-size: -1 must be >= 0\n"
+
+
+# --- rockslice generate and rockslice stats -------------------------------------------------------
+
+GENERATE = re.compile(
+    r"(.+): (\d+) joints from (\d+) joint sets \(seed (\d+)\), (\d+) explicit joints(, written to .+)?"
+)
+JOINT_SETS = [
+    {"name": "A", "dip": 8, "dip_direction": 122, "placement": {"method": "spacing", "spacing": 3}},
+    {
+        "name": "B",
+        "dip": 80,
+        "dip_direction": 112,
+        "kappa": 20,
+        "placement": {"method": "poisson", "count": 8},
+        "size": {"distribution": "lognormal", "mean": 5, "sd": 1},
+    },
+    {
+        "name": "C",
+        "dip": 85,
+        "dip_direction": 9,
+        "placement": {"method": "exponential", "mean_spacing": 4},
+        "size": {"distribution": "fixed", "value": 3},
+        "shape": "polygon",
+        "sides": 6,
+    },
+]
+
+
+def sets_project(
+    tmp_path: Path, joint_sets: list | None = None, joints: list | None = None, **settings
+) -> Path:
+    """A 10 m cube project with joint sets (the three above unless given), written to ``p.rockslice.json``."""
+    data = {
+        "format": "rockslice-project",
+        "version": 1,
+        "dimension": 3,
+        "domain": {"min": [0, 0, 0], "max": [10, 10, 10]},
+        "settings": {"sequence": "as-listed", "seed": 7, **settings},
+        "joint_sets": JOINT_SETS if joint_sets is None else joint_sets,
+        "joints": joints or [],
+    }
+    path = tmp_path / "p.rockslice.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    return path
+
+
+def sliced_volumes(capsys, project: Path, blocks: Path) -> list[float]:
+    assert run(capsys, "slice", project, "--out", blocks)[0] == 0
+    return sorted(block["volume"] for block in json.loads(blocks.read_text(encoding="utf-8"))["blocks"])
+
+
+def test_generate_writes_explicit_joints_that_slice_to_the_same_blocks(tmp_path, capsys):
+    project, joints_path = sets_project(tmp_path), tmp_path / "joints.json"
+    status, out, err = run(capsys, "generate", project, "--out", joints_path)
+    assert (status, err) == (0, "")
+    summary, *table = out.splitlines()
+    match = GENERATE.fullmatch(summary)
+    assert match and match.group(1, 3, 4, 5, 6) == (
+        str(project),
+        "3",
+        "7",
+        "0",
+        f", written to {joints_path}",
+    )
+    assert table[0] == "joints as sliced in non-persistent mode"
+    assert [line.split()[0] for line in table[2:]] == ["A", "B", "C", "total"]
+    written = json.loads(joints_path.read_text(encoding="utf-8"))
+    assert list(written) == ["format", "version", "dimension", "joints"]
+    assert (written["format"], written["version"], written["dimension"]) == ("rockslice-joints", 1, 3)
+    assert len(written["joints"]) == int(match.group(2)) > 8
+    assert {joint["set"] for joint in written["joints"]} == {"A", "B", "C"}
+    explicit = tmp_path / "explicit" / "p.rockslice.json"
+    explicit.parent.mkdir()
+    explicit_project = sets_project(explicit.parent, joint_sets=[], joints=written["joints"])
+    original = sliced_volumes(capsys, project, tmp_path / "original.json")
+    assert len(original) > 20
+    assert sliced_volumes(capsys, explicit_project, tmp_path / "explicit.json") == original
+
+
+def test_generate_follows_the_seed_and_writes_the_same_file_for_the_same_seed(tmp_path, capsys):
+    project = sets_project(tmp_path)
+    files = [tmp_path / name for name in ("a.json", "b.json", "c.json")]
+    for path, seed in zip(files, ("7", "7", "8"), strict=True):
+        status, out, _ = run(capsys, "generate", project, "--seed", seed, "--out", path)
+        assert status == 0 and f"(seed {seed})" in out
+    assert files[0].read_bytes() == files[1].read_bytes() != files[2].read_bytes()
+    assert run(capsys, "generate", project, "--out", tmp_path / "d.json")[0] == 0
+    assert (tmp_path / "d.json").read_bytes() == files[0].read_bytes()  # --seed 7 is the project's own
+
+
+def test_generate_without_out_only_prints(tmp_path, capsys):
+    project = sets_project(tmp_path, joints=[{"dip": 0, "dip_direction": 0, "point": [5, 5, 5]}])
+    status, out, err = run(capsys, "generate", project)
+    assert (status, err) == (0, "")
+    assert out.splitlines()[0].endswith(" joint sets (seed 7), 1 explicit joints")
+    assert out.splitlines()[-2].startswith("other ")  # the explicit joint has no set
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.rockslice.json"]
+
+
+@pytest.mark.parametrize(
+    ("joint_sets", "options", "message"),
+    [
+        ([{**JOINT_SETS[1], "kappa": 0}], [], "{p}: joint_sets[0].kappa: 0 must be > 0"),
+        (
+            [{**JOINT_SETS[0], "placement": {"method": "poisson", "density": 500}}],
+            [],
+            "{p}: joint_sets[0].placement.density: 500 would generate about 500,000 joints, more than"
+            " settings.max_joints (200000); lower the density or raise settings.max_joints",
+        ),
+        (None, ["--seed", "-1"], "--seed: -1 must be >= 0"),
+        (
+            None,
+            ["--out", "no/such/dir/j.json"],
+            '--out: "no/such/dir/j.json" is in a directory that does not exist',
+        ),
+    ],
+)
+def test_generate_bad_input_gives_one_line_and_exit_2(tmp_path, capsys, joint_sets, options, message):
+    project = sets_project(tmp_path, joint_sets)
+    status, out, err = run(capsys, "generate", project, *options)
+    assert (status, out, err) == (2, "", f"rockslice: {message.format(p=project)}\n")
+
+
+def test_generate_to_an_unwritable_path_exits_1(tmp_path, capsys):
+    (tmp_path / "taken").mkdir()
+    status, out, err = run(capsys, "generate", sets_project(tmp_path), "--out", tmp_path / "taken")
+    assert (status, out) == (1, "")
+    assert err.startswith("rockslice: ") and "cannot write" in err and err.count("\n") == 1
+
+
+def test_stats_prints_the_block_statistics_of_a_blocks_file(tmp_path, capsys):
+    blocks = tmp_path / "blocks.json"
+    volumes = sliced_volumes(capsys, sets_project(tmp_path), blocks)
+    status, out, err = run(capsys, "stats", blocks)
+    assert (status, err) == (0, "")
+    first, header, volume, diameter = out.splitlines()
+    assert first == f"{blocks}: {len(volumes)} blocks, 0 clusters, 0 removed; total volume 1000"
+    assert header.split() == ["p5", "p25", "p50", "p75", "p95"]
+    assert volume.startswith("volume ") and diameter.startswith("inscribed diameter ")
+    assert float(volume.split()[3]) == pytest.approx(float(np.median(volumes)), rel=1e-3)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (None, "no such file"),
+        ("{", "line 1, column 2: is not valid JSON (Expecting property name enclosed in double quotes)"),
+        (
+            '{"format": "rockslice-project", "version": 1}',
+            'format: "rockslice-project" is not "rockslice-blocks" (this is not a rockslice blocks file)',
+        ),
+        (
+            '{"format": "rockslice-blocks", "version": 3}',
+            "version: 3 is newer than this program understands (1)",
+        ),
+        ('{"format": "rockslice-blocks", "version": 1, "dimension": 3}', "summary: is missing"),
+    ],
+)
+def test_stats_bad_files_exit_2_with_one_line(tmp_path, capsys, text, message):
+    path = tmp_path / "blocks.json"
+    if text is not None:
+        path.write_text(text, encoding="utf-8")
+    assert run(capsys, "stats", path) == (2, "", f"rockslice: {path}: {message}\n")
+
+
+@pytest.mark.parametrize(("command", "option"), [("generate", "--out"), ("stats", "BLOCKS.json")])
+def test_generate_and_stats_have_help(capsys, command, option):
+    status, out, _ = run(capsys, command, "--help")
+    assert status == 0 and option in out

@@ -189,10 +189,9 @@ BAD_INPUTS = [
     joint("point", [10.5, 2], "[10.5, 2] is outside the domain", dimension=2),
     extent({"length": -1}, "length", "-1 must be > 0", dimension=2),
     extent({"shape": "square", "length": 1}, "shape", "is not a known key (known keys: length)", dimension=2),
-    # joint sets (generated later; here only their shape and finiteness)
+    # joint sets (their fields in detail: test_jointsets.py)
     top("joint_sets", {}, "{} must be a list [...]"),
     (3, ("joint_sets",), [3], "joint_sets[0]: 3 must be an object {...}"),
-    (3, ("joint_sets",), [{"spacing": [1, NAN]}], "joint_sets[0].spacing[1]: NaN must be a finite number"),
     # excavations
     top("excavations", {"min": [0, 0, 0]}, '{"min": [0, 0, 0]} must be a list [...]'),
     zone(
@@ -315,7 +314,8 @@ def test_a_null_extent_is_a_persistent_joint():
 def test_set_numbers_are_kept_and_set_names_get_the_next_free_indices():
     data = document(2)
     joint = data["joints"][0]
-    data["joint_sets"] = [{}, {}]  # sets 0 and 1 are taken by joint_sets
+    empty_set = {"angle": 0, "placement": {"method": "poisson", "count": 0}}
+    data["joint_sets"] = [{"name": "A", **empty_set}, {"name": "B", **empty_set}]  # sets 0 and 1
     data["joints"] = [{**joint, "set": s} for s in ("bedding", 4, "faults", "bedding", None)]
     del data["joints"][-1]["set"]
     sets = [j.joint_set for j in parse_project(data, "p").joints]

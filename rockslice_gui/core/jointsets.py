@@ -1,0 +1,510 @@
+"""Joint sets: the ``joint_sets`` of a project file, validated, and the joints they generate.
+
+Engineers describe a rock mass by joint sets rather than joint by joint. Each entry of a
+project's ``joint_sets`` list is one set (keys other than these are refused)::
+
+    {"name": "A",                        # required, unique; an explicit joint's "set" may name it
+     "colour": "#1f77b4",                # optional "#rrggbb"; default: a palette colour by position
+     "kind": "joint",                    # joint | boundary | construction (default joint)
+     "boundary_side": "below",           # below | above; boundary sets only (default below)
+     "friction": 30, "cohesion": 0,      # as for explicit joints (defaults 30 and 0)
+     "dip": 8, "dip_direction": 122,     # 3-D mean orientation; 2-D uses "angle" in [0, 180)
+     "kappa": 50,                        # optional Fisher (3-D) / von Mises (2-D) concentration > 0;
+                                         #   absent or null: every joint has the mean orientation
+     "placement": {"method": "spacing", "spacing": 2.0, "origin": [x, y, z]}
+                | {"method": "exponential", "mean_spacing": 2.0}
+                | {"method": "poisson", "density": 0.001} | {"method": "poisson", "count": 300},
+     "size": {"distribution": "fixed", "value": 5}
+           | {"distribution": "lognormal", "mean": 5, "sd": 1}
+           | {"distribution": "exponential", "mean": 5}
+           | {"distribution": "power-law", "exponent": 2.5, "min": 1, "max": 20},
+                                         # absent or null: persistent joints
+     "shape": "square",                  # 3-D only: square (default) | rectangle | polygon
+     "aspect": 0.5,                      # rectangle only: width / length, > 0
+     "sides": 6}                         # polygon only: whole number >= 3
+
+**Placement.** ``spacing``: parallel planes ``spacing`` apart along the set's mean normal, one of
+them through ``origin`` (default: the domain centre), every one that cuts the domain
+(``distributions.spacing_offsets``). ``exponential``: a 1-D Poisson process along the mean normal,
+gaps negative-exponential with mean ``mean_spacing`` (``exponential_offsets``). Each such plane
+gets one joint, centred at the point of the plane *inside the domain* nearest the origin (the
+domain centre when there is none; the foot of that point on the plane whenever it lies in the
+domain). With scatter each plane draws its own orientation and passes through the point where
+the mean-normal line through that same point meets the unscattered plane; a scattered plane that misses the domain is dropped.
+``poisson``: joint centres uniform in the domain (``poisson_centres``), ``density`` per unit volume
+(area in 2-D) or exactly ``count`` of them; each joint draws its own orientation if scattered.
+
+**Size.** The sampled size is the square's side, the rectangle's length along strike (its width
+along dip is ``aspect`` times that), the regular polygon's inscribed-disc radius (its edges touch
+that circle, Fig. 14a) and a 2-D joint's trace length.
+
+**Reproducibility.** Set ``i`` draws from its own stream,
+``np.random.default_rng(np.random.SeedSequence([seed, i]))`` with ``seed = settings.seed`` (0 when
+absent or null): placement first, then orientations, then sizes. Editing one set never changes
+the joints of another, and the same file always gives the same joints.
+
+**Safety limit.** Before anything is drawn, the expected number of joints is added up set by set
+(``expected_joint_count``); past ``settings.max_joints`` (default 200,000) the file is refused
+with the count it would have made.
+
+Kind, face properties and the set's index reach every joint (``Joint.joint_set``); so the
+``by-set``, ``alternating`` and ``largest-first`` sequences of section 2.5 apply to generated
+joints as to explicit ones (Fig. 16/19 genesis order, Fig. 21 alternating sets).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, NoReturn
+
+import numpy as np
+
+from .distributions import (
+    SIZE_DISTRIBUTIONS,
+    expected_plane_count,
+    expected_poisson_count,
+    exponential_offsets,
+    fisher_poles,
+    offset_range,
+    poisson_centres,
+    sample_sizes,
+    spacing_offsets,
+    von_mises_angles,
+)
+from .joint import FaceKind, Joint
+from .jointfields import (
+    NON_NEGATIVE,
+    POLYGON_SIDES,
+    POSITIVE,
+    build_joint,
+    face_properties,
+    normal_of,
+    orientation,
+    refuse_other_dimension,
+)
+from .orientation import dip_from_normal
+from .tolerance import Tolerances
+from .validate import Field
+
+if TYPE_CHECKING:
+    from .project import Project
+
+__all__ = [
+    "DEFAULT_MAX_JOINTS",
+    "JOINTS_FORMAT",
+    "JOINTS_VERSION",
+    "PALETTE",
+    "JointSet",
+    "Placement",
+    "expected_joint_count",
+    "explicit_form",
+    "generate_joints",
+    "generation_seed",
+    "joints_document",
+    "nearest_point_on_plane_in_box",
+    "parse_joint_sets",
+    "set_rng",
+]
+
+DEFAULT_MAX_JOINTS = 200_000
+JOINTS_FORMAT = "rockslice-joints"
+JOINTS_VERSION = 1
+PALETTE = (
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
+)  # fmt: skip
+"""Default set colours, by the set's position in ``joint_sets`` (matplotlib's ``tab10``)."""
+
+_COMMON_KEYS = (
+    "name", "colour", "kind", "boundary_side", "friction", "cohesion", "kappa", "placement", "size",
+)  # fmt: skip
+_SET_KEYS = {
+    3: ("dip", "dip_direction", *_COMMON_KEYS, "shape", "aspect", "sides"),
+    2: ("angle", *_COMMON_KEYS),
+}
+_SHAPES = ("square", "rectangle", "polygon")
+_SHAPE_OF = {"aspect": "rectangle", "sides": "polygon"}  # the shape each extra key belongs to
+_PLACEMENT_KEYS = {
+    "spacing": ("spacing", "origin"),
+    "exponential": ("mean_spacing",),
+    "poisson": ("density", "count"),
+}
+_ADVICE = {
+    "spacing": "raise the spacing",
+    "mean_spacing": "raise the mean_spacing",
+    "density": "lower the density",
+    "count": "lower the count",
+}
+_COLOUR = re.compile(r"#[0-9a-fA-F]{6}")
+_DISTRIBUTION_PROBLEM = re.compile(r"'(?P<key>\w+)' (?P<problem>.*?)(?:, got .*)?")
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Where a set's joints go: ``method`` and the one number that says how many.
+
+    ``key`` is that number's field (``spacing``, ``mean_spacing``, ``density`` or ``count``) and
+    ``value`` its value; ``origin`` is the point one ``spacing`` plane passes through (``None``:
+    the domain centre).
+    """
+
+    method: str
+    key: str
+    value: float
+    origin: np.ndarray | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class JointSet:
+    """One validated entry of ``joint_sets``; ``index`` is its position there.
+
+    ``orientation`` is the mean, as ``Joint.orientation``. ``size`` is a ``sample_sizes`` spec
+    (``None``: persistent). ``shape`` is ``{"shape": "square"}``, ``{"shape": "rectangle",
+    "aspect": a}`` or ``{"shape": "polygon", "sides": n}`` in 3-D and empty in 2-D.
+    """
+
+    index: int
+    name: str
+    colour: str
+    orientation: dict[str, float]
+    placement: Placement
+    kappa: float | None = None
+    size: dict[str, Any] | None = None
+    shape: dict[str, Any] = field(default_factory=dict)
+    kind: FaceKind = FaceKind.JOINT
+    boundary_side: str = "below"
+    friction: float = 30.0
+    cohesion: float = 0.0
+
+    @property
+    def dimension(self) -> int:
+        return 2 if "angle" in self.orientation else 3
+
+    @property
+    def mean_normal(self) -> np.ndarray:
+        return normal_of(self.orientation)
+
+    def properties(self) -> dict[str, Any]:
+        """What every joint of the set carries (``Joint`` keyword arguments)."""
+        return {
+            "kind": self.kind,
+            "boundary_side": self.boundary_side,
+            "friction": self.friction,
+            "cohesion": self.cohesion,
+            "joint_set": self.index,
+        }
+
+
+# --- reading ----------------------------------------------------------------------------------
+
+
+def _name(field: Field) -> str:
+    name = field.text()
+    if not name:
+        field.fail("must not be empty")
+    return name
+
+
+def _colour(field: Field, index: int) -> str:
+    colour = field.text(default=PALETTE[index % len(PALETTE)])
+    if not _COLOUR.fullmatch(colour):
+        field.fail('is not a colour "#rrggbb"')
+    return colour
+
+
+def _placement(field: Field, dimension: int) -> Placement:
+    field.mapping()
+    method = field.child("method").choice(tuple(_PLACEMENT_KEYS))
+    field.only_keys(("method", *_PLACEMENT_KEYS[method]))
+    if method == "spacing":
+        origin = field.child("origin")
+        given = not (origin.missing or origin.value is None)
+        point = origin.vector(dimension, what=f"the project is {dimension}-D") if given else None
+        return Placement(method, "spacing", field.child("spacing").number(POSITIVE), point)
+    if method == "exponential":
+        return Placement(method, "mean_spacing", field.child("mean_spacing").number(POSITIVE))
+    given = [key for key in ("density", "count") if key in field.value]
+    if len(given) != 1:
+        field.fail('needs exactly one of "density" and "count"', show_value=False)
+    if given[0] == "density":
+        return Placement(method, "density", field.child("density").number(NON_NEGATIVE))
+    return Placement(method, "count", field.child("count").integer(NON_NEGATIVE))
+
+
+def _size_problem(field: Field, spec: dict[str, Any], error: ValueError) -> NoReturn:
+    """A ``distributions`` ValueError (``'sd' must be ..., got -1``) as the InputError of its field."""
+    match = _DISTRIBUTION_PROBLEM.fullmatch(str(error))
+    if match is None or match["key"] not in spec:
+        field.fail(str(error), show_value=False)
+    field.child(match["key"]).fail(match["problem"])
+
+
+def _size(field: Field) -> dict[str, Any] | None:
+    """A size spec for ``sample_sizes``; types here, parameter ranges by ``distributions`` itself."""
+    if field.missing or field.value is None:
+        return None
+    field.mapping()
+    distribution = field.child("distribution").choice(tuple(SIZE_DISTRIBUTIONS))
+    keys = SIZE_DISTRIBUTIONS[distribution][1]
+    field.only_keys(("distribution", *keys))
+    spec = {"distribution": distribution, **{key: field.child(key).number() for key in keys}}
+    try:
+        sample_sizes(spec, 0, np.random.default_rng(0))  # asking for no sizes runs the checks alone
+    except ValueError as error:
+        _size_problem(field, spec, error)
+    return spec
+
+
+def _shape(field: Field) -> dict[str, Any]:
+    """A 3-D set's polygon shape (the size decides how large each joint's polygon is)."""
+    shape = field.child("shape").choice(_SHAPES, default="square")
+    for key, owner in _SHAPE_OF.items():
+        if key in field.value and shape != owner:
+            field.child(key).fail(f'is only for "shape": "{owner}"', show_value=False)
+    if shape == "rectangle":
+        return {"shape": shape, "aspect": field.child("aspect").number(POSITIVE)}
+    if shape == "polygon":
+        return {"shape": shape, "sides": field.child("sides").integer(POLYGON_SIDES)}
+    return {"shape": shape}
+
+
+def _joint_set(field: Field, index: int, dimension: int) -> JointSet:
+    field.mapping()
+    refuse_other_dimension(field, dimension, _SET_KEYS, "joint sets")
+    field.only_keys(_SET_KEYS[dimension])
+    name = _name(field.child("name"))
+    colour = _colour(field.child("colour"), index)
+    properties = face_properties(field)
+    if "boundary_side" in field.value and properties["kind"] != FaceKind.BOUNDARY:
+        field.child("boundary_side").fail('is only for "kind": "boundary"', show_value=False)
+    return JointSet(
+        index=index,
+        name=name,
+        colour=colour,
+        orientation=orientation(field, dimension),
+        kappa=field.child("kappa").number(POSITIVE, default=None, nullable=True),
+        placement=_placement(field.child("placement"), dimension),
+        size=_size(field.child("size")),
+        shape=_shape(field) if dimension == 3 else {},
+        **properties,
+    )
+
+
+def expected_joint_count(joint_set: JointSet, lower: np.ndarray, upper: np.ndarray) -> float:
+    """How many joints the set makes in the box: exactly (``count``) or on average (the rest)."""
+    placement = joint_set.placement
+    if placement.key == "count":
+        return placement.value
+    if placement.key == "density":
+        return expected_poisson_count(lower, upper, placement.value)
+    return expected_plane_count(joint_set.mean_normal, placement.value, lower, upper)
+
+
+def _refuse_too_many(field: Field, placement: Placement, count: float, before: float, limit: int) -> NoReturn:
+    about = "" if placement.key == "count" else "about "
+    made = f"would generate {about}{count:,.0f} joints"
+    if before > 0:
+        made += f" ({count + before:,.0f} with the sets before it)"
+    advice = f"{_ADVICE[placement.key]} or raise settings.max_joints"
+    field.child("placement").child(placement.key).fail(
+        f"{made}, more than settings.max_joints ({limit}); {advice}"
+    )
+
+
+def parse_joint_sets(
+    field: Field, lower: np.ndarray, upper: np.ndarray, max_joints: int = DEFAULT_MAX_JOINTS
+) -> list[JointSet]:
+    """Validate ``joint_sets`` for the domain box; refuse more than ``max_joints`` expected joints."""
+    dimension = len(lower)
+    joint_sets: list[JointSet] = []
+    expected = 0.0
+    for index, entry in enumerate(field.items(default=[])):
+        joint_set = _joint_set(entry, index, dimension)
+        for other in joint_sets:
+            if other.name == joint_set.name:
+                entry.child("name").fail(f"is also the name of joint_sets[{other.index}]")
+        count = expected_joint_count(joint_set, lower, upper)
+        if expected + count > max_joints:
+            _refuse_too_many(entry, joint_set.placement, count, expected, max_joints)
+        expected += count
+        joint_sets.append(joint_set)
+    return joint_sets
+
+
+# --- generating -------------------------------------------------------------------------------
+
+
+def generation_seed(seed: int | None) -> int:
+    """The seed joint sets are drawn with: ``settings.seed``, or 0 when it is absent or null."""
+    return 0 if seed is None else seed
+
+
+def set_rng(seed: int | None, index: int) -> np.random.Generator:
+    """The random stream of set ``index``: independent of every other set's."""
+    return np.random.default_rng(np.random.SeedSequence([generation_seed(seed), index]))
+
+
+def nearest_point_on_plane_in_box(
+    normal: np.ndarray,
+    offset: float,
+    point: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    margin: float = 0.0,
+) -> np.ndarray | None:
+    """The point of ``{x : normal . x = offset}`` in the box nearest ``point``, which is inside the box.
+
+    ``None`` if the plane does not cut the box by more than ``margin`` (a length): a plane that
+    only touches a face, edge or corner, up to rounding, cuts no block. The minimiser of
+    ``|x - point|`` on the plane within the box is ``x(t) = clip(point + t normal, lower, upper)``
+    for the ``t`` with ``normal . x(t) = offset`` (its optimality conditions); ``normal . x(t)`` is
+    piecewise linear and increasing between the breakpoints ``t`` where a coordinate reaches a box
+    face, so ``t`` is interpolated exactly between them.
+    """
+    low, high = offset_range(normal, lower, upper)
+    scale = float(np.linalg.norm(normal))
+    if not low + margin < offset / scale < high - margin:
+        return None
+    moving = normal != 0.0
+    reach = np.concatenate([lower[moving] - point[moving], upper[moving] - point[moving]])
+    breaks = np.sort(reach / np.tile(normal[moving], 2))
+    values = np.clip(point + breaks[:, None] * normal, lower, upper) @ normal
+    t = float(np.interp(offset, values, breaks))
+    return np.clip(point + t * normal, lower, upper)
+
+
+def _orientations(joint_set: JointSet, count: int, rng: np.random.Generator) -> list[dict[str, float]]:
+    """Each joint's orientation: the mean, or drawn about it with concentration ``kappa``."""
+    mean, kappa = joint_set.orientation, joint_set.kappa
+    if kappa is None:
+        return [mean] * count
+    if joint_set.dimension == 2:
+        return [{"angle": float(angle)} for angle in von_mises_angles(mean["angle"], kappa, count, rng)]
+    drawn = []
+    for pole in fisher_poles(joint_set.mean_normal, kappa, count, rng):
+        dip, dip_direction = dip_from_normal(pole)
+        drawn.append({"dip": dip, "dip_direction": dip_direction if dip_direction < 360.0 else 0.0})
+    return drawn
+
+
+def _extents(joint_set: JointSet, count: int, rng: np.random.Generator) -> list[dict | None]:
+    """Each joint's extent in the file's form (``None`` for a persistent set)."""
+    if joint_set.size is None:
+        return [None] * count
+    sizes = [float(size) for size in sample_sizes(joint_set.size, count, rng)]
+    if joint_set.dimension == 2:
+        return [{"length": size} for size in sizes]
+    shape = joint_set.shape["shape"]
+    if shape == "rectangle":
+        aspect = joint_set.shape["aspect"]
+        return [{"shape": shape, "length": size, "width": aspect * size} for size in sizes]
+    if shape == "polygon":
+        return [{"shape": shape, "sides": joint_set.shape["sides"], "radius": size} for size in sizes]
+    return [{"shape": shape, "length": size} for size in sizes]
+
+
+def _plane_offsets(
+    joint_set: JointSet, lower: np.ndarray, upper: np.ndarray, rng: np.random.Generator
+) -> np.ndarray:
+    placement, normal = joint_set.placement, joint_set.mean_normal
+    if placement.method == "exponential":
+        return exponential_offsets(normal, placement.value, lower, upper, rng)
+    origin = (lower + upper) / 2.0 if placement.origin is None else placement.origin
+    return spacing_offsets(normal, placement.value, origin, lower, upper)
+
+
+def _plane_centres(
+    joint_set: JointSet,
+    offsets: np.ndarray,
+    angles: Sequence[dict[str, float]],
+    lower: np.ndarray,
+    upper: np.ndarray,
+) -> list[np.ndarray | None]:
+    """Each plane's joint centre: the point of the (scattered) plane in the box nearest the
+    placement's ``origin`` (clipped to the box), or the box's centre when no origin is given, so a
+    set of finite joints on spaced planes sits where its origin puts it (Fig. 24c's bedding).
+
+    ``None`` for a plane that cuts no block: within the slicer's cut tolerance of the box's
+    extreme (``cos 90`` leaves ``1e-16`` in a vertical normal, so a plane lying in a face of the
+    box would otherwise seem to cut it).
+    """
+    origin = joint_set.placement.origin
+    centre = (lower + upper) / 2.0 if origin is None else np.clip(origin, lower, upper)
+    margin = Tolerances.for_domain(lower, upper).cut
+    mean = joint_set.mean_normal
+    anchors = centre + np.outer(offsets - mean @ centre, mean)  # on the mean normal through the centre
+    centres = []
+    for angle, anchor in zip(angles, anchors, strict=True):
+        normal = normal_of(angle)
+        offset = float(normal @ anchor)
+        centres.append(nearest_point_on_plane_in_box(normal, offset, centre, lower, upper, margin))
+    return centres
+
+
+def _set_joints(
+    joint_set: JointSet, lower: np.ndarray, upper: np.ndarray, seed: int | None, first_index: int
+) -> list[Joint]:
+    """One set's joints: placement, then orientations, then sizes, from the set's own stream."""
+    rng = set_rng(seed, joint_set.index)
+    placement = joint_set.placement
+    if placement.method == "poisson":
+        centres = list(poisson_centres(lower, upper, rng, **{placement.key: placement.value}))
+        angles = _orientations(joint_set, len(centres), rng)
+    else:
+        offsets = _plane_offsets(joint_set, lower, upper, rng)
+        angles = _orientations(joint_set, len(offsets), rng)
+        centres = _plane_centres(joint_set, offsets, angles, lower, upper)
+    extents = _extents(joint_set, len(centres), rng)
+    kept = [(a, c, e) for a, c, e in zip(angles, centres, extents, strict=True) if c is not None]
+    return [
+        build_joint(angle, centre, extent, index=first_index + i, **joint_set.properties())
+        for i, (angle, centre, extent) in enumerate(kept)
+    ]
+
+
+def generate_joints(
+    joint_sets: Sequence[JointSet],
+    lower: np.ndarray,
+    upper: np.ndarray,
+    seed: int | None,
+    first_index: int = 0,
+) -> list[Joint]:
+    """The joints of every set, set by set in listed order; ``index`` counts on from ``first_index``."""
+    joints: list[Joint] = []
+    for joint_set in joint_sets:
+        joints.extend(_set_joints(joint_set, lower, upper, seed, first_index + len(joints)))
+    return joints
+
+
+# --- writing ----------------------------------------------------------------------------------
+
+
+def explicit_form(joint: Joint, set_label: int | str | None) -> dict[str, Any]:
+    """A joint as an entry of a project file's ``joints`` (it loads back to the same joint)."""
+    entry: dict[str, Any] = {**joint.orientation, "point": [float(x) + 0.0 for x in joint.centre]}
+    if joint.extent is not None:
+        entry["extent"] = dict(joint.extent.description)
+    entry["kind"] = joint.kind.label
+    if joint.kind == FaceKind.BOUNDARY:
+        entry["boundary_side"] = joint.boundary_side
+    entry.update(friction=joint.friction, cohesion=joint.cohesion)
+    if set_label is not None:
+        entry["set"] = set_label
+    return entry
+
+
+def joints_document(project: Project) -> dict[str, Any]:
+    """The ``rockslice-joints`` document of the joints a project's sets generate (``rockslice generate``).
+
+    ``{"format": "rockslice-joints", "version": 1, "dimension": 3, "joints": [...]}``, each joint
+    in the explicit form of a project's ``joints``, ``set`` being its set's name.
+    """
+    names = [joint_set.name for joint_set in project.joint_sets]
+    return {
+        "format": JOINTS_FORMAT,
+        "version": JOINTS_VERSION,
+        "dimension": project.dimension,
+        "joints": [explicit_form(joint, names[joint.joint_set]) for joint in project.generated_joints],
+    }
