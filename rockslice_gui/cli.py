@@ -84,6 +84,13 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
         help="solve an LP for every block instead of culling by bounding spheres (same blocks, slower)",
     )
     parser.add_argument("--seed", metavar="N", type=int, help="random seed for generated joint sets")
+    parser.add_argument(
+        "--workers",
+        metavar="N",
+        type=int,
+        default=1,
+        help="slice independent blocks in N processes (the same blocks; faster on large runs)",
+    )
     parser.add_argument("--out", metavar="BLOCKS.json", help="write the blocks (rockslice-blocks format)")
     parser.add_argument("--vtk", metavar="OUT.vtm", help="write the blocks (and joints, .vtm) for ParaView")
     parser.set_defaults(run=_run_slice)
@@ -148,12 +155,14 @@ def _write_vtk(
 
 def _run_slice(args: argparse.Namespace) -> int:
     overrides = _slice_overrides(args)
+    if args.workers < 1:
+        raise InputError("", "--workers", args.workers, "must be at least 1")
     out = _output_path("--out", args.out)
     vtk = _output_path("--vtk", args.vtk, _VTK_SUFFIXES)
     project = load_project(args.project)
     if overrides:
         project = with_settings(project, overrides)
-    result = run_project(project)
+    result = run_project(project, workers=args.workers)
     geometries = final_geometries(result) if out or vtk else []
     try:
         if out:

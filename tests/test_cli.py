@@ -56,6 +56,7 @@ def sample_with(tmp_path: Path, sample: Path, **changes) -> Path:
         # only the joint y = 5 leaves children no more elongated than 3: radii 7.5 / 2.5
         (SAMPLE_3D, ["--max-aspect", "3"], 2),
         (SAMPLE_3D, ["--seed", "4"], 21),
+        (SAMPLE_3D, ["--workers", "2"], 21),
     ],
 )
 def test_slice_prints_one_summary_line(capsys, sample, options, blocks):
@@ -79,6 +80,7 @@ def test_the_summary_line_reports_a_stop_at_max_blocks(tmp_path, capsys):
         (["--mode", "fast"], '--mode: "fast" is not one of persistent, non-persistent, min-size'),
         (["--max-aspect", "0.5"], "--max-aspect: 0.5 must be > 1"),
         (["--seed", "-2"], "--seed: -2 must be >= 0"),
+        (["--workers", "0"], "--workers: 0 must be at least 1"),
         (["--vtk", "blocks.png"], '--vtk: "blocks.png" must end in .vtu or .vtm'),
         (
             ["--out", "no/such/dir/b.json"],

@@ -30,7 +30,8 @@ gaps negative-exponential with mean ``mean_spacing`` (``exponential_offsets``). 
 gets one joint, centred at the point of the plane *inside the domain* nearest the origin (the
 domain centre when there is none; the foot of that point on the plane whenever it lies in the
 domain). With scatter each plane draws its own orientation and passes through the point where
-the mean-normal line through that same point meets the unscattered plane; a scattered plane that misses the domain is dropped.
+the mean-normal line through that same point meets the unscattered plane; a scattered plane
+that misses the domain is dropped.
 ``poisson``: joint centres uniform in the domain (``poisson_centres``), ``density`` per unit volume
 (area in 2-D) or exactly ``count`` of them; each joint draws its own orientation if scattered.
 

@@ -335,10 +335,13 @@ def with_settings(project: Project, overrides: dict[str, Any]) -> Project:
     return parse_project(document, project.source)
 
 
-def run_project(project: Project, overrides: dict[str, Any] | None = None) -> SliceResult:
-    """Slice the project's domain by its joints, in the order its sequence gives."""
+def run_project(project: Project, overrides: dict[str, Any] | None = None, workers: int = 1) -> SliceResult:
+    """Slice the project's domain by its joints, in the order its sequence gives.
+
+    ``workers > 1`` slices independent lineages in that many processes (same result).
+    """
     if overrides:
         project = with_settings(project, overrides)
     joints = order_joints(project.joints, project.sequence)
     domain = box_faces(project.domain_lower, project.domain_upper)
-    return slice_blocks(domain, joints, project.settings, project.excavations)
+    return slice_blocks(domain, joints, project.settings, project.excavations, workers=workers)
