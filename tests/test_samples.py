@@ -1,0 +1,81 @@
+"""Every sample runs, and gives the block counts its description promises (section 3's figures)."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+from rockslice_gui.core.project import load_project, run_project
+
+SAMPLES = Path(__file__).resolve().parents[1] / "samples"
+
+# sample, mode, (blocks, clusters, removed), relative tolerance on the block count. Joints given
+# explicitly give exact counts; generated ones could move a little if numpy's random streams did.
+EXPECTED = [
+    ("classroom-2d", "non-persistent", (15, 0, 0), 0.0),
+    ("classroom-2d", "persistent", (17, 0, 0), 0.0),
+    ("classroom-3d", "non-persistent", (21, 0, 0), 0.0),
+    ("classroom-3d", "persistent", (36, 0, 0), 0.0),
+    ("kim-2d", "persistent", (579, 0, 0), 0.0),
+    ("kim-2d", "non-persistent", (141, 0, 0), 0.0),
+    ("kim-2d", "min-size", (66, 0, 0), 0.0),
+    ("hudson-limestone-3d", "non-persistent", (168, 0, 0), 0.05),
+    ("hudson-limestone-3d", "min-size", (147, 0, 0), 0.05),
+    ("hudson-limestone-3d", "persistent", (1005, 0, 0), 0.05),
+    ("vajont-2d", "persistent", (151, 15, 250), 0.05),
+    ("vajont-2d", "non-persistent", (131, 14, 106), 0.05),
+    ("vajont-2d", "min-size", (96, 13, 97), 0.05),
+    ("table3-box", "min-size", (2498, 0, 0), 0.04),
+]
+
+
+def _project(name):
+    return load_project(SAMPLES / f"{name}.rockslice.json")
+
+
+@pytest.mark.parametrize(
+    ("name", "mode", "counts", "tolerance"), EXPECTED, ids=[f"{n}-{m}" for n, m, *_ in EXPECTED]
+)
+def test_sample_gives_the_counts_its_description_states(name, mode, counts, tolerance):
+    project = _project(name)
+    result = run_project(project, {"mode": mode})
+    blocks, clusters, removed = counts
+    assert len(result.final_blocks()) == pytest.approx(blocks, rel=tolerance)
+    if tolerance == 0:
+        assert (result.cluster_count, result.removed_count) == (clusters, removed)
+    else:
+        assert result.cluster_count == pytest.approx(clusters, abs=3)
+        assert result.removed_count == pytest.approx(removed, rel=0.1)
+    assert not result.warnings
+
+
+@pytest.mark.parametrize(
+    ("name", "mode", "counts", "tolerance"), EXPECTED, ids=[f"{n}-{m}" for n, m, *_ in EXPECTED]
+)
+def test_description_states_the_counts_the_test_checks(name, mode, counts, tolerance):
+    numbers = {int(n.replace(",", "")) for n in re.findall(r"\d[\d,]*", _project(name).description)}
+    assert {c for c in counts if c} <= numbers
+
+
+def test_every_sample_has_a_title_a_description_and_an_expected_count():
+    files = sorted(SAMPLES.glob("*.rockslice.json"))
+    assert {f.name.removesuffix(".rockslice.json") for f in files} == {name for name, *_ in EXPECTED}
+    for file in files:
+        project = load_project(file)
+        assert project.title and len(project.description) > 100
+
+
+def test_modes_order_the_block_counts_of_the_kim_section():
+    project = _project("kim-2d")
+    counts = {
+        mode: len(run_project(project, {"mode": mode}).final_blocks())
+        for mode in ("persistent", "non-persistent", "min-size")
+    }
+    assert counts["min-size"] < counts["non-persistent"] <= counts["persistent"]
+
+
+def test_table3_in_persistent_mode_stops_at_the_block_limit_with_a_message():
+    project = _project("table3-box")
+    result = run_project(project, {"mode": "persistent", "max_blocks": 3000})
+    assert len(result.final_blocks()) == 3000
+    assert "settings.max_blocks" in result.stopped and result.joint_steps < len(project.joints)
