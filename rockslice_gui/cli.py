@@ -15,6 +15,7 @@ Each subcommand is a function that adds its parser and one that runs it; ``main`
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 from dataclasses import replace
@@ -263,6 +264,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as error:
         print(f"{PROGRAM}: {error}", file=sys.stderr)
         return _EXIT_BAD_INPUT
+    except BrokenPipeError:  # the reader went away (rockslice generate p.json | head): not an error
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

@@ -62,13 +62,16 @@ def test_two_workers_give_the_sequential_result(mode):
     assert _fingerprint(parallel) == _fingerprint(sequential)
 
 
-def test_parallel_run_that_reaches_max_blocks_stops_where_a_sequential_one_does():
+@pytest.mark.parametrize("bounding_spheres", [True, False])
+def test_parallel_run_that_reaches_max_blocks_stops_where_a_sequential_one_does(bounding_spheres):
     joints = _grid_and_fractures(5)
     domain = box_faces(np.zeros(3), np.full(3, 10.0))
-    options = SliceSettings(mode="non-persistent", max_blocks=60)
+    options = SliceSettings(mode="non-persistent", max_blocks=60, bounding_spheres=bounding_spheres)
     sequential = slice_blocks(domain, joints, options)
     parallel = slice_blocks(domain, joints, options, workers=2)
     assert sequential.stopped and len(sequential.final_blocks()) == 60
+    shared_out = next(k for k in range(99) if len(sequential.alive_after(k)) >= 2 * BLOCKS_PER_WORKER)
+    assert shared_out < sequential.joint_steps  # the limit is reached after the groups were shared out
     assert _fingerprint(parallel) == _fingerprint(sequential)
 
 

@@ -7,9 +7,10 @@ and step records are then merged and the new blocks renumbered in the order a se
 would have made them (step by step, and within a step by parent id), so the result is the
 same, block for block and record for record, whatever the number of workers.
 
-The one thing a group cannot know is how many blocks the others have made: if the merged run
-reaches ``settings.max_blocks``, the groups' work is set aside and the rest of the run is
-sliced sequentially, which knows exactly where to stop.
+The one thing a group cannot know is how many blocks the others have made, so the groups share
+one counter of blocks alive and all stop once it reaches ``settings.max_blocks``. The merge then
+keeps every step that all groups finished before the one at which a sequential run would reach
+the limit, and slices sequentially from there: only a sequential run knows exactly where to stop.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import multiprocessing
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
+from multiprocessing.sharedctypes import Synchronized
 
 from .block import Block
 from .joint import Joint
@@ -51,13 +53,33 @@ class _GroupResult:
     measure_lps: int
 
 
+_alive_count: Synchronized | None = None
+"""In a worker: the number of blocks alive in all groups together."""
+
+
+def _share_count(counter: Synchronized) -> None:
+    global _alive_count
+    _alive_count = counter
+
+
+def _count_reaches(added: int, limit: int) -> bool:
+    """Add this group's new blocks to the shared count; whether the whole has reached ``limit``."""
+    with _alive_count.get_lock():
+        _alive_count.value += added
+        return _alive_count.value >= limit
+
+
 def _slice_group(group: _Group) -> _GroupResult:
     """Run in a worker: slice one group of lineages by the rest of the sequence."""
     slicer = Slicer(group.settings, group.tolerances, list(group.blocks), [], group.next_id)
+    limited = False
     for offset, joint in enumerate(group.joints):
         slicer.introduce(joint, group.first_step + offset, group.total)
+        if _count_reaches(len(slicer.steps[-1].cuts), group.settings.max_blocks):
+            limited = True  # the merge keeps the steps before the limit; the rest is sequential
+            break
     before = slicer.lp.solves
-    if group.final:
+    if group.final and not limited:
         slicer.measure_final()
     return _GroupResult(slicer.blocks, slicer.steps, slicer.lp.solves - before)
 
@@ -72,44 +94,57 @@ def slice_in_parallel(
         slicer.introduce(joints[step - 1], step, len(joints))
         step += 1
     if step <= last_step and not slicer.stopped:
-        alive = slicer.alive.blocks
-        groups = [
-            _Group(
-                slicer.settings,
-                slicer.tol,
-                alive[w::workers],
-                joints[step - 1 : last_step],
-                step,
-                len(joints),
-                slicer.next_id,
-                final,
-            )
-            for w in range(workers)
-        ]
-        context = multiprocessing.get_context("spawn")  # safe beside Qt threads, unlike fork
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-            outputs = list(pool.map(_slice_group, groups))
-        if _merge(slicer, outputs, len(alive)):
+        outputs = _slice_groups(slicer, joints, step, last_step, workers, final)
+        wanted = last_step - step + 1
+        kept = _merge(slicer, outputs, len(slicer.alive.blocks), wanted)
+        if kept == wanted:
             return sum(output.measure_lps for output in outputs)
-        slice_sequentially(slicer, joints, step, last_step)
+        slice_sequentially(slicer, joints, step + kept, last_step)
     before = slicer.lp.solves
     if final:
         slicer.measure_final()
     return slicer.lp.solves - before
 
 
-def _reaches_limit(outputs: list[_GroupResult], alive: int, limit: int) -> bool:
-    for records in zip(*(output.steps for output in outputs), strict=True):
+def _slice_groups(
+    slicer: Slicer, joints: Sequence[Joint], step: int, last_step: int, workers: int, final: bool
+) -> list[_GroupResult]:
+    alive = slicer.alive.blocks
+    groups = [
+        _Group(
+            slicer.settings,
+            slicer.tol,
+            alive[w::workers],
+            joints[step - 1 : last_step],
+            step,
+            len(joints),
+            slicer.next_id,
+            final,
+        )
+        for w in range(workers)
+    ]
+    context = multiprocessing.get_context("spawn")  # safe beside Qt threads, unlike fork
+    counter = context.Value("q", len(alive))
+    with ProcessPoolExecutor(
+        workers, mp_context=context, initializer=_share_count, initargs=(counter,)
+    ) as pool:
+        return list(pool.map(_slice_group, groups))
+
+
+def _steps_below_limit(outputs: list[_GroupResult], alive: int, limit: int) -> int:
+    """How many of the groups' steps a sequential run would complete without reaching ``limit``."""
+    for kept, records in enumerate(zip(*(output.steps for output in outputs), strict=False)):
         alive += sum(len(record.cuts) for record in records)
         if alive >= limit:
-            return True
-    return False
+            return kept
+    return min(len(output.steps) for output in outputs)
 
 
-def _renumber(outputs: list[_GroupResult], next_id: int) -> list[dict[int, int]]:
-    """Canonical ids for every group's new blocks: by step, then by (canonical) parent id."""
+def _renumber(outputs: list[_GroupResult], next_id: int, kept: int) -> list[dict[int, int]]:
+    """Canonical ids for the groups' new blocks of the first ``kept`` steps: by step, then by
+    (canonical) parent id."""
     ids = [{b.id: b.id for b in output.blocks if b.id < next_id} for output in outputs]
-    for records in zip(*(output.steps for output in outputs), strict=True):
+    for records in list(zip(*(output.steps for output in outputs), strict=False))[:kept]:
         cuts = sorted((ids[w][cut.parent], w, cut) for w, record in enumerate(records) for cut in record.cuts)
         for _, w, cut in cuts:
             ids[w][cut.children[0]] = next_id
@@ -154,23 +189,44 @@ def _merged_step(records: Sequence[JointStep], ids: list[dict[int, int]]) -> Joi
     )
 
 
-def _merge(slicer: Slicer, outputs: list[_GroupResult], alive: int) -> bool:
-    """Fold the groups' blocks and steps into ``slicer``; False (and no change) at the block limit."""
-    if _reaches_limit(outputs, alive, slicer.max_blocks):
-        return False
-    ids = _renumber(outputs, slicer.next_id)
+def _as_born(block: Block, settings: SliceSettings) -> Block:
+    """The block without what a group's final pass measured: the sequential run goes on from here."""
+    if settings.needs_child_measures:
+        return replace(block, redundant=None)
+    return replace(
+        block,
+        redundant=None,
+        chebyshev_centre=None,
+        inscribed_radius=None,
+        sphere_centre=None,
+        sphere_radius=None,
+    )
+
+
+def _merge(slicer: Slicer, outputs: list[_GroupResult], alive: int, wanted: int) -> int:
+    """Fold the groups' blocks and steps into ``slicer``, up to the step at which the whole
+    would reach the block limit; returns how many of the ``wanted`` steps were kept."""
+    kept = _steps_below_limit(outputs, alive, slicer.max_blocks)
+    truncated = kept < wanted
+    last_kept = slicer.steps[-1].step + kept if slicer.steps else kept
+    ids = _renumber(outputs, slicer.next_id, kept)
     new_blocks = []
     for output, group_ids in zip(outputs, ids, strict=True):
         for block in output.blocks:
+            if block.born > last_kept:
+                continue
+            if block.died is not None and block.died > last_kept:
+                block = replace(block, died=None)
+            if truncated:
+                block = _as_born(block, slicer.settings)
             if block.id < slicer.next_id:
                 slicer.blocks[block.id] = block  # the worker's copy knows when it died
             else:
-                parent = group_ids[block.parent]
-                new_blocks.append(replace(block, id=group_ids[block.id], parent=parent))
+                new_blocks.append(replace(block, id=group_ids[block.id], parent=group_ids[block.parent]))
     new_blocks.sort(key=lambda block: block.id)
     slicer.blocks.extend(new_blocks)
     slicer.next_id += len(new_blocks)
-    for records in zip(*(output.steps for output in outputs), strict=True):
+    for records in list(zip(*(output.steps for output in outputs), strict=False))[:kept]:
         slicer.steps.append(_merged_step(records, ids))
     slicer.alive = AliveBlocks([b for b in slicer.blocks if b.died is None])
-    return True
+    return kept
