@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import copy
+from typing import Any
+
 import numpy as np
 
 from rockslice_gui.core.block import Block
@@ -37,3 +40,20 @@ def orthogonal_sets(dimension: int, k: int, size: float = 10.0) -> list[Joint]:
                 point[axis] = p
                 joints.append(joint_2d(angle, point, index=len(joints), joint_set=axis))
     return joints
+
+
+DELETE = object()
+"""Stands for "remove this key" in ``edited``."""
+
+
+def edited(data: dict, path: tuple, value: Any) -> dict:
+    """A copy of ``data`` with the value at ``path`` (keys and list positions) replaced or deleted."""
+    data = copy.deepcopy(data)
+    parent = data
+    for key in path[:-1]:
+        parent = parent[key]
+    if value is DELETE:
+        del parent[path[-1]]
+    else:
+        parent[path[-1]] = value
+    return data

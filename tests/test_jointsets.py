@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import json
 from typing import Any
 
@@ -21,8 +20,9 @@ from rockslice_gui.core.project import load_project, parse_project, run_project,
 from rockslice_gui.core.sequence import order_joints
 from rockslice_gui.core.statistics import block_statistics
 
+from helpers import DELETE, edited
+
 SOURCE = "p.rockslice.json"
-DELETE = object()
 NAN = float("nan")
 
 
@@ -416,15 +416,7 @@ def test_exactly_max_joints_is_allowed():
 
 def mutated(dimension: int, path: tuple, value: Any) -> dict:
     """The one-set project of ``dimension`` with the value at ``path`` (inside the document) changed."""
-    document = copy.deepcopy(project(dimension, set_3d() if dimension == 3 else set_2d()))
-    parent = document
-    for key in path[:-1]:
-        parent = parent[key]
-    if value is DELETE:
-        del parent[path[-1]]
-    else:
-        parent[path[-1]] = value
-    return document
+    return edited(project(dimension, set_3d() if dimension == 3 else set_2d()), path, value)
 
 
 def bad(key: str | tuple, value: Any, message: str, *, at: str | None = None, dimension: int = 3) -> tuple:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import json
 import os
 from pathlib import Path
@@ -24,10 +23,11 @@ from rockslice_gui.core.project import (
 )
 from rockslice_gui.core.settings import SliceSettings
 
+from helpers import DELETE, edited
+
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 SAMPLE_2D = SAMPLES / "classroom-2d.rockslice.json"
 SAMPLE_3D = SAMPLES / "classroom-3d.rockslice.json"
-DELETE = object()
 
 
 def document(dimension: int) -> dict[str, Any]:
@@ -43,19 +43,6 @@ def document(dimension: int) -> dict[str, Any]:
         "domain": {"min": [0] * dimension, "max": [10] * dimension},
         "joints": [joint],
     }
-
-
-def edited(data: dict, path: tuple, value: Any) -> dict:
-    """A copy of ``data`` with the value at ``path`` (keys and list positions) replaced or deleted."""
-    data = copy.deepcopy(data)
-    parent = data
-    for key in path[:-1]:
-        parent = parent[key]
-    if value is DELETE:
-        del parent[path[-1]]
-    else:
-        parent[path[-1]] = value
-    return data
 
 
 def write(path: Path, data: Any) -> Path:
