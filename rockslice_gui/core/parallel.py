@@ -30,6 +30,8 @@ from .tolerance import Tolerances
 
 __all__ = ["slice_in_parallel"]
 
+_SPAWN = multiprocessing.get_context("spawn")  # safe beside Qt's threads, unlike fork
+
 BLOCKS_PER_WORKER = 16
 """Slice sequentially until there are this many blocks per worker, then share them out."""
 
@@ -100,6 +102,8 @@ def slice_in_parallel(
         if kept == wanted:
             return sum(output.measure_lps for output in outputs)
         slice_sequentially(slicer, joints, step + kept, last_step)
+        if final:
+            return _measure_in_parallel(slicer, workers)
     before = slicer.lp.solves
     if final:
         slicer.measure_final()
@@ -123,12 +127,34 @@ def _slice_groups(
         )
         for w in range(workers)
     ]
-    context = multiprocessing.get_context("spawn")  # safe beside Qt threads, unlike fork
-    counter = context.Value("q", len(alive))
+    counter = _SPAWN.Value("q", len(alive))
     with ProcessPoolExecutor(
-        workers, mp_context=context, initializer=_share_count, initargs=(counter,)
+        workers, mp_context=_SPAWN, initializer=_share_count, initargs=(counter,)
     ) as pool:
         return list(pool.map(_slice_group, groups))
+
+
+def _measure_group(group: _Group) -> _GroupResult:
+    """Run in a worker: the final measures and redundant faces of one group's blocks."""
+    slicer = Slicer(group.settings, group.tolerances, list(group.blocks), [], group.next_id)
+    slicer.measure_final()
+    return _GroupResult(slicer.blocks, [], slicer.lp.solves)
+
+
+def _measure_in_parallel(slicer: Slicer, workers: int) -> int:
+    """``Slicer.measure_final`` shared out among ``workers`` processes; returns its LP count."""
+    alive = slicer.alive.blocks
+    groups = [
+        _Group(slicer.settings, slicer.tol, alive[w::workers], (), 0, 0, slicer.next_id, True)
+        for w in range(workers)
+    ]
+    with ProcessPoolExecutor(workers, mp_context=_SPAWN) as pool:
+        outputs = list(pool.map(_measure_group, groups))
+    for output in outputs:
+        for block in output.blocks:
+            slicer.blocks[block.id] = block
+    slicer.alive = AliveBlocks([b for b in slicer.blocks if b.died is None])
+    return sum(output.measure_lps for output in outputs)
 
 
 def _steps_below_limit(outputs: list[_GroupResult], alive: int, limit: int) -> int:
