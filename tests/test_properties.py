@@ -7,6 +7,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rockslice_gui.core.block import box_faces
+from rockslice_gui.core.geometry import geometry_of
 from rockslice_gui.core.joint import joint_2d, joint_3d
 from rockslice_gui.core.lp import LPSolver
 from rockslice_gui.core.slicer import SliceSettings, slice_blocks
@@ -45,10 +46,24 @@ def joints_2d(draw):
     ]
 
 
+def _planes_covered(faces, these, those):
+    """Whether every face in ``these`` lies in the plane of some face in ``those``."""
+    planes = np.column_stack([faces.normals, faces.offsets])
+    return all(np.any(np.all(np.abs(planes[those] - planes[i]) < 1e-9, axis=1)) for i in these)
+
+
 def _check(result, dimension):
     blocks = result.final_blocks()
     assert total_volume(result) == pytest.approx(SIZE**dimension, rel=1e-9)
     assert all(block.inscribed_radius > result.tolerances.cut for block in blocks)
+    for block in blocks:
+        # Eq. 8 keeps every face that has area on the block's vertices, and only faces that touch
+        # them: a face whose area is below the display geometry's tolerance may still count.
+        geometry = geometry_of(block, result.tolerances)
+        kept = np.flatnonzero(~block.redundant)
+        assert _planes_covered(block.faces, sorted(geometry.faces_with_area), kept)
+        touching = np.abs(geometry.vertices @ block.faces.normals[kept].T - block.faces.offsets[kept])
+        assert np.all(touching.min(axis=0) <= result.tolerances.vertex)
     lp = LPSolver(result.tolerances)
     for i, a in enumerate(blocks):
         for b in blocks[i + 1 :]:

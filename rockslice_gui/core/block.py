@@ -102,9 +102,10 @@ class Block:
     ``Faces.with_joint_face``).
 
     Measures come from LPs and are filled in when the slicer needs them, or at the end:
-    ``sphere_centre`` / ``sphere_radius`` (the bounding sphere from the extents, Eq. 17),
-    ``chebyshev_centre`` / ``inscribed_radius`` (Eq. 18). ``redundant`` marks the faces found
-    geometrically redundant by Eq. 8 (``None`` when redundancy was not checked).
+    ``lower`` / ``upper``, the extents along each axis (Eq. 17), which give the bounding box and
+    the bounding sphere of section 2.6; ``chebyshev_centre`` / ``inscribed_radius`` (Eq. 18).
+    ``redundant`` marks the faces found geometrically redundant by Eq. 8 (``None`` when
+    redundancy was not checked).
     """
 
     id: int
@@ -116,8 +117,8 @@ class Block:
     died: int | None = None
     removed: bool = False
     cluster: int | None = None
-    sphere_centre: np.ndarray | None = None
-    sphere_radius: float | None = None
+    lower: np.ndarray | None = None
+    upper: np.ndarray | None = None
     chebyshev_centre: np.ndarray | None = None
     inscribed_radius: float | None = None
     redundant: np.ndarray | None = field(default=None, repr=False)
@@ -129,6 +130,16 @@ class Block:
     def alive_after(self, step: int) -> bool:
         """Whether the block exists once step ``step`` is done."""
         return self.born <= step and (self.died is None or self.died > step)
+
+    @property
+    def sphere_centre(self) -> np.ndarray | None:
+        """Centre of the bounding sphere: the middle of the extents (section 2.6)."""
+        return None if self.lower is None else (self.lower + self.upper) / 2.0
+
+    @property
+    def sphere_radius(self) -> float | None:
+        """Radius of the bounding sphere: half the diagonal of the extents, ``0.5 |x_p - x_n|``."""
+        return None if self.lower is None else float(np.linalg.norm(self.upper - self.lower) / 2.0)
 
     @property
     def aspect_ratio(self) -> float | None:

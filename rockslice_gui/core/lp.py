@@ -265,10 +265,11 @@ class LPSolver:
         if not centre.optimal:
             status = centre.status
         measures = BlockMeasures(status, centre.point, centre.objective, lower, upper)
-        mask = self._redundant_on_passed(faces) if redundancy else None
+        box = (lower, upper) if status == "optimal" else None
+        mask = self._redundant_on_passed(faces, box) if redundancy else None
         return measures, mask
 
-    def redundant_faces(self, faces: Faces) -> np.ndarray:
+    def redundant_faces(self, faces: Faces, box: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
         """Eq. 8 for every face: a boolean mask of the geometrically redundant ones.
 
         Face ``i`` is redundant when, with face ``i`` itself left out, ``max a_i . x`` over the
@@ -277,18 +278,25 @@ class LPSolver:
         touches the block only along an edge or at a vertex, or a second copy of a face, as
         non-redundant. Faces are tested in order and a redundant one stays out of the later
         tests, so of two coincident faces exactly one is kept.
+
+        ``box``, the block's extents (Eq. 17) if known, saves the LP for every face that the
+        whole box lies inside: such a face does not even touch the block.
         """
         self._pass_block(faces)
         self._highs.changeColBounds(faces.dimension, 0.0, 0.0)
-        return self._redundant_on_passed(faces)
+        return self._redundant_on_passed(faces, box)
 
-    def _redundant_on_passed(self, faces: Faces) -> np.ndarray:
+    def _redundant_on_passed(self, faces: Faces, box: tuple[np.ndarray, np.ndarray] | None) -> np.ndarray:
         count, dim = faces.normals.shape
         upper = self._scaled_offsets(faces.normals, faces.offsets)
         threshold = self.tolerances.relative_redundancy
         redundant = np.zeros(count, dtype=bool)
-        for i in range(count):
-            self._highs.changeRowBounds(i, -_INF, _INF)
+        if box is not None:  # max of a_i . x over the box, in scaled coordinates
+            low, high = ((corner - self._origin) / self._scale for corner in box)
+            reach = np.maximum(faces.normals * low, faces.normals * high).sum(axis=1)
+            redundant = reach < upper - threshold
+        for i in np.flatnonzero(~redundant):
+            self._highs.changeRowBounds(int(i), -_INF, _INF)
             cost = np.zeros(dim + 1)
             cost[:dim] = -faces.normals[i]
             self._set_cost(cost)
@@ -297,5 +305,5 @@ class LPSolver:
             if status == "optimal" and -objective <= upper[i] + threshold:
                 redundant[i] = True
             else:
-                self._highs.changeRowBounds(i, -_INF, float(upper[i]))
+                self._highs.changeRowBounds(int(i), -_INF, float(upper[i]))
         return redundant

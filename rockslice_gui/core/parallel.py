@@ -224,8 +224,8 @@ def _as_born(block: Block, settings: SliceSettings) -> Block:
         redundant=None,
         chebyshev_centre=None,
         inscribed_radius=None,
-        sphere_centre=None,
-        sphere_radius=None,
+        lower=None,
+        upper=None,
     )
 
 

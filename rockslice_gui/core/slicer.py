@@ -48,31 +48,30 @@ __all__ = ["SliceResult", "SliceSettings", "resume_slice", "slice_blocks"]
 def _set_measures(block: Block, measures: BlockMeasures) -> None:
     block.chebyshev_centre = measures.chebyshev_centre
     block.inscribed_radius = measures.inscribed_radius
-    block.sphere_centre = measures.sphere_centre
-    block.sphere_radius = measures.sphere_radius
+    block.lower = measures.lower
+    block.upper = measures.upper
 
 
 @dataclass
 class AliveBlocks:
-    """The alive blocks in id order, with their bounding spheres as arrays for vectorised culling."""
+    """The alive blocks in id order, with their bounding boxes and spheres as arrays, so that a
+    joint is tested against all of them at once (vectorised culling)."""
 
     blocks: list[Block]
-    centres: np.ndarray = field(init=False)
-    radii: np.ndarray = field(init=False)
+    lower: np.ndarray = field(init=False)
+    upper: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
         self._rebuild()
 
     def _rebuild(self) -> None:
         dim = self.blocks[0].dimension if self.blocks else 0
-        known = [b.sphere_centre is not None for b in self.blocks]
-        self.centres = np.array(
-            [b.sphere_centre if k else np.zeros(dim) for b, k in zip(self.blocks, known, strict=True)]
-        ).reshape(len(self.blocks), dim)
-        # A block without a measured sphere is never culled.
-        self.radii = np.array(
-            [b.sphere_radius if k else np.inf for b, k in zip(self.blocks, known, strict=True)]
+        # A block whose extents are not measured gets an infinite box and is never culled.
+        unknown = np.full(dim, np.inf)
+        self.lower = np.array([-unknown if b.lower is None else b.lower for b in self.blocks]).reshape(
+            -1, dim
         )
+        self.upper = np.array([unknown if b.upper is None else b.upper for b in self.blocks]).reshape(-1, dim)
 
     def replace(self, cut_ids: set[int], children: list[Block]) -> None:
         if not cut_ids:
@@ -81,13 +80,30 @@ class AliveBlocks:
         self._rebuild()
 
     def reachable(self, joint: Joint, use_extent: bool, slack: float) -> np.ndarray:
-        """Mask of the alive blocks whose bounding sphere may reach the joint (Fig. 18)."""
-        distance_to_plane = np.abs(self.centres @ joint.normal - joint.offset)
-        reach = distance_to_plane <= self.radii + slack
-        if use_extent:
-            between_centres = np.linalg.norm(self.centres - joint.centre, axis=1)
-            reach &= between_centres <= self.radii + joint.extent.radius + slack
-        return reach | ~np.isfinite(self.radii)
+        """Mask of the alive blocks whose bounding volumes may reach the joint.
+
+        The paper's tests (Fig. 18): the plane within a bounding sphere's radius of its centre
+        (18b) and, for a non-persistent joint, the joint's sphere overlapping the block's (18a).
+        Each sphere is built from the block's extents (Eq. 17), so the box of those extents is
+        also tested: the plane must pass between the box's extreme corners, and a joint's polygon
+        must overlap the box (the prismatic bounding boxes of Yu et al. 2009, section 2.6). Both
+        are necessary for an intersection, so culling never changes which blocks are cut.
+        """
+        with np.errstate(invalid="ignore"):  # infinite boxes give nan where a normal component is 0
+            centres = (self.lower + self.upper) / 2.0
+            radii = np.linalg.norm(self.upper - self.lower, axis=1) / 2.0
+            reach = np.abs(centres @ joint.normal - joint.offset) <= radii + slack
+            low = np.minimum(self.lower * joint.normal, self.upper * joint.normal).sum(axis=1)
+            high = np.maximum(self.lower * joint.normal, self.upper * joint.normal).sum(axis=1)
+            reach &= (low <= joint.offset + slack) & (high >= joint.offset - slack)
+            if use_extent:
+                extent = joint.extent
+                reach &= np.linalg.norm(centres - joint.centre, axis=1) <= radii + extent.radius + slack
+                corners_low, corners_high = extent.corners.min(axis=0), extent.corners.max(axis=0)
+                reach &= np.all(
+                    (self.lower <= corners_high + slack) & (self.upper >= corners_low - slack), axis=1
+                )
+        return reach | ~np.isfinite(radii)
 
 
 class Slicer:
@@ -258,7 +274,7 @@ class Slicer:
                 measures, redundant = self.lp.analyse(block.faces, redundancy=check_redundancy)
                 _set_measures(block, measures)
             elif check_redundancy:
-                redundant = self.lp.redundant_faces(block.faces)
+                redundant = self.lp.redundant_faces(block.faces, (block.lower, block.upper))
             if self.settings.redundancy == "each-step":
                 redundant = np.zeros(len(block.faces), dtype=bool)  # dropped as the block was made
             block.redundant = redundant
