@@ -21,6 +21,8 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 from multiprocessing.sharedctypes import Synchronized
 
+import numpy as np
+
 from .block import Block
 from .joint import Joint
 from .settings import SliceSettings
@@ -118,20 +120,40 @@ def _slice_groups(
         _Group(
             slicer.settings,
             slicer.tol,
-            alive[w::workers],
+            blocks,
             joints[step - 1 : last_step],
             step,
             len(joints),
             slicer.next_id,
             final,
         )
-        for w in range(workers)
+        for blocks in _balanced(alive, workers)
     ]
     counter = _SPAWN.Value("q", len(alive))
     with ProcessPoolExecutor(
         workers, mp_context=_SPAWN, initializer=_share_count, initargs=(counter,)
     ) as pool:
         return list(pool.map(_slice_group, groups))
+
+
+def _balanced(blocks: list[Block], workers: int) -> list[list[Block]]:
+    """Share the blocks out so that each group holds about the same volume of rock.
+
+    In a rock mass of even joint density a block's descendants are about proportional to its
+    volume, which its bounding box (Eq. 17) measures well enough; the largest go first, each to
+    the group with the least so far. Without measured extents the blocks are dealt in turn.
+    Each group keeps id order.
+    """
+    if any(block.lower is None for block in blocks):
+        return [blocks[w::workers] for w in range(workers)]
+    sizes = [float(np.prod(block.upper - block.lower)) for block in blocks]
+    groups: list[list[Block]] = [[] for _ in range(workers)]
+    totals = [0.0] * workers
+    for index in sorted(range(len(blocks)), key=lambda i: -sizes[i]):
+        lightest = totals.index(min(totals))
+        groups[lightest].append(blocks[index])
+        totals[lightest] += sizes[index]
+    return [sorted(group, key=lambda block: block.id) for group in groups]
 
 
 def _measure_group(group: _Group) -> _GroupResult:
