@@ -314,8 +314,9 @@ def _complete(
     stop_after: int | None,
     started: float,
     workers: int,
-    earlier_lps: int,
+    domain_lps: int,
 ) -> SliceResult:
+    """Introduce the joints from ``first_step`` on, finish, and gather the result."""
     last = len(joints) if stop_after is None else min(stop_after, len(joints))
     if workers > 1:
         from .parallel import slice_in_parallel  # processes are only started when asked for
@@ -332,7 +333,7 @@ def _complete(
     # Every LP belongs to a step but the domain's measures and, unless a redundancy step took
     # them, the final blocks' measures.
     in_redundancy_step = slicer.settings.redundancy == "end" and stop_after is None
-    outside_steps = earlier_lps + (0 if in_redundancy_step else measured_lps)
+    outside_steps = domain_lps + (0 if in_redundancy_step else measured_lps)
     return SliceResult(
         dimension=slicer.blocks[0].dimension,
         settings=slicer.settings,
