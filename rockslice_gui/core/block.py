@@ -91,6 +91,37 @@ def box_faces(lower: np.ndarray, upper: np.ndarray, friction: float = 0.0, cohes
     )
 
 
+@dataclass(frozen=True, eq=False)
+class BlockMeasures:
+    """A block's LP measures: Chebyshev centre and inscribed radius (Eq. 18), extents (Eq. 17).
+
+    ``lower`` / ``upper`` are the block's extents along each axis; the bounding sphere of
+    section 2.6 has centre ``(lower + upper) / 2`` and radius ``|upper - lower| / 2``.
+    ``extreme_points[2k]`` and ``[2k + 1]`` are the optimal points of Eq. 17 for the least and the
+    greatest coordinate k: a child that still contains one has the same extent there.
+    ``status`` is ``"optimal"`` only if every one of the LPs was.
+    """
+
+    status: str
+    chebyshev_centre: np.ndarray
+    inscribed_radius: float
+    lower: np.ndarray
+    upper: np.ndarray
+    extreme_points: np.ndarray
+
+    @property
+    def optimal(self) -> bool:
+        return self.status == "optimal"
+
+    @property
+    def sphere_centre(self) -> np.ndarray:
+        return (self.lower + self.upper) / 2.0
+
+    @property
+    def sphere_radius(self) -> float:
+        return float(np.linalg.norm(self.upper - self.lower) / 2.0)
+
+
 @dataclass(eq=False)
 class Block:
     """A convex block: its faces, where it sits in the subdivision, and its LP measures.
@@ -101,9 +132,10 @@ class Block:
     ``side`` is -1 or +1: which side of its parent's cutting joint it lies on (``sign`` in
     ``Faces.with_joint_face``).
 
-    Measures come from LPs and are filled in when the slicer needs them, or at the end:
-    ``lower`` / ``upper``, the extents along each axis (Eq. 17), which give the bounding box and
-    the bounding sphere of section 2.6; ``chebyshev_centre`` / ``inscribed_radius`` (Eq. 18).
+    ``measures`` come from LPs and are filled in when the slicer needs them, or at the end; the
+    properties ``lower`` / ``upper`` (the extents along each axis, Eq. 17, which give the bounding
+    box and the bounding sphere of section 2.6) and ``chebyshev_centre`` / ``inscribed_radius``
+    (Eq. 18) read them, ``None`` until they are known.
     ``redundant`` marks the faces found geometrically redundant by Eq. 8 (``None`` when
     redundancy was not checked).
     """
@@ -117,10 +149,7 @@ class Block:
     died: int | None = None
     removed: bool = False
     cluster: int | None = None
-    lower: np.ndarray | None = None
-    upper: np.ndarray | None = None
-    chebyshev_centre: np.ndarray | None = None
-    inscribed_radius: float | None = None
+    measures: BlockMeasures | None = field(default=None, repr=False)
     redundant: np.ndarray | None = field(default=None, repr=False)
 
     @property
@@ -132,14 +161,30 @@ class Block:
         return self.born <= step and (self.died is None or self.died > step)
 
     @property
+    def chebyshev_centre(self) -> np.ndarray | None:
+        return None if self.measures is None else self.measures.chebyshev_centre
+
+    @property
+    def inscribed_radius(self) -> float | None:
+        return None if self.measures is None else self.measures.inscribed_radius
+
+    @property
+    def lower(self) -> np.ndarray | None:
+        return None if self.measures is None else self.measures.lower
+
+    @property
+    def upper(self) -> np.ndarray | None:
+        return None if self.measures is None else self.measures.upper
+
+    @property
     def sphere_centre(self) -> np.ndarray | None:
         """Centre of the bounding sphere: the middle of the extents (section 2.6)."""
-        return None if self.lower is None else (self.lower + self.upper) / 2.0
+        return None if self.measures is None else self.measures.sphere_centre
 
     @property
     def sphere_radius(self) -> float | None:
         """Radius of the bounding sphere: half the diagonal of the extents, ``0.5 |x_p - x_n|``."""
-        return None if self.lower is None else float(np.linalg.norm(self.upper - self.lower) / 2.0)
+        return None if self.measures is None else self.measures.sphere_radius
 
     @property
     def aspect_ratio(self) -> float | None:

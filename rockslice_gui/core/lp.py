@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import highspy
 import numpy as np
 
-from .block import Faces
+from .block import BlockMeasures, Faces
 from .tolerance import Tolerances
 
 __all__ = ["BlockMeasures", "LPResult", "LPSolver"]
@@ -51,34 +51,6 @@ class LPResult:
         return self.status == "optimal"
 
 
-@dataclass(frozen=True)
-class BlockMeasures:
-    """A block's LP measures: Chebyshev centre and inscribed radius (Eq. 18), extents (Eq. 17).
-
-    ``lower`` / ``upper`` are the block's extents along each axis; the bounding sphere of
-    section 2.6 has centre ``(lower + upper) / 2`` and radius ``|upper - lower| / 2``.
-    ``status`` is ``"optimal"`` only if every one of the LPs was.
-    """
-
-    status: str
-    chebyshev_centre: np.ndarray
-    inscribed_radius: float
-    lower: np.ndarray
-    upper: np.ndarray
-
-    @property
-    def optimal(self) -> bool:
-        return self.status == "optimal"
-
-    @property
-    def sphere_centre(self) -> np.ndarray:
-        return (self.lower + self.upper) / 2.0
-
-    @property
-    def sphere_radius(self) -> float:
-        return float(np.linalg.norm(self.upper - self.lower) / 2.0)
-
-
 def _quiet_highs() -> highspy.Highs:
     """A HiGHS instance that prints nothing (its banner is written to fd 1 on construction)."""
     saved = os.dup(1)
@@ -95,6 +67,11 @@ def _quiet_highs() -> highspy.Highs:
     highs.setOptionValue("presolve", "off")
     highs.setOptionValue("solver", "simplex")
     return highs
+
+
+def _holds(faces: Faces, point: np.ndarray) -> bool:
+    """Whether ``point`` satisfies the last face of ``faces`` (the one a cut added)."""
+    return bool(faces.normals[-1] @ point <= faces.offsets[-1])
 
 
 def _status_name(status: highspy.HighsModelStatus) -> str:
@@ -233,38 +210,68 @@ class LPSolver:
             return LPResult(status, float("nan"), np.full(dim, np.nan))
         return LPResult(status, -objective * self._scale, self._global_point(solution[:dim]))
 
-    def _extents_on_passed(self, dim: int) -> tuple[str, np.ndarray, np.ndarray]:
-        """Eq. 17 along +/- each axis, with ``t`` already fixed at 0."""
+    def _extents_on_passed(
+        self, faces: Faces, parent: BlockMeasures | None
+    ) -> tuple[str, np.ndarray, np.ndarray, np.ndarray]:
+        """Eq. 17 along -/+ each axis, with ``t`` already fixed at 0.
+
+        A parent's optimal point that satisfies the child's new (last) face is the child's
+        optimum too — the child is the parent less a part that does not hold it — so that LP
+        is not solved again.
+        """
+        dim = faces.dimension
         lower = np.full(dim, np.nan)
         upper = np.full(dim, np.nan)
+        points = np.full((2 * dim, dim), np.nan)
         status = "optimal"
         for axis in range(dim):
-            for sign, out in ((1.0, lower), (-1.0, upper)):
+            for side, (sign, out) in enumerate(((1.0, lower), (-1.0, upper))):
+                index = 2 * axis + side
+                if parent is not None and _holds(faces, parent.extreme_points[index]):
+                    points[index] = parent.extreme_points[index]
+                    out[axis] = points[index][axis]
+                    continue
                 cost = np.zeros(dim + 1)
                 cost[axis] = sign
                 self._set_cost(cost)
-                run_status, objective, _ = self._run()
+                run_status, _, solution = self._run()
                 if run_status != "optimal":
                     status = run_status
                     continue
-                out[axis] = self._origin[axis] + self._scale * sign * objective
-        return status, lower, upper
+                points[index] = self._global_point(solution[:dim])
+                out[axis] = points[index][axis]
+        return status, lower, upper, points
 
     def measures(self, faces: Faces) -> BlockMeasures:
         """Eq. 18 then Eq. 17 on one warm model: Chebyshev centre, inscribed radius, extents."""
         measures, _ = self.analyse(faces, redundancy=False)
         return measures
 
-    def analyse(self, faces: Faces, redundancy: bool) -> tuple[BlockMeasures, np.ndarray | None]:
-        """Measures (Eq. 18, Eq. 17) and, if asked, the redundant-face mask (Eq. 8), on one model."""
+    def analyse(
+        self, faces: Faces, redundancy: bool, parent: BlockMeasures | None = None
+    ) -> tuple[BlockMeasures, np.ndarray | None]:
+        """Measures (Eq. 18, Eq. 17) and, if asked, the redundant-face mask (Eq. 8), on one model.
+
+        ``parent`` are the measures of the block that ``faces`` less its last face bound (the
+        block this child was cut from): each of the parent's optima that the new face leaves
+        feasible is kept without an LP. The parent's inscribed sphere, when wholly on this side
+        of the new face, is the child's; so is each extreme point on this side.
+        """
         dim = faces.dimension
         self._pass_block(faces)
-        centre = self._chebyshev_on_passed(dim)
+        centre = None
+        if parent is not None and parent.optimal:
+            slack = faces.offsets[-1] - faces.normals[-1] @ parent.chebyshev_centre
+            if slack >= parent.inscribed_radius:
+                centre = LPResult("optimal", parent.inscribed_radius, parent.chebyshev_centre)
+        if centre is None:
+            centre = self._chebyshev_on_passed(dim)
         self._highs.changeColBounds(dim, 0.0, 0.0)  # t = 0: the block itself
-        status, lower, upper = self._extents_on_passed(dim)
+        parent = parent if parent is not None and parent.optimal else None
+        status, lower, upper, points = self._extents_on_passed(faces, parent)
         if not centre.optimal:
             status = centre.status
-        measures = BlockMeasures(status, centre.point, centre.objective, lower, upper)
+        measures = BlockMeasures(status, centre.point, centre.objective, lower, upper, points)
         box = (lower, upper) if status == "optimal" else None
         mask = self._redundant_on_passed(faces, box) if redundancy else None
         return measures, mask

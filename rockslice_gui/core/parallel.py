@@ -241,14 +241,7 @@ def _as_born(block: Block, settings: SliceSettings) -> Block:
     """The block without what a group's final pass measured: the sequential run goes on from here."""
     if settings.needs_child_measures:
         return replace(block, redundant=None)
-    return replace(
-        block,
-        redundant=None,
-        chebyshev_centre=None,
-        inscribed_radius=None,
-        lower=None,
-        upper=None,
-    )
+    return replace(block, redundant=None, measures=None)
 
 
 def _merge(slicer: Slicer, outputs: list[_GroupResult], alive: int, wanted: int) -> int:

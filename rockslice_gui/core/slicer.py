@@ -32,24 +32,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .block import Block, Faces
+from .block import Block, BlockMeasures, Faces
 from .clustering import cluster_construction_faces
 from .excavation import excavate
 from .joint import FaceKind, Joint
-from .lp import BlockMeasures, LPSolver
+from .lp import LPSolver
 from .result import SliceResult
 from .settings import SliceSettings
 from .steplog import Cut, JointStep, LPSolve, RedundancyStep, Refusal, Step
 from .tolerance import Tolerances
 
 __all__ = ["SliceResult", "SliceSettings", "resume_slice", "slice_blocks"]
-
-
-def _set_measures(block: Block, measures: BlockMeasures) -> None:
-    block.chebyshev_centre = measures.chebyshev_centre
-    block.inscribed_radius = measures.inscribed_radius
-    block.lower = measures.lower
-    block.upper = measures.upper
 
 
 @dataclass
@@ -134,7 +127,7 @@ class Slicer:
 
     def measure_domain(self) -> None:
         """Bounding sphere and inscribed sphere of the domain block, before the first joint."""
-        _set_measures(self.blocks[0], self.lp.measures(self.blocks[0].faces))
+        self.blocks[0].measures = self.lp.measures(self.blocks[0].faces)
         self.alive = AliveBlocks([self.blocks[0]])
 
     # ---- one joint ----------------------------------------------------------------------
@@ -210,7 +203,9 @@ class Slicer:
         dropped = [0, 0]
         if settings.needs_child_measures or settings.redundancy == "each-step":
             for i in range(2):
-                measure, redundant = self.lp.analyse(faces[i], redundancy=settings.redundancy == "each-step")
+                measure, redundant = self.lp.analyse(
+                    faces[i], redundancy=settings.redundancy == "each-step", parent=parent.measures
+                )
                 measures[i] = measure
                 if redundant is not None:
                     dropped[i] = int(redundant.sum())
@@ -234,8 +229,7 @@ class Slicer:
                 side=1 if i == 0 else -1,
                 boundary=joint.kind == FaceKind.BOUNDARY and i == boundary_child,
             )
-            if measures[i] is not None:
-                _set_measures(child, measures[i])
+            child.measures = measures[i]
             pair.append(child)
         self.next_id += 2
         self.blocks.extend(pair)
@@ -271,8 +265,7 @@ class Slicer:
         for block in self.alive.blocks:
             redundant = None
             if block.chebyshev_centre is None:
-                measures, redundant = self.lp.analyse(block.faces, redundancy=check_redundancy)
-                _set_measures(block, measures)
+                block.measures, redundant = self.lp.analyse(block.faces, redundancy=check_redundancy)
             elif check_redundancy:
                 redundant = self.lp.redundant_faces(block.faces, (block.lower, block.upper))
             if self.settings.redundancy == "each-step":
