@@ -55,22 +55,25 @@ class AliveBlocks:
     upper: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
-        self._rebuild()
+        self.lower, self.upper = self._boxes(self.blocks)
 
-    def _rebuild(self) -> None:
-        dim = self.blocks[0].dimension if self.blocks else 0
-        # A block whose extents are not measured gets an infinite box and is never culled.
+    def _boxes(self, blocks: list[Block]) -> tuple[np.ndarray, np.ndarray]:
+        """The blocks' extents as arrays; a block not yet measured gets an infinite box, never culled."""
+        dim = self.blocks[0].dimension
         unknown = np.full(dim, np.inf)
-        self.lower = np.array([-unknown if b.lower is None else b.lower for b in self.blocks]).reshape(
-            -1, dim
-        )
-        self.upper = np.array([unknown if b.upper is None else b.upper for b in self.blocks]).reshape(-1, dim)
+        lower = np.array([-unknown if b.lower is None else b.lower for b in blocks]).reshape(-1, dim)
+        upper = np.array([unknown if b.upper is None else b.upper for b in blocks]).reshape(-1, dim)
+        return lower, upper
 
     def replace(self, cut_ids: set[int], children: list[Block]) -> None:
+        """Drop the blocks that were cut and append their children (whose ids are all larger)."""
         if not cut_ids:
             return
-        self.blocks = [b for b in self.blocks if b.id not in cut_ids] + children
-        self._rebuild()
+        keep = np.array([b.id not in cut_ids for b in self.blocks], dtype=bool)
+        lower, upper = self._boxes(children)
+        self.lower = np.vstack([self.lower[keep], lower])
+        self.upper = np.vstack([self.upper[keep], upper])
+        self.blocks = [b for b, k in zip(self.blocks, keep, strict=True) if k] + children
 
     def reachable(self, joint: Joint, use_extent: bool, slack: float) -> np.ndarray:
         """Mask of the alive blocks whose bounding volumes may reach the joint.
@@ -141,7 +144,7 @@ class Slicer:
         candidates = self.alive.blocks
         if settings.bounding_spheres:
             reach = self.alive.reachable(joint, use_extent, self.tol.cut)
-            tested = [b for b, r in zip(candidates, reach, strict=True) if r]
+            tested = [candidates[i] for i in np.flatnonzero(reach)]
         else:
             tested = list(candidates)
         edges_n = joint.extent.edge_normals if use_extent else None
