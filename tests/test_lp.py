@@ -81,6 +81,27 @@ def test_redundant_faces():
     assert not lp.redundant_faces(cube).any()
 
 
+def test_measures_settle_faces_without_changing_eq8s_answer():
+    lp = _solver([0, 0, 0], [1, 1, 1])
+    cube = box_faces(np.zeros(3), np.ones(3))
+    before = lp.solves
+    assert not lp.redundant_faces(cube, lp.measures(cube)).any()
+    # the ray from the cube's centre along each face normal meets that face first: no Eq. 8 LP
+    assert lp.solves - before == 7  # the measures' own LPs only
+
+    wedge = joint_3d(45, 90, [0.5, 0.5, 0.5])
+    far = dataclasses.replace(wedge, offset=wedge.offset + 5.0)
+    faces = cube.with_joint_face(wedge, 1.0).with_joint_face(far, 1.0)
+    before = lp.solves
+    plain = lp.redundant_faces(faces)
+    plain_lps = lp.solves - before
+    measures = lp.measures(faces)
+    before = lp.solves
+    settled = lp.redundant_faces(faces, measures)
+    assert settled.tolist() == plain.tolist() == [False, False, True, False, True, False, False, True]
+    assert lp.solves - before < plain_lps
+
+
 def test_lp_solves_are_counted():
     lp = _solver([0, 0, 0], [1, 1, 1])
     lp.measures(box_faces(np.zeros(3), np.ones(3)))

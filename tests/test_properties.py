@@ -56,7 +56,10 @@ def _check(result, dimension):
     blocks = result.final_blocks()
     assert total_volume(result) == pytest.approx(SIZE**dimension, rel=1e-9)
     assert all(block.inscribed_radius > result.tolerances.cut for block in blocks)
+    lp = LPSolver(result.tolerances)
     for block in blocks:
+        # the slicer's Eq. 8 settles faces by the block's measures; an LP for every face agrees
+        assert block.redundant.tolist() == lp.redundant_faces(block.faces).tolist()
         # Eq. 8 keeps every face that has area on the block's vertices, and only faces that touch
         # them: a face whose area is below the display geometry's tolerance may still count.
         geometry = geometry_of(block, result.tolerances)
@@ -64,7 +67,6 @@ def _check(result, dimension):
         assert _planes_covered(block.faces, sorted(geometry.faces_with_area), kept)
         touching = np.abs(geometry.vertices @ block.faces.normals[kept].T - block.faces.offsets[kept])
         assert np.all(touching.min(axis=0) <= result.tolerances.vertex)
-    lp = LPSolver(result.tolerances)
     for i, a in enumerate(blocks):
         for b in blocks[i + 1 :]:
             gap = np.linalg.norm(a.sphere_centre - b.sphere_centre)

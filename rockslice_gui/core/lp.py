@@ -5,7 +5,8 @@
   edges, and ``a_new . x = d_new`` on the joint plane. ``s < 0`` means the joint (its polygon)
   passes through the block's interior; the optimum ``x`` is a witness point.
 * Eq. 8 — is a face redundant? ``maximise c . x`` over the block's other faces (Caron et al.);
-  see ``LPSolver.redundant_faces`` for why the face itself is left out.
+  see ``LPSolver.redundant_faces`` for why the face itself is left out, and for the faces the
+  block's measures settle without this LP.
 * Eq. 17 — extents: ``maximise +/- e_k . x`` over the faces, giving the bounding sphere.
 * Eq. 18 — Chebyshev centre: ``minimise t`` subject to ``a_i . x - d_i <= t``; ``-t`` is the
   radius of the largest inscribed sphere.
@@ -69,6 +70,30 @@ def _quiet_highs() -> highspy.Highs:
     return highs
 
 
+_RAY_MARGIN = 10.0
+"""How far past the redundancy threshold a ray must prove a face, so that rounding in the ray
+test and in the LP it replaces cannot tell the two apart."""
+
+
+def _reached_first(normals: np.ndarray, offsets: np.ndarray, centre: np.ndarray, margin: float) -> np.ndarray:
+    """Faces proven non-redundant (Eq. 8) by a ray from the interior point ``centre``.
+
+    Walking from ``centre`` along face ``i``'s unit normal ``a_i`` meets face ``i`` after
+    ``t_i = d_i - a_i . c`` and each other face ``j`` with ``a_j . a_i > 0`` after
+    ``(d_j - a_j . c) / (a_j . a_i)``; faces turned away are never met. If the nearest other
+    face is met ``T`` later than face ``i``, the point ``c + t_i a_i + T a_i`` satisfies every face
+    but ``i``, so ``max a_i . x`` without face ``i`` is at least ``d_i + T``: face ``i`` is not
+    redundant once ``T`` exceeds the threshold. One n x n product replaces n LPs for the faces a
+    roughly round block shows its centre.
+    """
+    slack = offsets - normals @ centre
+    cosines = normals @ normals.T  # row i: the ray along a_i
+    with np.errstate(over="ignore"):  # a ray grazing a face meets it at infinity, which is right
+        reach = np.divide(slack[None, :], cosines, out=np.full_like(cosines, np.inf), where=cosines > 0.0)
+    np.fill_diagonal(reach, np.inf)
+    return reach.min(axis=1) - slack > margin
+
+
 def _holds(faces: Faces, point: np.ndarray) -> bool:
     """Whether ``point`` satisfies the last face of ``faces`` (the one a cut added)."""
     return bool(faces.normals[-1] @ point <= faces.offsets[-1])
@@ -98,6 +123,9 @@ class LPSolver:
     def _scaled_offsets(self, normals: np.ndarray, offsets: np.ndarray) -> np.ndarray:
         """Offsets of ``normals @ x <= offsets`` in the centred, unit-diagonal coordinates."""
         return (offsets - normals @ self._origin) / self._scale
+
+    def _scaled_point(self, point: np.ndarray) -> np.ndarray:
+        return (point - self._origin) / self._scale
 
     def _global_point(self, scaled: np.ndarray) -> np.ndarray:
         return self._origin + self._scale * scaled
@@ -272,11 +300,10 @@ class LPSolver:
         if not centre.optimal:
             status = centre.status
         measures = BlockMeasures(status, centre.point, centre.objective, lower, upper, points)
-        box = (lower, upper) if status == "optimal" else None
-        mask = self._redundant_on_passed(faces, box) if redundancy else None
+        mask = self._redundant_on_passed(faces, measures) if redundancy else None
         return measures, mask
 
-    def redundant_faces(self, faces: Faces, box: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    def redundant_faces(self, faces: Faces, measures: BlockMeasures | None = None) -> np.ndarray:
         """Eq. 8 for every face: a boolean mask of the geometrically redundant ones.
 
         Face ``i`` is redundant when, with face ``i`` itself left out, ``max a_i . x`` over the
@@ -286,23 +313,28 @@ class LPSolver:
         non-redundant. Faces are tested in order and a redundant one stays out of the later
         tests, so of two coincident faces exactly one is kept.
 
-        ``box``, the block's extents (Eq. 17) if known, saves the LP for every face that the
-        whole box lies inside: such a face does not even touch the block.
+        The block's ``measures`` (Eq. 17, 18), when known and optimal, settle most faces without
+        an LP, with the LP's own answer: a face the whole extent box lies inside is redundant
+        (it does not even touch the block), and a face that the ray from the Chebyshev centre
+        along its normal reaches before any other face is not (``_reached_first``).
         """
         self._pass_block(faces)
         self._highs.changeColBounds(faces.dimension, 0.0, 0.0)
-        return self._redundant_on_passed(faces, box)
+        return self._redundant_on_passed(faces, measures)
 
-    def _redundant_on_passed(self, faces: Faces, box: tuple[np.ndarray, np.ndarray] | None) -> np.ndarray:
+    def _redundant_on_passed(self, faces: Faces, measures: BlockMeasures | None) -> np.ndarray:
         count, dim = faces.normals.shape
         upper = self._scaled_offsets(faces.normals, faces.offsets)
         threshold = self.tolerances.relative_redundancy
         redundant = np.zeros(count, dtype=bool)
-        if box is not None:  # max of a_i . x over the box, in scaled coordinates
-            low, high = ((corner - self._origin) / self._scale for corner in box)
-            reach = np.maximum(faces.normals * low, faces.normals * high).sum(axis=1)
-            redundant = reach < upper - threshold
-        for i in np.flatnonzero(~redundant):
+        essential = np.zeros(count, dtype=bool)
+        if measures is not None and measures.optimal:
+            low, high = self._scaled_point(measures.lower), self._scaled_point(measures.upper)
+            box_reach = np.maximum(faces.normals * low, faces.normals * high).sum(axis=1)  # max a_i . x
+            redundant = box_reach < upper - threshold
+            centre = self._scaled_point(measures.chebyshev_centre)
+            essential = _reached_first(faces.normals, upper, centre, _RAY_MARGIN * threshold) & ~redundant
+        for i in np.flatnonzero(~redundant & ~essential):
             self._highs.changeRowBounds(int(i), -_INF, _INF)
             cost = np.zeros(dim + 1)
             cost[:dim] = -faces.normals[i]

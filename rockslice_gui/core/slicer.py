@@ -270,7 +270,7 @@ class Slicer:
             if block.chebyshev_centre is None:
                 block.measures, redundant = self.lp.analyse(block.faces, redundancy=check_redundancy)
             elif check_redundancy:
-                redundant = self.lp.redundant_faces(block.faces, (block.lower, block.upper))
+                redundant = self.lp.redundant_faces(block.faces, block.measures)
             if self.settings.redundancy == "each-step":
                 redundant = np.zeros(len(block.faces), dtype=bool)  # dropped as the block was made
             block.redundant = redundant
