@@ -80,11 +80,11 @@ def _reached_first(normals: np.ndarray, offsets: np.ndarray, centre: np.ndarray,
 
     Walking from ``centre`` along face ``i``'s unit normal ``a_i`` meets face ``i`` after
     ``t_i = d_i - a_i . c`` and each other face ``j`` with ``a_j . a_i > 0`` after
-    ``(d_j - a_j . c) / (a_j . a_i)``; faces turned away are never met. If the nearest other
-    face is met ``T`` later than face ``i``, the point ``c + t_i a_i + T a_i`` satisfies every face
-    but ``i``, so ``max a_i . x`` without face ``i`` is at least ``d_i + T``: face ``i`` is not
-    redundant once ``T`` exceeds the threshold. One n x n product replaces n LPs for the faces a
-    roughly round block shows its centre.
+    ``t_j = (d_j - a_j . c) / (a_j . a_i)``; faces turned away are never met. The point
+    ``c + t a_i`` with ``t = min t_j`` satisfies every face but ``i``, so ``max a_i . x`` without
+    face ``i`` is at least ``d_i + (t - t_i)``: face ``i`` is not redundant once ``t - t_i``
+    exceeds the threshold. One n x n product settles this way every face whose foot, seen from
+    the centre, lies on the face itself — most faces of a block that is not a sliver.
     """
     slack = offsets - normals @ centre
     cosines = normals @ normals.T  # row i: the ray along a_i
