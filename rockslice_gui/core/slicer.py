@@ -59,10 +59,11 @@ class AliveBlocks:
 
     def _boxes(self, blocks: list[Block]) -> tuple[np.ndarray, np.ndarray]:
         """The blocks' extents as arrays; a block not yet measured gets an infinite box, never culled."""
-        dim = self.blocks[0].dimension
+        dim = self.blocks[0].dimension if self.blocks else 0  # a group may be handed no blocks
         unknown = np.full(dim, np.inf)
-        lower = np.array([-unknown if b.lower is None else b.lower for b in blocks]).reshape(-1, dim)
-        upper = np.array([unknown if b.upper is None else b.upper for b in blocks]).reshape(-1, dim)
+        rows = (len(blocks), dim)
+        lower = np.array([-unknown if b.lower is None else b.lower for b in blocks]).reshape(rows)
+        upper = np.array([unknown if b.upper is None else b.upper for b in blocks]).reshape(rows)
         return lower, upper
 
     def replace(self, cut_ids: set[int], children: list[Block]) -> None:
