@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import joint_3d
+from rockslice_gui.core.joint import joint_2d, joint_3d
 from rockslice_gui.core.lp import LPSolver
 from rockslice_gui.core.tolerance import Tolerances
 
@@ -100,6 +100,18 @@ def test_measures_settle_faces_without_changing_eq8s_answer():
     settled = lp.redundant_faces(faces, measures)
     assert settled.tolist() == plain.tolist() == [False, False, True, False, True, False, False, True]
     assert lp.solves - before < plain_lps
+
+
+def test_eq8_after_an_unbounded_lp_still_answers():
+    # A 2-D block from a hypothesis run: with x >= 0 left out the region is unbounded, and HiGHS,
+    # warm-started from there, ended "unknown" on this and the next two faces, which were then
+    # kept on the safe side although y >= 0 and the first joint's face lie outside the block.
+    faces = box_faces(np.zeros(2), np.full(2, 10.0))
+    for angle, point in ((29, [1, 1]), (0, [1, 2]), (52, [1, 2]), (97, [1, 1]), (110, [1, 1])):
+        faces = faces.with_joint_face(joint_2d(angle, point), -1.0)
+    redundant = _solver([0, 0], [10, 10]).redundant_faces(faces)
+    # only x >= 0, y >= 2 and the 110-degree joint's face bound it: a triangle by (0, 2)
+    assert redundant.tolist() == [True, True, False, True, True, False, True, True, False]
 
 
 def test_lp_solves_are_counted():

@@ -99,6 +99,10 @@ def _holds(faces: Faces, point: np.ndarray) -> bool:
     return bool(faces.normals[-1] @ point <= faces.offsets[-1])
 
 
+_SETTLED = frozenset({"optimal", "infeasible", "unbounded", "unbounded-or-infeasible"})
+"""Statuses that answer the LP; any other is retried once from a cold start."""
+
+
 def _status_name(status: highspy.HighsModelStatus) -> str:
     if status == highspy.HighsModelStatus.kOptimal:
         return "optimal"
@@ -169,6 +173,12 @@ class LPSolver:
         try:
             self._highs.run()
             status = _status_name(self._highs.getModelStatus())
+            if status not in _SETTLED:
+                # A warm start from the basis an unbounded re-solve left can end "unknown" and
+                # leave the next warm solves "unknown" too; a cold solve of the same LP settles it.
+                self._highs.clearSolver()
+                self._highs.run()
+                status = _status_name(self._highs.getModelStatus())
         except Exception as error:  # HiGHS raising is a failed LP, reported like any other
             return f"error: {error}", float("nan"), np.array([])
         if status != "optimal":
