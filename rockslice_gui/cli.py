@@ -27,7 +27,8 @@ from .core.block import Block
 from .core.blocksfile import blocks_document, final_geometries, write_blocks
 from .core.errors import InputError
 from .core.geometry import BlockGeometry
-from .core.jointsets import generation_seed, joints_document
+from .core.jointsets import generation_seed
+from .core.jointsfile import joints_document
 from .core.jsonfile import read_json, write_json_atomic
 from .core.project import Project, check_setting, load_project, run_project, with_settings
 from .core.result import SliceResult

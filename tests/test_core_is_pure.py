@@ -19,3 +19,42 @@ def test_core_imports_no_gui_or_vtk():
     )
     output = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert output.stdout.strip() == ""
+
+
+def _core_imports() -> dict[str, set[str]]:
+    """Each core module's imports of other core modules, wherever they stand in the file."""
+    import ast
+    from pathlib import Path
+
+    folder = Path(rockslice_gui.core.__file__).parent
+    names = {path.stem for path in folder.glob("*.py")} - {"__init__"}
+    graph: dict[str, set[str]] = {}
+    for name in names:
+        tree = ast.parse((folder / f"{name}.py").read_text(encoding="utf-8"))
+        found = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                found |= {node.module} if node.module else {alias.name for alias in node.names}
+            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("rockslice_gui.core."):
+                found.add(node.module.split(".")[2])
+        graph[name] = found & names
+    return graph
+
+
+def test_core_modules_import_one_way():
+    """No circle among core's modules (DESIGN.md section 2): each stands on those below it."""
+    graph = _core_imports()
+    assert graph["slicer"] >= {"parallel", "subdivision"} and "slicer" not in graph["parallel"]
+    state: dict[str, str] = {}
+
+    def visit(name: str, path: list[str]) -> None:
+        state[name] = "open"
+        for other in sorted(graph[name]):
+            assert state.get(other) != "open", " -> ".join([*path, name, other])
+            if other not in state:
+                visit(other, [*path, name])
+        state[name] = "done"
+
+    for name in sorted(graph):
+        if name not in state:
+            visit(name, [])

@@ -23,6 +23,7 @@ __all__ = [
     "joint_3d",
     "polygon_extent",
     "rectangle_extent",
+    "same_joint",
     "segment_extent",
     "square_extent",
 ]
@@ -105,6 +106,30 @@ class Joint:
         else:
             deeper = -vertical  # y points up
         return -1.0 if deeper < -1e-12 else 1.0
+
+
+def same_joint(a: Joint, b: Joint) -> bool:
+    """Whether two joints cut every block alike and leave the same step record.
+
+    Plane, extent, kind, face properties and the index the step log names them by must all be
+    equal, exactly: a joint that moved by a rounding error is a different joint.
+    """
+    same_fields = (a.index, a.joint_set, a.kind, a.friction, a.cohesion, a.boundary_side, a.offset) == (
+        b.index,
+        b.joint_set,
+        b.kind,
+        b.friction,
+        b.cohesion,
+        b.boundary_side,
+        b.offset,
+    )
+    if not same_fields or not np.array_equal(a.normal, b.normal) or not np.array_equal(a.centre, b.centre):
+        return False
+    if a.extent is None or b.extent is None:
+        return a.extent is b.extent
+    return np.array_equal(a.extent.edge_normals, b.extent.edge_normals) and np.array_equal(
+        a.extent.edge_offsets, b.extent.edge_offsets
+    )
 
 
 def _extent_from_local_edges(

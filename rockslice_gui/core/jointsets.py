@@ -58,7 +58,7 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, NoReturn
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -89,29 +89,20 @@ from .orientation import dip_from_normal
 from .tolerance import Tolerances
 from .validate import Field
 
-if TYPE_CHECKING:
-    from .project import Project
-
 __all__ = [
     "DEFAULT_MAX_JOINTS",
-    "JOINTS_FORMAT",
-    "JOINTS_VERSION",
     "PALETTE",
     "JointSet",
     "Placement",
     "expected_joint_count",
-    "explicit_form",
     "generate_joints",
     "generation_seed",
-    "joints_document",
     "nearest_point_on_plane_in_box",
     "parse_joint_sets",
     "set_rng",
 ]
 
 DEFAULT_MAX_JOINTS = 200_000
-JOINTS_FORMAT = "rockslice-joints"
-JOINTS_VERSION = 1
 PALETTE = (
     "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
     "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
@@ -477,35 +468,3 @@ def generate_joints(
     for joint_set in joint_sets:
         joints.extend(_set_joints(joint_set, lower, upper, seed, first_index + len(joints)))
     return joints
-
-
-# --- writing ----------------------------------------------------------------------------------
-
-
-def explicit_form(joint: Joint, set_label: int | str | None) -> dict[str, Any]:
-    """A joint as an entry of a project file's ``joints`` (it loads back to the same joint)."""
-    entry: dict[str, Any] = {**joint.orientation, "point": [float(x) + 0.0 for x in joint.centre]}
-    if joint.extent is not None:
-        entry["extent"] = dict(joint.extent.description)
-    entry["kind"] = joint.kind.label
-    if joint.kind == FaceKind.BOUNDARY:
-        entry["boundary_side"] = joint.boundary_side
-    entry.update(friction=joint.friction, cohesion=joint.cohesion)
-    if set_label is not None:
-        entry["set"] = set_label
-    return entry
-
-
-def joints_document(project: Project) -> dict[str, Any]:
-    """The ``rockslice-joints`` document of the joints a project's sets generate (``rockslice generate``).
-
-    ``{"format": "rockslice-joints", "version": 1, "dimension": 3, "joints": [...]}``, each joint
-    in the explicit form of a project's ``joints``, ``set`` being its set's name.
-    """
-    names = [joint_set.name for joint_set in project.joint_sets]
-    return {
-        "format": JOINTS_FORMAT,
-        "version": JOINTS_VERSION,
-        "dimension": project.dimension,
-        "joints": [explicit_form(joint, names[joint.joint_set]) for joint in project.generated_joints],
-    }

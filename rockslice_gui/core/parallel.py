@@ -26,8 +26,8 @@ import numpy as np
 from .block import Block
 from .joint import Joint
 from .settings import SliceSettings
-from .slicer import AliveBlocks, Slicer, slice_sequentially
 from .steplog import JointStep
+from .subdivision import AliveBlocks, Slicer, slice_sequentially
 from .tolerance import Tolerances
 
 __all__ = ["slice_in_parallel"]

@@ -1,0 +1,311 @@
+"""Sequential subdivision (section 2, Fig. 12): joints are introduced one at a time and every block
+a joint passes through is cut in two.
+
+For each joint, in the sequence's order:
+
+1. The blocks alive are the candidates. With bounding spheres on, a candidate whose sphere
+   cannot reach the joint is culled without an LP (Fig. 18): for a persistent joint, the
+   distance from the sphere's centre to the plane exceeds its radius (Fig. 18b); for a
+   non-persistent one, also the two spheres do not overlap (Fig. 18a).
+2. For every other candidate, Eq. 7 (persistent) or Eq. 16 (with the polygon's edges) is
+   solved. ``s < -cut`` cuts the block; anything but an optimal LP never cuts (section 2.2).
+3. The children inherit the parent's faces plus ``+n . x <= d`` and ``-n . x <= -d``. In
+   ``min-size`` mode, or with ``max_aspect``, the children's inscribed spheres (Eq. 18) and
+   bounding spheres (Eq. 17) are measured and the cut is refused — the parent stays — if a
+   child is too small or too elongated (section 2.6).
+4. A boundary joint's child on the side it names is a boundary block and is never cut again;
+   construction joints cut like persistent joints, and are never refused (section 3.4).
+
+Then, once: the final blocks' measures and redundant faces (Eq. 8), removal of the blocks whose
+Chebyshev centre lies in an excavation zone, and clustering across construction faces.
+
+Block ids follow the order of a sequential run: step by step, and within a step in the order of
+the blocks cut. Whether a joint cuts a block depends only on that block, so a block's
+descendants can be sliced apart from the rest (``parallel``) and still get the same ids.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .block import Block, BlockMeasures, Faces
+from .clustering import cluster_construction_faces
+from .excavation import excavate
+from .joint import FaceKind, Joint
+from .lp import LPSolver
+from .progress import CHECK_EVERY, UNWATCHED, Progress, SliceMonitor
+from .settings import SliceSettings
+from .steplog import Cut, JointStep, LPSolve, RedundancyStep, Refusal, Step
+from .tolerance import Tolerances
+
+__all__ = ["AliveBlocks", "Slicer", "slice_sequentially"]
+
+
+@dataclass
+class AliveBlocks:
+    """The alive blocks in id order, with their bounding boxes and spheres as arrays, so that a
+    joint is tested against all of them at once (vectorised culling)."""
+
+    blocks: list[Block]
+    lower: np.ndarray = field(init=False)
+    upper: np.ndarray = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.lower, self.upper = self._boxes(self.blocks)
+
+    def _boxes(self, blocks: list[Block]) -> tuple[np.ndarray, np.ndarray]:
+        """The blocks' extents as arrays; a block not yet measured gets an infinite box, never culled."""
+        dim = self.blocks[0].dimension if self.blocks else 0  # a group may be handed no blocks
+        unknown = np.full(dim, np.inf)
+        rows = (len(blocks), dim)
+        lower = np.array([-unknown if b.lower is None else b.lower for b in blocks]).reshape(rows)
+        upper = np.array([unknown if b.upper is None else b.upper for b in blocks]).reshape(rows)
+        return lower, upper
+
+    def replace(self, cut_ids: set[int], children: list[Block]) -> None:
+        """Drop the blocks that were cut and append their children (whose ids are all larger)."""
+        if not cut_ids:
+            return
+        keep = np.array([b.id not in cut_ids for b in self.blocks], dtype=bool)
+        lower, upper = self._boxes(children)
+        self.lower = np.vstack([self.lower[keep], lower])
+        self.upper = np.vstack([self.upper[keep], upper])
+        self.blocks = [b for b, k in zip(self.blocks, keep, strict=True) if k] + children
+
+    def reachable(self, joint: Joint, use_extent: bool, slack: float) -> np.ndarray:
+        """Mask of the alive blocks whose bounding volumes may reach the joint.
+
+        The paper's tests (Fig. 18): the plane within a bounding sphere's radius of its centre
+        (18b) and, for a non-persistent joint, the joint's sphere overlapping the block's (18a).
+        Each sphere is built from the block's extents (Eq. 17), so the box of those extents is
+        also tested: the plane must pass between the box's extreme corners, and a joint's polygon
+        must overlap the box (the prismatic bounding boxes of Yu et al. 2009, section 2.6). Both
+        are necessary for an intersection, so culling never changes which blocks are cut.
+        """
+        with np.errstate(invalid="ignore"):  # infinite boxes give nan where a normal component is 0
+            centres = (self.lower + self.upper) / 2.0
+            radii = np.linalg.norm(self.upper - self.lower, axis=1) / 2.0
+            reach = np.abs(centres @ joint.normal - joint.offset) <= radii + slack
+            low = np.minimum(self.lower * joint.normal, self.upper * joint.normal).sum(axis=1)
+            high = np.maximum(self.lower * joint.normal, self.upper * joint.normal).sum(axis=1)
+            reach &= (low <= joint.offset + slack) & (high >= joint.offset - slack)
+            if use_extent:
+                extent = joint.extent
+                reach &= np.linalg.norm(centres - joint.centre, axis=1) <= radii + extent.radius + slack
+                corners_low, corners_high = extent.corners.min(axis=0), extent.corners.max(axis=0)
+                reach &= np.all(
+                    (self.lower <= corners_high + slack) & (self.upper >= corners_low - slack), axis=1
+                )
+        return reach | ~np.isfinite(radii)
+
+
+class Slicer:
+    """One slicing run's state: the solver, the blocks made so far and the steps so far.
+
+    ``blocks`` holds every block this slicer made or was given, ``alive`` those not yet cut;
+    new blocks get ids from ``next_id`` on. ``max_blocks`` is the settings' limit unless a
+    caller slicing part of the rock mass sets it otherwise. ``monitor`` hears of every step and
+    may cancel the run (``progress``).
+    """
+
+    def __init__(
+        self,
+        settings: SliceSettings,
+        tolerances: Tolerances,
+        blocks: list[Block],
+        steps: list[Step],
+        next_id: int,
+        monitor: SliceMonitor = UNWATCHED,
+    ) -> None:
+        self.settings = settings
+        self.tol = tolerances
+        self.lp = LPSolver(tolerances)
+        self.blocks = blocks
+        self.steps = steps
+        self.next_id = next_id
+        self.max_blocks = settings.max_blocks
+        self.stopped: str | None = None
+        self.monitor = monitor
+        self.alive = AliveBlocks([b for b in blocks if b.died is None])
+
+    def measure_domain(self) -> None:
+        """Bounding sphere and inscribed sphere of the domain block, before the first joint."""
+        self.blocks[0].measures = self.lp.measures(self.blocks[0].faces)
+        self.alive = AliveBlocks([self.blocks[0]])
+
+    # ---- one joint ----------------------------------------------------------------------
+    def introduce(self, joint: Joint, step: int, total: int) -> None:
+        """Introduce ``joint`` as step ``step`` (of ``total``) and record the step."""
+        settings = self.settings
+        solves_before = self.lp.solves
+        use_extent = (
+            settings.uses_extents and joint.extent is not None and joint.kind != FaceKind.CONSTRUCTION
+        )
+        candidates = self.alive.blocks
+        if settings.bounding_spheres:
+            reach = self.alive.reachable(joint, use_extent, self.tol.cut)
+            tested = [candidates[i] for i in np.flatnonzero(reach)]
+        else:
+            tested = list(candidates)
+        edges_n = joint.extent.edge_normals if use_extent else None
+        edges_d = joint.extent.edge_offsets if use_extent else None
+        solves: list[LPSolve] = []
+        cuts: list[Cut] = []
+        refusals: list[Refusal] = []
+        children: list[Block] = []
+        cut_ids: set[int] = set()
+        for count, block in enumerate(tested):
+            if count % CHECK_EVERY == 0:
+                self.monitor.check()
+            result = self.lp.intersection(block.faces, joint.normal, joint.offset, edges_n, edges_d)
+            edges = 0 if edges_n is None else len(edges_n)
+            solves.append(
+                LPSolve(block.id, result.objective, tuple(result.point.tolist()), result.status, edges)
+            )
+            if not result.optimal:
+                refusals.append(Refusal(block.id, "lp-not-optimal", f"Eq. 7/16 ended {result.status!r}"))
+                continue
+            if result.objective >= -self.tol.cut:
+                continue
+            if block.boundary:
+                refusals.append(Refusal(block.id, "boundary-block", "boundary blocks are never cut again"))
+                continue
+            pair = self._cut(block, joint, step, refusals)
+            if pair is None:
+                continue
+            cuts.append(pair[0])
+            children.extend(pair[1])
+            cut_ids.add(block.id)
+            block.died = step
+            if len(self.alive.blocks) - len(cut_ids) + len(children) >= self.max_blocks:
+                self.stopped = (
+                    f"stopped at {self.max_blocks} blocks (settings.max_blocks) during joint step "
+                    f"{step} of {total}; raise settings.max_blocks to slice further"
+                )
+                break
+        self.alive.replace(cut_ids, children)
+        self.steps.append(
+            JointStep(
+                step=step,
+                joint=joint.index,
+                candidates=len(candidates),
+                culled=len(candidates) - len(tested),
+                solves=tuple(solves),
+                cuts=tuple(cuts),
+                refusals=tuple(refusals),
+                lp_solves=self.lp.solves - solves_before,
+                stopped=self.stopped,
+            )
+        )
+
+    def _cut(
+        self, parent: Block, joint: Joint, step: int, refusals: list[Refusal]
+    ) -> tuple[Cut, list[Block]] | None:
+        """Make the two children, or refuse the cut (returning None) for size or aspect."""
+        settings = self.settings
+        faces = [parent.faces.with_joint_face(joint, sign) for sign in (1.0, -1.0)]
+        measures: list[BlockMeasures | None] = [None, None]
+        dropped = [0, 0]
+        if settings.needs_child_measures or settings.redundancy == "each-step":
+            for i in range(2):
+                measure, redundant = self.lp.analyse(
+                    faces[i], redundancy=settings.redundancy == "each-step", parent=parent.measures
+                )
+                measures[i] = measure
+                if redundant is not None:
+                    dropped[i] = int(redundant.sum())
+                    faces[i] = faces[i].subset(~redundant)
+            failed = [m for m in measures if not m.optimal]
+            if failed:
+                refusals.append(Refusal(parent.id, "lp-not-optimal", f"Eq. 17/18 ended {failed[0].status!r}"))
+                return None
+            conditioned = joint.kind != FaceKind.CONSTRUCTION
+            if conditioned and self._refuse_for_size(parent, measures, refusals):
+                return None
+        below = 1 if joint.below_sign() > 0 else 0
+        boundary_child = below if joint.boundary_side == "below" else 1 - below
+        pair = []
+        for i in range(2):
+            child = Block(
+                id=self.next_id + i,
+                faces=faces[i],
+                born=step,
+                parent=parent.id,
+                side=1 if i == 0 else -1,
+                boundary=joint.kind == FaceKind.BOUNDARY and i == boundary_child,
+            )
+            child.measures = measures[i]
+            pair.append(child)
+        self.next_id += 2
+        self.blocks.extend(pair)
+        return Cut(parent.id, (pair[0].id, pair[1].id), (dropped[0], dropped[1])), pair
+
+    def _refuse_for_size(self, parent: Block, measures: list[BlockMeasures], refusals: list[Refusal]) -> bool:
+        settings = self.settings
+        diameters = [2.0 * m.inscribed_radius for m in measures]
+        if settings.checks_min_size and min(diameters) < settings.min_size:
+            detail = (
+                f"child inscribed diameters {diameters[0]:.4g} and {diameters[1]:.4g}; "
+                f"min_size is {settings.min_size:g}"
+            )
+            refusals.append(Refusal(parent.id, "min-size", detail))
+            return True
+        if settings.max_aspect is not None:
+            ratios = [
+                m.sphere_radius / m.inscribed_radius if m.inscribed_radius > 0 else np.inf for m in measures
+            ]
+            if max(ratios) > settings.max_aspect:
+                detail = (
+                    f"child aspect ratios {ratios[0]:.4g} and {ratios[1]:.4g}; "
+                    f"max_aspect is {settings.max_aspect:g}"
+                )
+                refusals.append(Refusal(parent.id, "aspect", detail))
+                return True
+        return False
+
+    # ---- after the last joint -----------------------------------------------------------------
+    def measure_final(self) -> None:
+        """Measures (Eq. 17, 18) and redundant faces (Eq. 8) of every alive block that lacks them."""
+        check_redundancy = self.settings.redundancy == "end"
+        for count, block in enumerate(self.alive.blocks):
+            if count % CHECK_EVERY == 0:
+                self.monitor.check()
+            redundant = None
+            if block.chebyshev_centre is None:
+                block.measures, redundant = self.lp.analyse(block.faces, redundancy=check_redundancy)
+            elif check_redundancy:
+                redundant = self.lp.redundant_faces(block.faces, block.measures)
+            if self.settings.redundancy == "each-step":
+                redundant = np.zeros(len(block.faces), dtype=bool)  # dropped as the block was made
+            block.redundant = redundant
+
+    def finish(self, excavations: Sequence[Faces], measuring_lps: int) -> None:
+        """Excavation, clustering and the redundancy record, once the final blocks are measured."""
+        final = self.alive.blocks
+        if excavations:
+            self.steps.append(excavate(final, excavations, len(self.steps) + 1, self.tol))
+            final = [b for b in final if not b.removed]
+        if any((b.faces.kinds == FaceKind.CONSTRUCTION).any() for b in final):
+            self.steps.append(cluster_construction_faces(final, len(self.steps) + 1, self.lp))
+        if self.settings.redundancy == "end":
+            self.steps.append(
+                RedundancyStep(
+                    step=len(self.steps) + 1,
+                    blocks=tuple(b.id for b in final),
+                    redundant=tuple(int(b.redundant.sum()) for b in final),
+                    lp_solves=measuring_lps,
+                )
+            )
+
+
+def slice_sequentially(slicer: Slicer, joints: Sequence[Joint], first_step: int, last_step: int) -> None:
+    """Introduce ``joints[first_step - 1 : last_step]`` as steps ``first_step..last_step``,
+    reporting each to the slicer's monitor."""
+    for k in range(first_step, last_step + 1):
+        slicer.introduce(joints[k - 1], k, len(joints))
+        slicer.monitor.step_done(Progress(k, len(joints), len(slicer.alive.blocks), slicer.lp.solves))
+        if slicer.stopped:
+            break
