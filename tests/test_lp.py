@@ -118,3 +118,35 @@ def test_lp_solves_are_counted():
     lp = _solver([0, 0, 0], [1, 1, 1])
     lp.measures(box_faces(np.zeros(3), np.ones(3)))
     assert lp.solves == 7  # Eq. 18 once, Eq. 17 six times
+
+
+def test_the_intersection_lp_written_out_is_the_lp_the_solver_gets():
+    """One source of truth for the LP inspector: the rows of ``joint_lp`` are what HiGHS solves."""
+    from rockslice_gui.core.settings import SliceSettings
+    from rockslice_gui.core.subdivision import joint_lp
+
+    lower, upper = np.array([100.0, 0, 0]), np.array([110.0, 10, 10])
+    lp = _solver(lower, upper)
+    faces = box_faces(lower, upper)
+    joint = joint_3d(40, 120, [105, 5, 5], extent={"shape": "polygon", "sides": 6, "radius": 2.0})
+    model = joint_lp(faces, joint, SliceSettings(mode="non-persistent"))
+    assert model.equation == "Eq. 16" and model.edges == 6
+    assert model.sources == (*(("face", k) for k in range(6)), *(("edge", j) for j in range(6)))
+    assert joint_lp(faces, joint, SliceSettings(mode="persistent")).equation == "Eq. 7"
+    result = lp.solve_intersection(model)
+    passed = lp._highs.getLp()
+    rows, cols = passed.num_row_, passed.num_col_
+    dense = np.zeros((rows, cols))
+    matrix = passed.a_matrix_
+    for col in range(cols):
+        for at in range(matrix.start_[col], matrix.start_[col + 1]):
+            dense[matrix.index_[at], col] = matrix.value_[at]
+    expected = np.zeros((len(model.offsets) + 1, 4))
+    expected[:-1, :3], expected[:-1, 3], expected[-1, :3] = model.normals, -1.0, model.plane_normal
+    assert np.allclose(dense, expected)
+    scale, origin = lp.tolerances.length, np.asarray(lp.tolerances.origin)
+    assert np.allclose(np.asarray(passed.row_upper_[:-1]) * scale, model.offsets - model.normals @ origin)
+    assert passed.row_lower_[-1] * scale == pytest.approx(model.plane_offset - model.plane_normal @ origin)
+    witness = result.point
+    assert np.all(model.normals @ witness - result.objective <= model.offsets + 1e-9)
+    assert model.plane_normal @ witness == pytest.approx(model.plane_offset)

@@ -29,7 +29,7 @@ import numpy as np
 from .block import BlockMeasures, Faces
 from .tolerance import Tolerances
 
-__all__ = ["BlockMeasures", "LPResult", "LPSolver"]
+__all__ = ["BlockMeasures", "IntersectionLP", "LPResult", "LPSolver", "intersection_lp"]
 
 _INF = highspy.kHighsInf
 _COLWISE = 1
@@ -50,6 +50,57 @@ class LPResult:
     @property
     def optimal(self) -> bool:
         return self.status == "optimal"
+
+
+@dataclass(frozen=True, eq=False)
+class IntersectionLP:
+    """Eq. 7 (persistent joint) or Eq. 16 (with the polygon's edges) written out as it is solved.
+
+    Over the point ``x`` and the slack ``s``::
+
+        minimise  s
+        subject to  a_i . x - s <= d_i    for every row i (``normals[i]``, ``offsets[i]``)
+                    n . x = d             (the joint plane: ``plane_normal``, ``plane_offset``)
+
+    in global coordinates. The rows are the block's faces, then the polygon's edges;
+    ``sources[i]`` says where row ``i`` comes from: ``("face", k)`` is the block's face ``k``,
+    ``("edge", j)`` the polygon's edge ``j``. The solver and anything that shows the LP (the
+    window's LP inspector) read this one object, so they cannot disagree.
+    """
+
+    normals: np.ndarray
+    offsets: np.ndarray
+    sources: tuple[tuple[str, int], ...]
+    plane_normal: np.ndarray
+    plane_offset: float
+
+    @property
+    def edges(self) -> int:
+        """How many polygon edges the LP has (0 for Eq. 7)."""
+        return sum(1 for kind, _ in self.sources if kind == "edge")
+
+    @property
+    def equation(self) -> str:
+        return "Eq. 16" if self.edges else "Eq. 7"
+
+
+def intersection_lp(
+    faces: Faces,
+    plane_normal: np.ndarray,
+    plane_offset: float,
+    edge_normals: np.ndarray | None = None,
+    edge_offsets: np.ndarray | None = None,
+) -> IntersectionLP:
+    """The LP of Eq. 7 (no edges) or Eq. 16 (a polygon's edges) between a block and a joint plane."""
+    normals, offsets = faces.normals, faces.offsets
+    sources = tuple(("face", k) for k in range(len(offsets)))
+    if edge_normals is not None and len(edge_normals):
+        normals = np.vstack([normals, edge_normals])
+        offsets = np.concatenate([offsets, edge_offsets])
+        sources += tuple(("edge", j) for j in range(len(edge_offsets)))
+    return IntersectionLP(
+        normals, offsets, sources, np.asarray(plane_normal, dtype=float), float(plane_offset)
+    )
 
 
 def _quiet_highs() -> highspy.Highs:
@@ -200,17 +251,19 @@ class LPSolver:
 
         Returns ``s`` (a length, in global units) and the witness point ``x``.
         """
-        normals = faces.normals
-        offsets = faces.offsets
-        if edge_normals is not None and len(edge_normals):
-            normals = np.vstack([normals, edge_normals])
-            offsets = np.concatenate([offsets, edge_offsets])
+        return self.solve_intersection(
+            intersection_lp(faces, plane_normal, plane_offset, edge_normals, edge_offsets)
+        )
+
+    def solve_intersection(self, model: IntersectionLP) -> LPResult:
+        """Solve an ``IntersectionLP``: ``objective`` is ``s``, ``point`` the witness ``x``."""
+        normals, offsets, plane_normal = model.normals, model.offsets, model.plane_normal
         count, dim = normals.shape
         matrix = np.zeros((count + 1, dim + 1))
         matrix[:count, :dim] = normals
         matrix[:count, dim] = -1.0
         matrix[count, :dim] = plane_normal
-        plane = self._scaled_offsets(plane_normal[None, :], np.array([plane_offset]))
+        plane = self._scaled_offsets(plane_normal[None, :], np.array([model.plane_offset]))
         row_upper = np.concatenate([self._scaled_offsets(normals, offsets), plane])
         row_lower = np.concatenate([np.full(count, -_INF), plane])
         cost = np.zeros(dim + 1)

@@ -35,13 +35,31 @@ from .block import Block, BlockMeasures, Faces
 from .clustering import cluster_construction_faces
 from .excavation import excavate
 from .joint import FaceKind, Joint
-from .lp import LPSolver
+from .lp import IntersectionLP, LPSolver, intersection_lp
 from .progress import CHECK_EVERY, UNWATCHED, Progress, SliceMonitor
 from .settings import SliceSettings
 from .steplog import Cut, JointStep, LPSolve, RedundancyStep, Refusal, Step
 from .tolerance import Tolerances
 
-__all__ = ["AliveBlocks", "Slicer", "slice_sequentially"]
+__all__ = ["AliveBlocks", "Slicer", "joint_lp", "slice_sequentially", "uses_extent"]
+
+
+def uses_extent(settings: SliceSettings, joint: Joint) -> bool:
+    """Whether the joint's polygon (segment) edges enter its LPs: Eq. 16 rather than Eq. 7.
+
+    Only outside persistent mode, for a joint that has an extent, and never for a construction
+    joint, which always cuts like a persistent one (section 3.4).
+    """
+    return settings.uses_extents and joint.extent is not None and joint.kind != FaceKind.CONSTRUCTION
+
+
+def joint_lp(faces: Faces, joint: Joint, settings: SliceSettings) -> IntersectionLP:
+    """The LP the slicer solves to decide whether ``joint`` cuts the block ``faces`` (Eq. 7 / 16)."""
+    if uses_extent(settings, joint):
+        return intersection_lp(
+            faces, joint.normal, joint.offset, joint.extent.edge_normals, joint.extent.edge_offsets
+        )
+    return intersection_lp(faces, joint.normal, joint.offset)
 
 
 @dataclass
@@ -141,17 +159,13 @@ class Slicer:
         """Introduce ``joint`` as step ``step`` (of ``total``) and record the step."""
         settings = self.settings
         solves_before = self.lp.solves
-        use_extent = (
-            settings.uses_extents and joint.extent is not None and joint.kind != FaceKind.CONSTRUCTION
-        )
+        use_extent = uses_extent(settings, joint)
         candidates = self.alive.blocks
         if settings.bounding_spheres:
             reach = self.alive.reachable(joint, use_extent, self.tol.cut)
             tested = [candidates[i] for i in np.flatnonzero(reach)]
         else:
             tested = list(candidates)
-        edges_n = joint.extent.edge_normals if use_extent else None
-        edges_d = joint.extent.edge_offsets if use_extent else None
         solves: list[LPSolve] = []
         cuts: list[Cut] = []
         refusals: list[Refusal] = []
@@ -160,10 +174,10 @@ class Slicer:
         for count, block in enumerate(tested):
             if count % CHECK_EVERY == 0:
                 self.monitor.check()
-            result = self.lp.intersection(block.faces, joint.normal, joint.offset, edges_n, edges_d)
-            edges = 0 if edges_n is None else len(edges_n)
+            model = joint_lp(block.faces, joint, settings)
+            result = self.lp.solve_intersection(model)
             solves.append(
-                LPSolve(block.id, result.objective, tuple(result.point.tolist()), result.status, edges)
+                LPSolve(block.id, result.objective, tuple(result.point.tolist()), result.status, model.edges)
             )
             if not result.optimal:
                 refusals.append(Refusal(block.id, "lp-not-optimal", f"Eq. 7/16 ended {result.status!r}"))
