@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -11,6 +12,8 @@ from rockslice_gui.core.block import Block
 from rockslice_gui.core.geometry import geometry_of
 from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
 from rockslice_gui.core.result import SliceResult
+
+SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
 
 def volume(block: Block, result: SliceResult) -> float:
