@@ -37,6 +37,7 @@ __all__ = [
     "face_has_area",
     "geometry_of",
     "order_face_vertices",
+    "vertex_tolerance",
 ]
 
 
@@ -112,14 +113,17 @@ def block_geometry(faces: Faces, interior_point: np.ndarray, tol: float) -> Bloc
     return BlockGeometry(vertices, tuple(loops), polygon, volume, centroid)
 
 
-def geometry_of(block: Block, tolerances: Tolerances) -> BlockGeometry:
-    """The geometry of a finished block, seeded at its Chebyshev centre (Eq. 18).
+def vertex_tolerance(tolerances: Tolerances, inscribed_radius: float) -> float:
+    """The vertex tolerance for a block: the domain's, or a hundredth of the block's inscribed
+    radius if that is smaller. The slicer may legitimately leave a sliver thinner than the
+    domain's vertex tolerance (it cuts whenever Eq. 7 gives ``s < -cut``), and its vertices must
+    not be merged."""
+    return min(tolerances.vertex, 0.01 * inscribed_radius)
 
-    The vertex tolerance is the domain's, or a hundredth of the block's inscribed radius if that
-    is smaller: the slicer may legitimately leave a sliver thinner than the domain's vertex
-    tolerance (it cuts whenever Eq. 7 gives ``s < -cut``), and its vertices must not be merged.
-    """
-    tol = min(tolerances.vertex, 0.01 * block.inscribed_radius)
+
+def geometry_of(block: Block, tolerances: Tolerances) -> BlockGeometry:
+    """The geometry of a finished block, seeded at its Chebyshev centre (Eq. 18)."""
+    tol = vertex_tolerance(tolerances, block.inscribed_radius)
     return block_geometry(block.faces, block.chebyshev_centre, tol)
 
 

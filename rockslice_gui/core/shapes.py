@@ -1,0 +1,84 @@
+"""The display geometry of any block of a run, computed once and kept (section 2.4).
+
+Views show the blocks alive after any step, not only the final ones, so they need the vertices
+of blocks that were cut later and were never measured. ``BlockShapes`` computes a block's
+geometry on first use — from its Chebyshev centre (Eq. 18), solved by LP when the slicer did not
+need it — and keeps it. A block's faces never change once it is made, so a run resumed from
+step k shares the geometry of every block born by then (``carried_into``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from .block import Block
+from .geometry import BlockGeometry, DegenerateBlockError, block_geometry, vertex_tolerance
+from .lp import LPSolver
+from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
+from .result import SliceResult
+
+__all__ = ["BlockShapes"]
+
+
+class BlockShapes:
+    """Geometry of the blocks of one ``SliceResult``, by block id, computed when first asked for.
+
+    ``geometry(id)`` is ``None`` for a block Qhull cannot build (flat at the vertex tolerance);
+    such a block is listed in ``failed``. Not thread-safe: one thread uses it at a time.
+    """
+
+    def __init__(self, result: SliceResult) -> None:
+        self.result = result
+        self._geometry: dict[int, BlockGeometry | None] = {}
+        self._solver: LPSolver | None = None
+        self.failed: set[int] = set()
+
+    def geometry(self, block_id: int) -> BlockGeometry | None:
+        if block_id not in self._geometry:
+            self._geometry[block_id] = self._compute(self.result.blocks[block_id])
+        return self._geometry[block_id]
+
+    def known(self, block_id: int) -> bool:
+        """Whether the geometry of ``block_id`` has been computed already."""
+        return block_id in self._geometry
+
+    def prepare(self, block_ids: Iterable[int], monitor: SliceMonitor = UNWATCHED) -> None:
+        """Compute the geometry of these blocks now (in a worker thread, say), cancellable."""
+        for count, block_id in enumerate(block_ids):
+            if count % CHECK_EVERY == 0:
+                monitor.check()
+            self.geometry(block_id)
+
+    def carried_into(self, result: SliceResult, kept: int) -> BlockShapes:
+        """The shapes of ``result``, a run resumed from step ``kept`` of this one: every block born
+        by then has the same faces, so its geometry is shared."""
+        shapes = BlockShapes(result)
+        for block_id, geometry in self._geometry.items():
+            if block_id < len(result.blocks) and result.blocks[block_id].born <= kept:
+                shapes._geometry[block_id] = geometry
+        shapes.failed = {b for b in self.failed if b in shapes._geometry}
+        return shapes
+
+    def _interior_point(self, block: Block) -> tuple[np.ndarray | None, float]:
+        """A strictly interior point and its clearance: the Chebyshev centre and radius (Eq. 18)."""
+        if block.chebyshev_centre is not None and block.inscribed_radius and block.inscribed_radius > 0:
+            return block.chebyshev_centre, block.inscribed_radius
+        if self._solver is None:
+            self._solver = LPSolver(self.result.tolerances)
+        centre = self._solver.chebyshev(block.faces)  # Eq. 18
+        if not centre.optimal or not centre.objective > 0:
+            return None, 0.0
+        return centre.point, centre.objective
+
+    def _compute(self, block: Block) -> BlockGeometry | None:
+        point, radius = self._interior_point(block)
+        if point is None:
+            self.failed.add(block.id)
+            return None
+        try:
+            return block_geometry(block.faces, point, vertex_tolerance(self.result.tolerances, radius))
+        except (DegenerateBlockError, ValueError):
+            self.failed.add(block.id)
+            return None
