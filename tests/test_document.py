@@ -166,3 +166,29 @@ def test_palette_is_what_an_uncoloured_set_shows(hudson):
     assert [s.colour for s in document.project.joint_sets] == [
         document.tree["joint_sets"][i].get("colour", PALETTE[i]) for i in range(4)
     ]
+
+
+def test_undoing_edits_that_add_keys_gives_back_the_tree_exactly():
+    """Moving or removing uncoloured sets pins their colours; undo must take the keys away again."""
+    tree = {
+        "format": "rockslice-project", "version": 1, "dimension": 2,
+        "domain": {"min": [0, 0], "max": [10, 10]},
+        "joint_sets": [
+            {"name": n, "angle": a, "placement": {"method": "spacing", "spacing": 3}}
+            for n, a in (("A", 10), ("B", 70), ("C", 130))
+        ],
+    }  # fmt: skip
+    document = ProjectDocument(tree)
+    stack = CommandStack(document)
+    original = copy.deepcopy(document.tree)
+    for command in (
+        lambda: edits.move_joint_set(document, 0, 1),
+        lambda: edits.remove_joint_set(document, 1),
+        lambda: edits.duplicate_joint_set(document, 0),
+        lambda: edits.set_setting(document, "mode", "persistent"),
+    ):
+        stack.do(command())
+    while stack.can_undo:
+        stack.undo()
+    assert document.tree == original
+    assert all("colour" not in entry for entry in document.tree["joint_sets"])

@@ -73,17 +73,24 @@ def get_value(tree: Any, path: TreePath) -> Any:
     return node
 
 
-def _put(tree: Any, path: TreePath, value: Any) -> None:
-    """Set the value at ``path``, creating missing dictionaries on the way; ``ABSENT`` deletes."""
+def _put(tree: Any, path: TreePath, value: Any) -> TreePath | None:
+    """Set the value at ``path``, creating missing dictionaries on the way; ``ABSENT`` deletes.
+
+    Returns the path of the first dictionary it had to create (``None`` if none), so that an undo
+    can take it away again.
+    """
     node = tree
-    for key in path[:-1]:
+    created: TreePath | None = None
+    for depth, key in enumerate(path[:-1]):
         if isinstance(node, dict) and key not in node:
             node[key] = {}
+            created = created or path[: depth + 1]
         node = node[key]
     if value is ABSENT:
         node.pop(path[-1], None)
     else:
         node[path[-1]] = copy.deepcopy(value)
+    return created
 
 
 @dataclass
@@ -95,13 +102,18 @@ class SetValue:
     label: str
     merge_key: Hashable | None = None
     old: Any = field(default=ABSENT, init=False)
+    _created: TreePath | None = field(default=None, init=False)
 
     def apply_to(self, tree: dict) -> None:
-        self.old = copy.deepcopy(get_value(tree, self.path))
-        _put(tree, self.path, self.value)
+        old = get_value(tree, self.path)
+        self.old = old if old is ABSENT else copy.deepcopy(old)  # a copy of ABSENT would be a value
+        self._created = _put(tree, self.path, self.value)
 
     def revert_in(self, tree: dict) -> None:
-        _put(tree, self.path, self.old)
+        if self._created is not None:
+            _put(tree, self._created, ABSENT)
+        else:
+            _put(tree, self.path, self.old)
 
     def merged(self, later: Command) -> Command:
         return _Merged(self, later)

@@ -47,21 +47,25 @@ def blank_project(dimension: int) -> dict[str, Any]:
 class ProjectDocument:
     """One open project: ``tree`` (the file's JSON), ``project`` (validated), ``path`` (or ``None``).
 
-    ``listeners`` are called with no argument after every change of the tree (an edit, an undo,
-    a redo). ``modified`` compares the tree with the one last saved or opened, so undoing back to
+    ``read_only`` marks a file that must not be overwritten (a bundled sample): saving it needs a
+    new path. ``listeners`` are called with no argument after every change of the tree (an edit,
+    an undo, a redo). ``modified`` compares the tree with the one last saved or opened, so undoing back to
     the saved state clears it.
     """
 
-    def __init__(self, tree: dict[str, Any], path: str | os.PathLike[str] | None = None) -> None:
+    def __init__(
+        self, tree: dict[str, Any], path: str | os.PathLike[str] | None = None, read_only: bool = False
+    ) -> None:
         self.path = None if path is None else Path(path)
+        self.read_only = read_only
         self._project = parse_project(tree, self.source)
         self._saved = copy.deepcopy(self._project.raw)
         self.listeners: list[Callable[[], None]] = []
 
     @classmethod
-    def open(cls, path: str | os.PathLike[str]) -> ProjectDocument:
+    def open(cls, path: str | os.PathLike[str], read_only: bool = False) -> ProjectDocument:
         """Read and validate a project file; a bad file raises the loader's ``InputError``."""
-        return cls(read_json(path), path)
+        return cls(read_json(path), path, read_only)
 
     @classmethod
     def new(cls, dimension: int) -> ProjectDocument:
@@ -113,11 +117,12 @@ class ProjectDocument:
         On failure (``OSError``) the file on disk is left as it was and so is the document.
         """
         target = self.path if path is None else Path(path)
-        if target is None:
-            raise ValueError("an untitled project needs a path to be saved to")
+        if target is None or (path is None and self.read_only):
+            raise ValueError(f"{self.source} needs a new path to be saved to")
         write_json_atomic(target, self.tree)
         renamed = target != self.path
         self.path = target
+        self.read_only = False
         self._saved = copy.deepcopy(self.tree)
         if renamed:
             self._project = parse_project(self.tree, self.source)  # messages now name the new file

@@ -26,8 +26,10 @@ __all__ = [
     "remove_joint_set",
     "rename_joint_set",
     "set_joint_field",
+    "set_joint_fields",
     "set_orientation",
     "set_set_field",
+    "set_set_fields",
     "set_setting",
 ]
 
@@ -61,6 +63,15 @@ def set_set_field(
     word = _SET_FIELD_WORDS.get(str(path[0]), str(path[0]))
     label = f"change {word} of set {_set_name(document, index)}"
     return SetValue(("joint_sets", index, *path), value, label, merge_key)
+
+
+def set_set_fields(document: ProjectDocument, index: int, values: dict[str, Any]) -> Command:
+    """Set several fields of joint set ``index`` as one edit (a shape and its aspect, a kind and
+    its boundary side); ``ABSENT`` removes a field. Labelled by the first field."""
+    first = next(iter(values))
+    label = f"change {_SET_FIELD_WORDS.get(first, first)} of set {_set_name(document, index)}"
+    commands = [SetValue(("joint_sets", index, key), value, label) for key, value in values.items()]
+    return Batch(commands, label)
 
 
 def set_orientation(
@@ -165,6 +176,13 @@ def set_joint_field(document: ProjectDocument, index: int, key: str | TreePath, 
     path = (key,) if isinstance(key, str) else tuple(key)
     word = _SET_FIELD_WORDS.get(str(path[0]), str(path[0]))
     return SetValue(("joints", index, *path), value, f"change {word} of {_joint_label(index)}")
+
+
+def set_joint_fields(document: ProjectDocument, index: int, values: dict[str, Any]) -> Command:
+    """Set several fields of explicit joint ``index`` as one edit; ``ABSENT`` removes a field."""
+    first = next(iter(values))
+    label = f"change {_SET_FIELD_WORDS.get(first, first)} of {_joint_label(index)}"
+    return Batch([SetValue(("joints", index, key), value, label) for key, value in values.items()], label)
 
 
 def add_joint(document: ProjectDocument, entry: dict[str, Any] | None = None) -> Command:

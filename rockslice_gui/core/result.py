@@ -13,7 +13,7 @@ from .tolerance import Tolerances
 __all__ = ["SliceResult"]
 
 
-@dataclass
+@dataclass(repr=False)
 class SliceResult:
     """The blocks (``blocks[i].id == i``, the domain is block 0) and the steps that made them.
 
@@ -31,6 +31,14 @@ class SliceResult:
     lp_solves: int
     seconds: float
     stopped: str | None = None
+
+    def __repr__(self) -> str:
+        """Short: a run of 100,000 blocks must not print them all (in a failed test, say)."""
+        final, made = len(self.final_blocks()), len(self.blocks)
+        return (
+            f"SliceResult({self.dimension}-D, {self.settings.mode}, {final} final blocks of {made}, "
+            f"{len(self.steps)} steps, {self.lp_solves} LP solves)"
+        )
 
     @property
     def joint_steps(self) -> int:
