@@ -13,12 +13,13 @@ import contextlib
 import json
 import os
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from .errors import MISSING, InputError, show_value
 
-__all__ = ["read_json", "write_json_atomic"]
+__all__ = ["atomic_text_file", "read_json", "write_json_atomic"]
 
 
 class _DuplicateKeyError(ValueError):
@@ -82,10 +83,13 @@ def _fsync_directory(directory: Path) -> None:
             os.close(fd)
 
 
-def write_json_atomic(path: str | os.PathLike[str], document: Any) -> None:
-    """Write ``document`` as JSON to ``path`` atomically; the old file survives any failure.
+@contextlib.contextmanager
+def atomic_text_file(path: str | os.PathLike[str]) -> Iterator[TextIO]:
+    """A UTF-8 text stream that replaces ``path`` only once everything was written and flushed.
 
-    Non-finite floats are refused (``ValueError``): they are not JSON.
+    The stream writes a temporary file in the target's directory; leaving the block normally
+    fsyncs it, gives it the old file's permissions and renames it over ``path``. Any failure
+    (an exception in the block, a full disk) removes the temporary file and leaves the old one.
     """
     target = Path(path)
     directory = target.parent
@@ -93,8 +97,7 @@ def write_json_atomic(path: str | os.PathLike[str], document: Any) -> None:
     fd, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as stream:
-            json.dump(document, stream, indent=2, ensure_ascii=False, allow_nan=False)
-            stream.write("\n")
+            yield stream
             stream.flush()
             os.fsync(stream.fileno())
         os.chmod(temporary, mode)
@@ -104,3 +107,13 @@ def write_json_atomic(path: str | os.PathLike[str], document: Any) -> None:
             os.unlink(temporary)
         raise
     _fsync_directory(directory)
+
+
+def write_json_atomic(path: str | os.PathLike[str], document: Any) -> None:
+    """Write ``document`` as JSON to ``path`` atomically; the old file survives any failure.
+
+    Non-finite floats are refused (``ValueError``): they are not JSON.
+    """
+    with atomic_text_file(path) as stream:
+        json.dump(document, stream, indent=2, ensure_ascii=False, allow_nan=False)
+        stream.write("\n")
