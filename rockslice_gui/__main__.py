@@ -1,0 +1,7 @@
+"""``python -m rockslice_gui``: the window, as ``rockslice-gui`` opens it."""
+
+import sys
+
+from .app.main import main
+
+sys.exit(main())
