@@ -60,3 +60,13 @@ def edited(data: dict, path: tuple, value: Any) -> dict:
     else:
         parent[path[-1]] = value
     return data
+
+
+def wait_for_result(qtbot, window, timeout: int = 60000) -> None:
+    """Wait until a window's session has sliced its current project, and the window is drawn."""
+    session = window.session
+    qtbot.waitUntil(
+        lambda: not session.busy and session.result is not None and not session.stale, timeout=timeout
+    )
+    window.repaint()
+    qtbot.wait(10)

@@ -15,7 +15,7 @@ import pyvista as pv
 from ..core.geometry import BlockGeometry, order_face_vertices
 from ..core.joint import Joint
 
-__all__ = ["block_mesh", "blocks_grid", "joint_polydata"]
+__all__ = ["block_mesh", "blocks_grid", "joint_polydata", "joint_segments_2d"]
 
 #: Relative tolerance (of the domain diagonal) for merging plane / box-edge intersections.
 _BOX_TOL = 1e-9
@@ -151,3 +151,20 @@ def joint_polydata(
     mesh.cell_data["joint"] = np.asarray(indices, dtype=np.int32)
     mesh.cell_data["kind"] = np.asarray(kinds, dtype=np.int8)
     return mesh
+
+
+def joint_segments_2d(
+    joints: Sequence[Joint], domain_lower: np.ndarray, domain_upper: np.ndarray
+) -> list[tuple[Joint, np.ndarray]]:
+    """Each 2-D joint as drawn: its segment, or its line clipped to the domain when persistent.
+
+    Returns ``(joint, ends)`` pairs, ``ends`` a ``(2, 2)`` array; a line missing the domain is left out.
+    """
+    lower = np.asarray(domain_lower, dtype=float)
+    upper = np.asarray(domain_upper, dtype=float)
+    drawn = []
+    for joint in joints:
+        ends = _plane_in_box(joint, lower, upper) if joint.extent is None else joint.extent.corners
+        if len(ends) >= 2:
+            drawn.append((joint, np.asarray(ends[:2], dtype=float)))
+    return drawn

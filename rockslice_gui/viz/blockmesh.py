@@ -1,0 +1,127 @@
+"""The blocks of one moment as one mesh: every face a polygon cell, tagged with its block (no Qt).
+
+VTK is slow with many actors (DESIGN.md section 9), so a view draws all the blocks alive after a
+step as one ``pyvista.PolyData``: each block's face loops (``BlockGeometry``) become polygon
+cells, with cell data ``block`` (the block's id), ``face`` (the face's index in the block) and
+``kind`` (the face's ``FaceKind``). Each block's arrays are built once and kept, so a new step
+or an explode factor only concatenates arrays: thousands of blocks in a few milliseconds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pyvista as pv
+
+from ..core.geometry import BlockGeometry
+from ..core.joint import FaceKind
+from ..core.shapes import BlockShapes
+
+__all__ = ["BlockSurfaces", "SurfaceArrays"]
+
+
+@dataclass(frozen=True)
+class _Pieces:
+    """One block's surface: points, the VTK polygon stream (indices local) and per-face tags."""
+
+    points: np.ndarray
+    stream: np.ndarray
+    is_index: np.ndarray
+    faces: np.ndarray
+    kinds: np.ndarray
+    centroid: np.ndarray
+
+
+@dataclass(frozen=True)
+class SurfaceArrays:
+    """Concatenated surfaces of several blocks, ready for ``pyvista.PolyData``."""
+
+    points: np.ndarray
+    polygons: np.ndarray
+    block: np.ndarray
+    face: np.ndarray
+    kind: np.ndarray
+
+    def polydata(self) -> pv.PolyData:
+        mesh = pv.PolyData(self.points, faces=self.polygons) if len(self.block) else pv.PolyData()
+        if len(self.block):
+            mesh.cell_data["block"] = self.block
+            mesh.cell_data["face"] = self.face
+            mesh.cell_data["kind"] = self.kind
+        return mesh
+
+
+def _points_3d(points: np.ndarray) -> np.ndarray:
+    return np.column_stack([points, np.zeros((len(points), 3 - points.shape[1]))])
+
+
+def _pieces(geometry: BlockGeometry, kinds: np.ndarray) -> _Pieces:
+    """The block's faces (3-D) or its one polygon at z = 0 (2-D) as polygon cells."""
+    if geometry.dimension == 2:
+        loops: Sequence[tuple[int, Sequence[int]]] = [(-1, geometry.polygon)]
+    else:
+        loops = geometry.face_loops
+    stream = np.concatenate([[len(loop), *loop] for _, loop in loops]).astype(np.int64)
+    is_index = np.ones(len(stream), dtype=bool)
+    position = 0
+    for _, loop in loops:
+        is_index[position] = False
+        position += len(loop) + 1
+    faces = np.array([face for face, _ in loops], dtype=np.int32)
+    face_kinds = np.array([kinds[f] if f >= 0 else FaceKind.DOMAIN for f in faces], dtype=np.int8)
+    return _Pieces(
+        _points_3d(geometry.vertices),
+        stream,
+        is_index,
+        faces,
+        face_kinds,
+        _points_3d(geometry.centroid[None, :])[0],
+    )
+
+
+class BlockSurfaces:
+    """The surfaces of a run's blocks, built per block on first use (from ``BlockShapes``)."""
+
+    def __init__(self, shapes: BlockShapes) -> None:
+        self.shapes = shapes
+        self._pieces: dict[int, _Pieces | None] = {}
+
+    def _of(self, block_id: int) -> _Pieces | None:
+        if block_id not in self._pieces:
+            geometry = self.shapes.geometry(block_id)
+            block = self.shapes.result.blocks[block_id]
+            self._pieces[block_id] = None if geometry is None else _pieces(geometry, block.faces.kinds)
+        return self._pieces[block_id]
+
+    def centroid(self, block_id: int) -> np.ndarray | None:
+        pieces = self._of(block_id)
+        return None if pieces is None else pieces.centroid
+
+    def arrays(
+        self, block_ids: Sequence[int], explode: float = 0.0, centre: np.ndarray | None = None
+    ) -> SurfaceArrays:
+        """The blocks' surfaces together; ``explode`` moves each block away from ``centre`` by that
+        fraction of its centroid's distance from it (an exploded view)."""
+        found = [(block_id, pieces) for block_id in block_ids if (pieces := self._of(block_id)) is not None]
+        if not found:
+            empty = np.empty(0, dtype=np.int64)
+            return SurfaceArrays(
+                np.empty((0, 3)), empty, empty, empty.astype(np.int32), empty.astype(np.int8)
+            )
+        point_counts = np.array([len(p.points) for _, p in found])
+        offsets = np.concatenate([[0], np.cumsum(point_counts)[:-1]])
+        points = np.vstack([p.points for _, p in found])
+        if explode and centre is not None:
+            shift = np.vstack([p.centroid for _, p in found]) - _points_3d(np.asarray(centre)[None, :])[0]
+            points = points + explode * np.repeat(shift, point_counts, axis=0)
+        streams = np.concatenate([p.stream for _, p in found])
+        lengths = np.array([len(p.stream) for _, p in found])
+        mask = np.concatenate([p.is_index for _, p in found])
+        polygons = streams + mask * np.repeat(offsets, lengths)
+        cells = np.array([len(p.faces) for _, p in found])
+        block = np.repeat(np.array([block_id for block_id, _ in found], dtype=np.int64), cells)
+        face = np.concatenate([p.faces for _, p in found])
+        kind = np.concatenate([p.kinds for _, p in found])
+        return SurfaceArrays(points, polygons, block, face, kind)

@@ -1,0 +1,106 @@
+"""Colours of blocks in the views: a stable colour per block, by cluster, or by volume (no Qt here).
+
+* ``block``: each block keeps one colour (from its id, so the same block has the same colour in
+  every step and every view); neighbours differ, and a cut block's children differ from it.
+* ``cluster``: blocks joined across construction faces share their cluster's colour
+  (section 3.4, Fig. 24c); blocks in no cluster are a light stone colour.
+* ``volume``: viridis over log10 of the volume, its range from the 2nd to the 98th percentile so
+  that one crumb of 1e-8 m³ (non-persistent Hudson has one) cannot flatten the scale.
+
+Boundary blocks (section 3.4) are grey in every scheme. Colours are ``uint8`` RGB rows.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+__all__ = [
+    "BOUNDARY_GREY",
+    "SCHEMES",
+    "block_colours",
+    "cluster_colours",
+    "hex_rgb",
+    "viridis",
+    "volume_colours",
+    "volume_range",
+]
+
+SCHEMES = ("block", "cluster", "volume")
+BOUNDARY_GREY = np.array([170, 170, 170], dtype=np.uint8)
+_STONE = np.array([222, 214, 198], dtype=np.uint8)
+
+# A qualitative palette of muted, light colours (ColorBrewer Set3 and Pastel1, reordered so that
+# consecutive ids differ strongly); black edges read well on every one of them.
+_BLOCK_PALETTE = np.array(
+    [
+        (141, 211, 199), (251, 128, 114), (128, 177, 211), (253, 180, 98), (179, 222, 105),
+        (252, 205, 229), (190, 186, 218), (255, 237, 111), (204, 235, 197), (217, 217, 217),
+        (188, 128, 189), (255, 255, 179), (222, 203, 228), (229, 216, 189), (179, 205, 227),
+        (254, 217, 166),
+    ],
+    dtype=np.uint8,
+)  # fmt: skip
+
+_CLUSTER_PALETTE = np.array(
+    [
+        (31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
+        (140, 86, 75), (227, 119, 194), (188, 189, 34), (23, 190, 207), (127, 127, 127),
+    ],
+    dtype=np.uint8,
+)  # fmt: skip
+
+# viridis at 9 evenly spaced points (matplotlib's values), interpolated linearly between them.
+_VIRIDIS = np.array(
+    [
+        (68, 1, 84), (71, 45, 123), (59, 82, 139), (44, 114, 142), (33, 145, 140),
+        (39, 173, 129), (92, 200, 99), (170, 220, 50), (253, 231, 37),
+    ],
+    dtype=float,
+)  # fmt: skip
+
+
+def hex_rgb(colour: str) -> np.ndarray:
+    """``"#1f77b4"`` as a ``uint8`` RGB row."""
+    return np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)], dtype=np.uint8)
+
+
+def block_colours(ids: Sequence[int] | np.ndarray) -> np.ndarray:
+    """Each block's own colour, from its id (a multiplicative hash, so near ids look different)."""
+    ids = np.asarray(ids, dtype=np.int64)
+    slots = (ids * 2654435761) % (2**32) % len(_BLOCK_PALETTE)
+    return _BLOCK_PALETTE[slots]
+
+
+def cluster_colours(clusters: Sequence[int | None]) -> np.ndarray:
+    """The colour of each block's cluster; stone for a block in none."""
+    rows = [_STONE if c is None else _CLUSTER_PALETTE[c % len(_CLUSTER_PALETTE)] for c in clusters]
+    return np.array(rows, dtype=np.uint8).reshape(-1, 3)
+
+
+def viridis(fraction: np.ndarray) -> np.ndarray:
+    """viridis at ``fraction`` in [0, 1] (clipped)."""
+    position = np.clip(np.asarray(fraction, dtype=float), 0.0, 1.0) * (len(_VIRIDIS) - 1)
+    low = np.minimum(position.astype(int), len(_VIRIDIS) - 2)
+    weight = (position - low)[..., None]
+    return np.rint(_VIRIDIS[low] * (1 - weight) + _VIRIDIS[low + 1] * weight).astype(np.uint8)
+
+
+def volume_range(volumes: np.ndarray) -> tuple[float, float]:
+    """The log10 volume range the scale spans: the 2nd to 98th percentile of the blocks'."""
+    logs = np.log10(np.maximum(np.asarray(volumes, dtype=float), np.finfo(float).tiny))
+    if logs.size == 0:
+        return 0.0, 1.0
+    low, high = np.percentile(logs, [2.0, 98.0])
+    if high - low < 1e-9:
+        low, high = low - 0.5, high + 0.5
+    return float(low), float(high)
+
+
+def volume_colours(volumes: np.ndarray, log_range: tuple[float, float] | None = None) -> np.ndarray:
+    """viridis over log10 volume; blocks outside the range take its end colours."""
+    volumes = np.asarray(volumes, dtype=float)
+    low, high = volume_range(volumes) if log_range is None else log_range
+    logs = np.log10(np.maximum(volumes, np.finfo(float).tiny))
+    return viridis((logs - low) / (high - low))

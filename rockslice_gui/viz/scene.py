@@ -1,0 +1,53 @@
+"""What a view draws at one step: the blocks alive after it, each with its colour (no Qt).
+
+Both block views (2-D and 3-D) ask ``Moment.of`` for the blocks to draw, so they always agree on
+which blocks exist after step k (``SliceResult.alive_after``, a filter, never a re-run) and on
+their colours.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.result import SliceResult
+from ..core.shapes import BlockShapes
+from .colours import BOUNDARY_GREY, block_colours, cluster_colours, volume_colours, volume_range
+
+__all__ = ["Moment"]
+
+
+@dataclass(frozen=True)
+class Moment:
+    """The blocks alive after ``step`` (``ids``, in id order, only those with a shape), their
+    ``colours`` (``uint8`` RGB rows) and ``volumes``; ``log_range`` is the volume scale's span."""
+
+    step: int
+    ids: np.ndarray
+    colours: np.ndarray
+    volumes: np.ndarray
+    log_range: tuple[float, float]
+
+    @classmethod
+    def of(cls, result: SliceResult, shapes: BlockShapes, step: int, scheme: str) -> Moment:
+        blocks = [b for b in result.alive_after(step) if shapes.geometry(b.id) is not None]
+        ids = np.array([b.id for b in blocks], dtype=np.int64)
+        volumes = np.array([shapes.geometry(b.id).volume for b in blocks], dtype=float)
+        log_range = volume_range(volumes)
+        if scheme == "volume":
+            colours = volume_colours(volumes, log_range)
+        elif scheme == "cluster":
+            colours = cluster_colours([b.cluster for b in blocks])
+        else:
+            colours = block_colours(ids)
+        boundary = np.array([b.boundary for b in blocks], dtype=bool)
+        colours = colours.reshape(-1, 3).copy()
+        colours[boundary] = BOUNDARY_GREY
+        return cls(step, ids, colours, volumes, log_range)
+
+    def colour_of(self, block_id: int) -> np.ndarray | None:
+        where = np.searchsorted(self.ids, block_id)
+        if where < len(self.ids) and self.ids[where] == block_id:
+            return self.colours[where]
+        return None
