@@ -1,0 +1,223 @@
+"""The open project, its history, its current slicing run and what is selected (DESIGN.md section 9).
+
+One ``Session`` owns the ``ProjectDocument``, its ``CommandStack``, the ``SliceRunner`` and the
+``Outcome`` shown, and tells the views through signals; no view talks to another. Every edit
+goes through ``edit``: a refused one is reported with the loader's message (``edit_refused``)
+and changes nothing; an accepted one re-slices in the background from the first step it changed.
+
+The step shown (``step``) is the one the views draw: "the blocks alive after step k". A new
+result keeps the step where the user left it, or shows the last step if that is where they were.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, replace
+
+from PySide6.QtCore import QObject, Signal
+
+from ..bundled import Sample
+from ..core.commands import Command, CommandStack
+from ..core.document import ProjectDocument
+from ..core.errors import InputError
+from ..core.progress import Progress
+from ..core.project import Project
+from ..core.result import SliceResult
+from ..core.shapes import BlockShapes
+from .runner import Outcome, SliceRunner
+
+__all__ = ["Selection", "Session"]
+
+
+@dataclass(frozen=True)
+class Selection:
+    """What the user picked: a joint set, an explicit or generated joint (its index), a block (its id)."""
+
+    joint_set: int | None = None
+    joint: int | None = None
+    block: int | None = None
+
+
+class Session(QObject):
+    """The state every view reads; see the module docstring."""
+
+    document_replaced = Signal()  # another project was opened or created
+    project_changed = Signal()  # the project was edited (or undone, redone)
+    history_changed = Signal()  # undo/redo availability or labels
+    modified_changed = Signal(bool)
+    edit_refused = Signal(str)  # the loader's one-line message
+    slicing_started = Signal()
+    slicing_progress = Signal(object)  # core.progress.Progress
+    slicing_cancelled = Signal()
+    slicing_failed = Signal(str)
+    outcome_changed = Signal()  # a new result (and shapes) to show
+    step_changed = Signal(int)
+    selection_changed = Signal()
+
+    def __init__(self, document: ProjectDocument | None = None, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.runner = SliceRunner(self)
+        self.runner.started.connect(lambda _: self.slicing_started.emit())
+        self.runner.progress.connect(self._on_progress)
+        self.runner.finished.connect(self._on_finished)
+        self.runner.cancelled.connect(self.slicing_cancelled)
+        self.runner.failed.connect(self.slicing_failed)
+        self.outcome: Outcome | None = None
+        self.step = 0
+        self.selection = Selection()
+        self.last_progress: Progress | None = None
+        self.stale = False  # the shown result is of an earlier version of the project
+        self._modified = False
+        self.document = document or ProjectDocument.new(3)
+        self.stack = CommandStack(self.document)
+        self._attach()
+
+    # ---- the project -----------------------------------------------------------------------
+    @property
+    def project(self) -> Project:
+        return self.document.project
+
+    @property
+    def result(self) -> SliceResult | None:
+        return None if self.outcome is None else self.outcome.run.result
+
+    @property
+    def shapes(self) -> BlockShapes | None:
+        return None if self.outcome is None else self.outcome.shapes
+
+    @property
+    def busy(self) -> bool:
+        return self.runner.busy
+
+    def replace_document(self, document: ProjectDocument) -> None:
+        """Show another project (opened, new or a sample) and slice it."""
+        self.runner.reset()
+        self.document = document
+        self.stack = CommandStack(document)
+        self.outcome = None
+        self.step = 0
+        self.selection = Selection()
+        self._attach()
+        self.document_replaced.emit()
+        self.outcome_changed.emit()
+        self.step_changed.emit(0)
+        self.selection_changed.emit()
+        self.reslice()
+
+    def open_file(self, path: str | os.PathLike[str]) -> None:
+        """Open a project file; a bad one raises the loader's ``InputError`` and changes nothing."""
+        self.replace_document(ProjectDocument.open(path))
+
+    def open_sample(self, sample: Sample) -> None:
+        """Open a bundled sample; saving it asks for a new file, so the sample is never overwritten."""
+        self.replace_document(ProjectDocument.open(sample.path, read_only=True))
+
+    def new_project(self, dimension: int) -> None:
+        self.replace_document(ProjectDocument.new(dimension))
+
+    def save(self, path: str | os.PathLike[str] | None = None) -> None:
+        """Save atomically (raises ``OSError`` and keeps the old file if writing fails)."""
+        self.document.save(path)
+
+    @property
+    def needs_path_to_save(self) -> bool:
+        return self.document.path is None or self.document.read_only
+
+    def _attach(self) -> None:
+        self.document.listeners.append(self._on_document_changed)
+        self.stack.listeners.append(self.history_changed.emit)
+        self._modified = self.document.modified
+        self.modified_changed.emit(self._modified)
+        self.history_changed.emit()
+
+    def _on_document_changed(self) -> None:
+        if self.document.modified != self._modified:
+            self._modified = self.document.modified
+            self.modified_changed.emit(self._modified)
+
+    # ---- editing ---------------------------------------------------------------------------
+    def edit(self, command: Command, supersede: bool = True) -> bool:
+        """Make an edit and re-slice; ``False`` (and ``edit_refused``) if the project would be invalid.
+
+        ``supersede=False`` is for continuous gestures (a pole drag): the running slice is not
+        cancelled, and only the newest waiting request survives.
+        """
+        try:
+            self.stack.do(command)
+        except InputError as error:
+            self.edit_refused.emit(str(error))
+            return False
+        self._after_edit(supersede)
+        return True
+
+    def end_gesture(self) -> None:
+        """A drag ended: the next edit is a new undo step."""
+        self.stack.seal()
+
+    def undo(self) -> None:
+        if self.stack.can_undo:
+            self.stack.undo()
+            self._after_edit(True)
+
+    def redo(self) -> None:
+        if self.stack.can_redo:
+            self.stack.redo()
+            self._after_edit(True)
+
+    def _after_edit(self, supersede: bool) -> None:
+        self.project_changed.emit()
+        self._clamp_selection()
+        self.reslice(supersede)
+
+    def _clamp_selection(self) -> None:
+        sets, joints = len(self.project.joint_sets), len(self.project.joints)
+        selection = self.selection
+        if selection.joint_set is not None and selection.joint_set >= sets:
+            selection = replace(selection, joint_set=None)
+        if selection.joint is not None and selection.joint >= joints:
+            selection = replace(selection, joint=None)
+        if selection != self.selection:
+            self.selection = selection
+            self.selection_changed.emit()
+
+    # ---- slicing ---------------------------------------------------------------------------
+    def reslice(self, supersede: bool = True) -> None:
+        """Slice the current project in the background (from the first step it changed)."""
+        self.stale = True
+        self.runner.request(self.project, supersede)
+
+    def cancel(self) -> None:
+        self.runner.cancel()
+
+    def _on_progress(self, progress: Progress) -> None:
+        self.last_progress = progress
+        self.slicing_progress.emit(progress)
+
+    def _on_finished(self, outcome: Outcome) -> None:
+        previous = self.result
+        at_end = previous is None or self.step >= previous.last_step
+        self.outcome = outcome
+        self.stale = outcome.run.project is not self.project
+        last = outcome.run.result.last_step
+        self.step = last if at_end else min(self.step, last)
+        if self.selection.block is not None and self.selection.block >= len(outcome.run.result.blocks):
+            self.selection = replace(self.selection, block=None)
+        self.outcome_changed.emit()
+        self.step_changed.emit(self.step)
+
+    # ---- the step shown and the selection ----------------------------------------------------
+    def set_step(self, step: int) -> None:
+        result = self.result
+        if result is None:
+            return
+        step = max(0, min(int(step), result.last_step))
+        if step != self.step:
+            self.step = step
+            self.step_changed.emit(step)
+
+    def select(self, **changes: int | None) -> None:
+        """Change the selection: ``select(joint_set=2)``, ``select(block=None)``."""
+        selection = replace(self.selection, **changes)
+        if selection != self.selection:
+            self.selection = selection
+            self.selection_changed.emit()
