@@ -1,0 +1,104 @@
+"""The picked block: its measures and the faces (and so the joints) that made it.
+
+Shown for the block the session has selected, as it is after the session's step: volume (area
+in 2-D), inscribed radius (Eq. 18), bounding radius (Eq. 17), aspect ratio, whether it is a
+boundary block or in a cluster, the step it was born and the joints whose faces bound it.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import QFormLayout, QLabel, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
+
+from ..bundled import explain
+from ..core.joint import FaceKind
+from ..core.lp import LPSolver
+from .joint_table import joint_names
+
+__all__ = ["BlockInfo"]
+
+_ROWS = (
+    ("block", "Block"),
+    ("volume", "Volume"),
+    ("inscribed radius", "Inscribed radius"),
+    ("bounding radius", "Bounding radius"),
+    ("aspect", "Aspect ratio"),
+    ("born", "Made at step"),
+    ("boundary block", "Boundary block"),
+    ("cluster", "Cluster"),
+)
+
+
+class BlockInfo(QWidget):
+    """Details of the session's selected block."""
+
+    def __init__(self, session, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.session = session
+        layout = QVBoxLayout(self)
+        form = QFormLayout()
+        self.values: dict[str, QLabel] = {}
+        for term, title in _ROWS:
+            label = QLabel(title)
+            label.setToolTip(explain(term))
+            value = QLabel("—")
+            value.setToolTip(explain(term))
+            form.addRow(label, value)
+            self.values[term] = value
+        layout.addLayout(form)
+        self.faces = QTreeWidget()
+        self.faces.setHeaderLabels(["Face", "Kind", "Joint", "Friction", "Redundant"])
+        self.faces.setRootIsDecorated(False)
+        self.faces.setToolTip(explain("face"))
+        layout.addWidget(self.faces, 1)
+        self._solver: LPSolver | None = None
+        session.selection_changed.connect(self.refresh)
+        session.outcome_changed.connect(self.refresh)
+        session.step_changed.connect(lambda _: self.refresh())
+        self.refresh()
+
+    def refresh(self) -> None:
+        session = self.session
+        result, shapes, block_id = session.result, session.shapes, session.selection.block
+        self.faces.clear()
+        if result is None or block_id is None or block_id >= len(result.blocks):
+            for value in self.values.values():
+                value.setText("—")
+            self.values["block"].setText("none picked: click a block")
+            return
+        block = result.blocks[block_id]
+        geometry = shapes.geometry(block_id)
+        dimension = result.dimension
+        unit = "m³" if dimension == 3 else "m²"
+        alive = block.alive_after(session.step)
+        self.values["block"].setText(f"{block_id}" + ("" if alive else " (not alive at this step)"))
+        self.values["volume"].setText("—" if geometry is None else f"{geometry.volume:.4g} {unit}")
+        measures = block.measures
+        if measures is None:
+            if self._solver is None or self._solver.tolerances is not result.tolerances:
+                self._solver = LPSolver(result.tolerances)
+            measures = self._solver.measures(block.faces)  # Eq. 18 and Eq. 17 on demand
+        self.values["inscribed radius"].setText(
+            f"{measures.inscribed_radius:.4g} m (diameter {2 * measures.inscribed_radius:.4g} m)"
+        )
+        self.values["bounding radius"].setText(f"{measures.sphere_radius:.4g} m")
+        ratio = (
+            measures.sphere_radius / measures.inscribed_radius
+            if measures.inscribed_radius > 0
+            else float("inf")
+        )
+        self.values["aspect"].setText(f"{ratio:.3g}")
+        parent = "" if block.parent is None else f", cut from block {block.parent}"
+        self.values["born"].setText(f"{block.born}{parent}")
+        self.values["boundary block"].setText("yes (never cut again)" if block.boundary else "no")
+        self.values["cluster"].setText("—" if block.cluster is None else str(block.cluster))
+        names = joint_names(session.project) if len(result.joints) == len(session.project.joints) else []
+        faces = block.faces
+        for face in range(len(faces)):
+            joint = int(faces.joints[face])
+            name = "domain" if joint < 0 else (names[joint] if joint < len(names) else f"#{joint + 1}")
+            redundant = "—" if block.redundant is None else ("yes" if block.redundant[face] else "no")
+            kind = FaceKind(int(faces.kinds[face])).label
+            item = QTreeWidgetItem([str(face), kind, name, f"{faces.friction[face]:g}°", redundant])
+            self.faces.addTopLevelItem(item)
+        for column in range(5):
+            self.faces.resizeColumnToContents(column)

@@ -1,0 +1,276 @@
+"""The joints table: the project's explicit joints (editable), then the joints its sets generated.
+
+Explicit joints are the file's ``joints``, edited in place like the joint sets (every value
+checked by the file loader, every edit undoable). Generated joints are shown read-only, tinted
+with their set's colour: to change them, edit their set. Row ``i`` is joint ``i`` of the project
+(``Project.joints``), the index the step log names joints by.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt
+from PySide6.QtGui import QColor
+
+from ..bundled import explain
+from ..core import edits
+from ..core.commands import ABSENT, Command
+from ..core.document import ProjectDocument
+from ..core.joint import Joint
+from ..core.project import Project
+from .editors import kind_choice, kind_fields
+
+__all__ = ["JointTableModel", "extent_text", "joint_names"]
+
+_Index = QModelIndex | QPersistentModelIndex
+_NEUTRAL = "#7f7f7f"
+
+
+def joint_names(project: Project) -> list[str]:
+    """How the window names each joint: ``"J3"`` (explicit joint 3), ``"B-4"`` (set B's 4th joint)."""
+    names = [f"J{i + 1}" for i in range(project.explicit_count)]
+    counts: dict[int, int] = {}
+    for joint in project.generated_joints:
+        counts[joint.joint_set] = counts.get(joint.joint_set, 0) + 1
+        names.append(f"{project.joint_sets[joint.joint_set].name}-{counts[joint.joint_set]}")
+    return names
+
+
+def extent_text(extent: dict[str, Any] | None) -> str:
+    """``"persistent"``, ``"square 4 m"``, ``"rectangle 6 × 2 m"``, ``"8-gon r 3 m"``, ``"segment 5 m"``."""
+    if extent is None:
+        return "persistent"
+    if "shape" not in extent:
+        return f"segment {extent['length']:g} m"
+    if extent["shape"] == "square":
+        return f"square {extent['length']:g} m"
+    if extent["shape"] == "rectangle":
+        return f"rectangle {extent['length']:g} × {extent['width']:g} m"
+    return f"{extent['sides']}-gon r {extent['radius']:g} m"
+
+
+def _kind_text(joint: Joint) -> str:
+    return kind_choice(joint.kind, joint.boundary_side)
+
+
+@dataclass(frozen=True)
+class _Column:
+    key: str
+    title: str
+    term: str
+    editor: str
+    shows: Callable[[Joint, Project], str]
+    starts: Callable[[Joint, Project], Any]
+    makes: Callable[[ProjectDocument, int, Any], Command] | None
+
+
+def _field(key: str | tuple) -> Callable[[ProjectDocument, int, Any], Command]:
+    def make(document: ProjectDocument, row: int, value: Any) -> Command:
+        return edits.set_joint_field(document, row, key, ABSENT if value in (None, "") else value)
+
+    return make
+
+
+def _set_kind(document: ProjectDocument, row: int, value: str) -> Command:
+    return edits.set_joint_fields(document, row, kind_fields(value))
+
+
+_NAMES: dict[int, tuple[Project, list[str]]] = {}
+
+
+def _name(joint: Joint, project: Project) -> str:
+    """``joint_names``, computed once per project (the table asks for every visible row)."""
+    cached = _NAMES.get(id(project))
+    if cached is None or cached[0] is not project:
+        _NAMES.clear()
+        cached = _NAMES[id(project)] = (project, joint_names(project))
+    return cached[1][joint.index]
+
+
+def _set_label(joint: Joint, project: Project) -> str:
+    if joint.joint_set is None:
+        return ""
+    if joint.joint_set < len(project.joint_sets):
+        return project.joint_sets[joint.joint_set].name
+    return str(project.raw["joints"][joint.index].get("set", joint.joint_set))
+
+
+def _columns(dimension: int) -> tuple[_Column, ...]:
+    axes = ("x (N)", "y (E)", "z (down)") if dimension == 3 else ("x", "y")
+    if dimension == 3:
+        orientation = (
+            _Column(
+                "dip",
+                "Dip",
+                "dip",
+                "dip",
+                lambda j, p: f"{j.orientation['dip']:.4g}°",
+                lambda j, p: j.orientation["dip"],
+                _field("dip"),
+            ),
+            _Column(
+                "dip_direction",
+                "Dip dir.",
+                "dip direction",
+                "azimuth",
+                lambda j, p: f"{j.orientation['dip_direction']:.4g}°",
+                lambda j, p: j.orientation["dip_direction"],
+                _field("dip_direction"),
+            ),
+        )
+    else:
+        orientation = (
+            _Column(
+                "angle",
+                "Angle",
+                "angle",
+                "angle",
+                lambda j, p: f"{j.orientation['angle']:.4g}°",
+                lambda j, p: j.orientation["angle"],
+                _field("angle"),
+            ),
+        )
+    point = tuple(
+        _Column(
+            f"point{axis}",
+            title,
+            "point",
+            "coordinate",
+            lambda j, p, a=axis: f"{j.centre[a]:.4g}",
+            lambda j, p, a=axis: float(j.centre[a]),
+            _field(("point", axis)),
+        )
+        for axis, title in enumerate(axes)
+    )
+    return (
+        _Column("name", "Joint", "joint", "none", _name, _name, None),
+        _Column("set", "Set", "set", "text", _set_label, _set_label, _field("set")),
+        _Column(
+            "kind", "Kind", "kind", "kind", lambda j, p: _kind_text(j), lambda j, p: _kind_text(j), _set_kind
+        ),
+        *orientation,
+        *point,
+        _Column(
+            "extent",
+            "Extent",
+            "extent",
+            "extent",
+            lambda j, p: extent_text(None if j.extent is None else j.extent.description),
+            lambda j, p: None if j.extent is None else dict(j.extent.description),
+            _field("extent"),
+        ),
+        _Column(
+            "friction",
+            "Friction",
+            "friction",
+            "friction",
+            lambda j, p: f"{j.friction:g}°",
+            lambda j, p: j.friction,
+            _field("friction"),
+        ),
+        _Column(
+            "cohesion",
+            "Cohesion",
+            "cohesion",
+            "cohesion",
+            lambda j, p: f"{j.cohesion:g}",
+            lambda j, p: j.cohesion,
+            _field("cohesion"),
+        ),
+    )
+
+
+class JointTableModel(QAbstractTableModel):
+    """Every joint of ``session``'s project: explicit ones editable, generated ones read-only."""
+
+    def __init__(self, session, parent=None) -> None:  # session: app.session.Session
+        super().__init__(parent)
+        self.session = session
+        self.columns = _columns(session.project.dimension)
+        self._rows = len(session.project.joints)
+        session.document_replaced.connect(self._reset)
+        session.project_changed.connect(self._refresh)
+
+    def rowCount(self, parent: _Index = QModelIndex()) -> int:  # noqa: B008 (Qt's default argument)
+        return 0 if parent.isValid() else self._rows
+
+    def columnCount(self, parent: _Index = QModelIndex()) -> int:  # noqa: B008
+        return 0 if parent.isValid() else len(self.columns)
+
+    def column(self, key: str) -> int:
+        return next(i for i, column in enumerate(self.columns) if column.key == key)
+
+    def is_explicit(self, row: int) -> bool:
+        return row < self.session.project.explicit_count
+
+    def _colour(self, joint: Joint) -> str:
+        sets = self.session.project.joint_sets
+        if joint.joint_set is not None and joint.joint_set < len(sets):
+            return sets[joint.joint_set].colour
+        return _NEUTRAL
+
+    def data(self, index: _Index, role: int = Qt.ItemDataRole.DisplayRole) -> Any:
+        if not index.isValid() or not 0 <= index.row() < self._rows:
+            return None
+        project = self.session.project
+        joint = project.joints[index.row()]
+        column = self.columns[index.column()]
+        if role == Qt.ItemDataRole.DisplayRole:
+            return column.shows(joint, project)
+        if role == Qt.ItemDataRole.EditRole:
+            return column.starts(joint, project)
+        if role == Qt.ItemDataRole.DecorationRole and column.key == "name":
+            return QColor(self._colour(joint))
+        if role == Qt.ItemDataRole.BackgroundRole and not self.is_explicit(index.row()):
+            tint = QColor(self._colour(joint))
+            tint.setAlpha(40)
+            return tint
+        if role == Qt.ItemDataRole.ForegroundRole and not self.is_explicit(index.row()):
+            return QColor("#444444")
+        if role == Qt.ItemDataRole.ToolTipRole:
+            if not self.is_explicit(index.row()):
+                return f"Generated by set {_set_label(joint, project)}: edit the set to change it."
+            return explain(column.term)
+        return None
+
+    def headerData(
+        self, section: int, orientation: Qt.Orientation, role: int = Qt.ItemDataRole.DisplayRole
+    ) -> Any:
+        if orientation == Qt.Orientation.Horizontal and 0 <= section < len(self.columns):
+            if role == Qt.ItemDataRole.DisplayRole:
+                return self.columns[section].title
+            if role == Qt.ItemDataRole.ToolTipRole:
+                return explain(self.columns[section].term)
+        return None
+
+    def flags(self, index: _Index) -> Qt.ItemFlag:
+        if not index.isValid():
+            return Qt.ItemFlag.NoItemFlags
+        flags = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
+        if self.is_explicit(index.row()) and self.columns[index.column()].makes is not None:
+            flags |= Qt.ItemFlag.ItemIsEditable
+        return flags
+
+    def setData(self, index: _Index, value: Any, role: int = Qt.ItemDataRole.EditRole) -> bool:
+        if role != Qt.ItemDataRole.EditRole or not (self.flags(index) & Qt.ItemFlag.ItemIsEditable):
+            return False
+        if value == self.data(index, Qt.ItemDataRole.EditRole):
+            return True
+        make = self.columns[index.column()].makes
+        return self.session.edit(make(self.session.document, index.row(), value))
+
+    def _reset(self) -> None:
+        self.beginResetModel()
+        self.columns = _columns(self.session.project.dimension)
+        self._rows = len(self.session.project.joints)
+        self.endResetModel()
+
+    def _refresh(self) -> None:
+        rows = len(self.session.project.joints)
+        if rows != self._rows:
+            self._reset()
+        elif rows:
+            self.dataChanged.emit(self.index(0, 0), self.index(rows - 1, len(self.columns) - 1))

@@ -1,0 +1,313 @@
+"""The 3-D view: the blocks alive after the session's step, drawn with VTK through pyvistaqt.
+
+All blocks are one mesh (``viz.blockmesh``) with colours as cell data, redrawn by swapping its
+arrays, never by adding actors; edges drawn, the domain's outline, the joints as translucent
+polygons (planes clipped to the domain in persistent mode), construction faces outlined in red
+dots (Fig. 24), boundary blocks grey. z points down (DESIGN.md section 3), so the camera's "up"
+is -z: the ground surface is at the top of the picture. A click picks a block; the session's
+selection is outlined.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pyvista as pv
+import vtk
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtWidgets import QVBoxLayout, QWidget
+from pyvistaqt import QtInteractor
+
+from ..core.joint import FaceKind
+from ..viz.blockmesh import BlockSurfaces
+from ..viz.colours import hex_rgb
+from ..viz.dashes import dash_segments
+from ..viz.meshes import joint_polydata
+from ..viz.scene import Moment
+from .view_options import ViewOptions
+
+__all__ = ["BlockView3D"]
+
+_DOWN = np.array([0.0, 0.0, -1.0])  # z points down: the camera's up is -z
+_CLIP_NORMALS = {"north": (1.0, 0.0, 0.0), "east": (0.0, 1.0, 0.0), "depth": (0.0, 0.0, 1.0)}
+_SELECTED = "#e6007e"
+_CONSTRUCTION = "#d62728"
+
+
+class BlockView3D(QWidget):
+    """The session's blocks at its current step, in 3-D."""
+
+    def __init__(self, session, options: ViewOptions, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.session = session
+        self.options = options
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        self.plotter = QtInteractor(self, auto_update=False)
+        layout.addWidget(self.plotter.interactor)
+        self.plotter.set_background("white")
+        self.plotter.add_axes(xlabel="N", ylabel="E", zlabel="Down", line_width=3)
+        self.blocks_mesh = pv.PolyData()
+        self.moment: Moment | None = None
+        self._surfaces: BlockSurfaces | None = None
+        self._blocks_actor = None
+        self._scheme_shown: str | None = None
+        self._press: QPoint | None = None
+        self._camera_set = False
+        self._clip_plane = vtk.vtkPlane()
+        self.plotter.interactor.installEventFilter(self)
+        session.outcome_changed.connect(self._new_outcome)
+        session.step_changed.connect(lambda _: self.refresh())
+        session.selection_changed.connect(self._draw_selection)
+        session.document_replaced.connect(self._new_document)
+        options.changed.connect(self.refresh)
+
+    # ---- drawing ---------------------------------------------------------------------------
+    def _new_document(self) -> None:
+        self._camera_set = False
+
+    def _new_outcome(self) -> None:
+        shapes = self.session.shapes
+        self._surfaces = None if shapes is None else BlockSurfaces(shapes)
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Redraw everything for the session's step and the view options, then render once."""
+        session = self.session
+        project = session.project
+        plotter = self.plotter
+        if session.result is None or self._surfaces is None or session.result.dimension != 3:
+            self.moment = None
+            self.blocks_mesh.copy_from(pv.PolyData())
+            plotter.render()
+            return
+        options = self.options
+        self.moment = Moment.of(session.result, session.shapes, session.step, options.colour_by)
+        centre = (project.domain_lower + project.domain_upper) / 2.0
+        arrays = self._surfaces.arrays(self.moment.ids, options.explode, centre)
+        mesh = arrays.polydata()
+        if len(arrays.block):
+            where = np.searchsorted(self.moment.ids, arrays.block)
+            mesh.cell_data["rgb"] = self.moment.colours[where]
+            if options.colour_by == "volume":
+                mesh.cell_data["log10 volume"] = np.log10(np.maximum(self.moment.volumes[where], 1e-300))
+        self._show_blocks(mesh)
+        self._draw_outline()
+        self._draw_joints()
+        self._draw_construction(arrays)
+        self._apply_clip()
+        self._draw_selection(render=False)
+        if not self._camera_set:
+            self.view_iso(render=False)
+            self._camera_set = True
+        plotter.render()
+
+    def _show_blocks(self, mesh: pv.PolyData) -> None:
+        """Swap the blocks' arrays into the one actor; re-add it only when the colour scheme changes."""
+        scheme = self.options.colour_by
+        if self._blocks_actor is not None and scheme == self._scheme_shown and mesh.n_cells:
+            self.blocks_mesh.copy_from(mesh, deep=False)
+            if scheme == "volume":
+                self._blocks_actor.mapper.scalar_range = self.moment.log_range
+            return
+        self.plotter.remove_actor("blocks")
+        if self.plotter.scalar_bars:
+            self.plotter.remove_scalar_bar()
+        self.blocks_mesh = mesh
+        self._scheme_shown = scheme
+        if not mesh.n_cells:
+            self._blocks_actor = None
+            return
+        common = {
+            "name": "blocks",
+            "show_edges": True,
+            "edge_color": "#303030",
+            "line_width": 1,
+            "reset_camera": False,
+        }
+        if scheme == "volume":
+            self._blocks_actor = self.plotter.add_mesh(
+                mesh,
+                scalars="log10 volume",
+                cmap="viridis",
+                clim=self.moment.log_range,
+                scalar_bar_args={
+                    "title": "log10 volume (m³)",
+                    "vertical": True,
+                    "position_x": 0.88,
+                    "position_y": 0.25,
+                },
+                **common,
+            )
+        else:
+            self._blocks_actor = self.plotter.add_mesh(
+                mesh, scalars="rgb", rgb=True, show_scalar_bar=False, **common
+            )
+
+    def _draw_outline(self) -> None:
+        project = self.session.project
+        bounds = [v for axis in range(3) for v in (project.domain_lower[axis], project.domain_upper[axis])]
+        self.plotter.add_mesh(
+            pv.Box(bounds).outline(), color="#555555", line_width=2, name="domain", reset_camera=False
+        )
+
+    def _draw_joints(self) -> None:
+        self.plotter.remove_actor("joints")
+        result = self.session.result
+        if not self.options.show_joints or result is None:
+            return
+        joints = result.joints
+        if not result.settings.uses_extents:
+            joints = tuple(replace(joint, extent=None) for joint in joints)
+        project = self.session.project
+        mesh = joint_polydata(joints, project.domain_lower, project.domain_upper)
+        if not mesh.n_cells:
+            return
+        mesh.cell_data["rgb"] = np.array(
+            [self._joint_colour(index) for index in mesh.cell_data["joint"]], dtype=np.uint8
+        )
+        self.plotter.add_mesh(
+            mesh,
+            scalars="rgb",
+            rgb=True,
+            opacity=0.25,
+            name="joints",
+            show_scalar_bar=False,
+            reset_camera=False,
+        )
+
+    def _joint_colour(self, index: int) -> np.ndarray:
+        project = self.session.project
+        joint = project.joints[index] if index < len(project.joints) else None
+        if joint is not None and joint.joint_set is not None and joint.joint_set < len(project.joint_sets):
+            return hex_rgb(project.joint_sets[joint.joint_set].colour)
+        return np.array([90, 90, 90], dtype=np.uint8)
+
+    def _draw_construction(self, arrays) -> None:
+        """Construction faces (section 3.4) as red dotted outlines, like the paper's Fig. 24."""
+        self.plotter.remove_actor("construction")
+        cells = np.flatnonzero(arrays.kind == FaceKind.CONSTRUCTION)
+        if not len(cells):
+            return
+        project = self.session.project
+        dot = float(np.linalg.norm(project.domain_upper - project.domain_lower)) / 200.0
+        polygons = arrays.polygons
+        segments = []
+        position, cell = 0, 0
+        wanted = set(cells.tolist())
+        while position < len(polygons):
+            count = int(polygons[position])
+            if cell in wanted:
+                loop = arrays.points[polygons[position + 1 : position + 1 + count]]
+                segments.append(dash_segments(loop, dot, dot, closed=True))
+            position += count + 1
+            cell += 1
+        lines = np.concatenate(segments)
+        points = lines.reshape(-1, 3)
+        connectivity = np.column_stack(
+            [np.full(len(lines), 2), np.arange(0, 2 * len(lines)).reshape(-1, 2)]
+        ).ravel()
+        self.plotter.add_mesh(
+            pv.PolyData(points, lines=connectivity),
+            color=_CONSTRUCTION,
+            line_width=3,
+            name="construction",
+            reset_camera=False,
+        )
+
+    def _apply_clip(self) -> None:
+        mapper = None if self._blocks_actor is None else self._blocks_actor.mapper
+        if mapper is None:
+            return
+        mapper.RemoveAllClippingPlanes()
+        axis = self.options.clip_axis
+        if axis == "off":
+            return
+        project = self.session.project
+        index = ("north", "east", "depth").index(axis)
+        at = project.domain_lower[index] + self.options.clip_at * (
+            project.domain_upper[index] - project.domain_lower[index]
+        )
+        origin = np.array(project.domain_lower, dtype=float)
+        origin[index] = at
+        self._clip_plane.SetOrigin(*origin)
+        self._clip_plane.SetNormal(*(-np.array(_CLIP_NORMALS[axis])))  # keep what is below `at`
+        mapper.AddClippingPlane(self._clip_plane)
+
+    def _draw_selection(self, render: bool = True) -> None:
+        self.plotter.remove_actor("selection")
+        block = self.session.selection.block
+        if block is not None and self.blocks_mesh.n_cells and "block" in self.blocks_mesh.cell_data:
+            cells = np.flatnonzero(self.blocks_mesh.cell_data["block"] == block)
+            if len(cells):
+                outline = self.blocks_mesh.extract_cells(cells).extract_feature_edges(
+                    boundary_edges=True, feature_edges=False, manifold_edges=True, non_manifold_edges=True
+                )
+                self.plotter.add_mesh(
+                    outline, color=_SELECTED, line_width=5, name="selection", reset_camera=False
+                )
+        if render:
+            self.plotter.render()
+
+    # ---- standard views (x North, y East, z down) ------------------------------------------------
+    def _look(self, direction: np.ndarray, up: np.ndarray, render: bool) -> None:
+        project = self.session.project
+        centre = (project.domain_lower + project.domain_upper) / 2.0
+        distance = 2.5 * float(np.linalg.norm(project.domain_upper - project.domain_lower))
+        camera = self.plotter.camera
+        camera.focal_point = tuple(centre)
+        camera.position = tuple(centre - distance * direction / np.linalg.norm(direction))
+        camera.up = tuple(up)
+        self.plotter.reset_camera(render=False)
+        if render:
+            self.plotter.render()
+
+    def view_plan(self, render: bool = True) -> None:
+        """Plan view: looking down (+z) from above, North up, East to the right."""
+        self._look(np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]), render)
+
+    def view_north(self, render: bool = True) -> None:
+        """A section looking North, East to the right, the surface up."""
+        self._look(np.array([1.0, 0.0, 0.0]), _DOWN, render)
+
+    def view_east(self, render: bool = True) -> None:
+        """A section looking East, North to the left, the surface up."""
+        self._look(np.array([0.0, 1.0, 0.0]), _DOWN, render)
+
+    def view_iso(self, render: bool = True) -> None:
+        """From above the south-west corner, the surface up."""
+        self._look(np.array([1.0, 0.6, 0.8]), _DOWN, render)
+
+    # ---- picking ---------------------------------------------------------------------------
+    def eventFilter(self, watched, event) -> bool:
+        if watched is self.plotter.interactor:
+            kind = event.type()
+            if kind == event.Type.MouseButtonPress and event.button() == Qt.MouseButton.LeftButton:
+                self._press = event.position().toPoint()
+            elif kind == event.Type.MouseButtonRelease and event.button() == Qt.MouseButton.LeftButton:
+                press, self._press = self._press, None
+                release = event.position().toPoint()
+                if press is not None and (press - release).manhattanLength() <= 3:
+                    self.session.select(block=self.block_at(release))
+        return False
+
+    def block_at(self, point: QPoint) -> int | None:
+        """The block drawn at a widget pixel, or ``None``."""
+        if self._blocks_actor is None:
+            return None
+        ratio = self.plotter.interactor.devicePixelRatioF()
+        height = self.plotter.interactor.height()
+        picker = vtk.vtkCellPicker()
+        picker.SetTolerance(0.0005)
+        picker.PickFromListOn()
+        picker.AddPickList(self._blocks_actor)
+        picker.Pick(point.x() * ratio, (height - point.y()) * ratio, 0, self.plotter.renderer)
+        cell = picker.GetCellId()
+        if cell < 0:
+            return None
+        return int(self.blocks_mesh.cell_data["block"][cell])
+
+    def close_view(self) -> None:
+        """Release VTK's window (pyvistaqt needs an explicit close)."""
+        self.plotter.close()

@@ -1,0 +1,43 @@
+"""How the block views draw: colour scheme, joints, exploded view, section clip (shared state).
+
+The window's view toolbar sets these; the 2-D and the 3-D view both read them, so switching
+between projects keeps the lecturer's choices.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QObject, Signal
+
+from ..viz.colours import SCHEMES
+
+__all__ = ["CLIP_AXES", "ViewOptions"]
+
+CLIP_AXES = ("off", "north", "east", "depth")
+"""The 3-D view's section clip: off, or keep the blocks south of / west of / above a plane."""
+
+
+class ViewOptions(QObject):
+    """``colour_by`` (one of ``SCHEMES``), ``show_joints``, ``explode`` (0-1), ``clip_axis`` and
+    ``clip_at`` (0-1)."""
+
+    changed = Signal()
+
+    def __init__(self, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.colour_by = "block"
+        self.show_joints = False
+        self.explode = 0.0
+        self.clip_axis = "off"
+        self.clip_at = 0.5
+
+    def set(self, **values: object) -> None:
+        """Change some options (``set(colour_by="volume")``) and tell the views once."""
+        for name, value in values.items():
+            if not hasattr(self, name):
+                raise AttributeError(f"no view option {name!r}")
+            if name == "colour_by" and value not in SCHEMES:
+                raise ValueError(f"unknown colour scheme {value!r}; expected one of {', '.join(SCHEMES)}")
+            if name == "clip_axis" and value not in CLIP_AXES:
+                raise ValueError(f"unknown clip {value!r}; expected one of {', '.join(CLIP_AXES)}")
+            setattr(self, name, value)
+        self.changed.emit()
