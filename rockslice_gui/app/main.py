@@ -1,0 +1,140 @@
+"""``rockslice-gui``: the window (DESIGN.md section 4).
+
+``rockslice-gui [PROJECT] [--mode M] [--step K] [--screenshot OUT.png [--size WxH]]`` opens the
+window on PROJECT (on the bundled 3-D classroom sample when none is given). With ``--screenshot``
+it slices, renders, writes the PNG and exits 0, for documentation and handouts (it needs a
+display: run it under ``xvfb-run`` on a machine without one). A project the loader refuses
+exits 2 with its one-line message; a picture that cannot be written exits 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from PySide6.QtCore import QEventLoop, QTimer
+from PySide6.QtGui import QIcon
+from PySide6.QtWidgets import QApplication
+
+from .. import __version__
+from ..bundled import DEFAULT_SAMPLE, bundled_folder, resource
+from ..core import edits
+from ..core.document import ProjectDocument
+from ..core.errors import InputError
+from ..core.settings import MODES
+from .mainwindow import APP_NAME, MainWindow
+from .session import Session
+
+__all__ = ["application", "build_parser", "main", "wait_for_slicing"]
+
+PROGRAM = "rockslice-gui"
+_EXIT_BAD_INPUT = 2
+_EXIT_WRITE_FAILED = 1
+
+
+def _size(text: str) -> tuple[int, int]:
+    match = re.fullmatch(r"(\d+)x(\d+)", text)
+    if not match or min(int(match[1]), int(match[2])) < 200:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a size WIDTHxHEIGHT of at least 200x200")
+    return int(match[1]), int(match[2])
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=PROGRAM,
+        description="The rock slicing method of Boon, Houlsby & Utili, step by step, in a window.",
+    )
+    parser.add_argument(
+        "project", nargs="?", metavar="PROJECT", help="a *.rockslice.json project (default: a sample)"
+    )
+    parser.add_argument("--mode", choices=MODES, help="slice in this mode instead of the project's")
+    parser.add_argument("--step", type=int, metavar="K", help="show the blocks alive after step K")
+    parser.add_argument("--screenshot", metavar="OUT.png", help="write a picture of the window and exit")
+    parser.add_argument(
+        "--size", type=_size, default=(1600, 1000), metavar="WxH", help="window size (1600x1000)"
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    return parser
+
+
+def application(argv: Sequence[str] | None = None) -> QApplication:
+    """The QApplication (made once), with the program's name, style and stylesheet."""
+    app = QApplication.instance()
+    if app is None:
+        app = QApplication(list(argv or [PROGRAM]))
+    app.setApplicationName(APP_NAME)
+    app.setOrganizationName(APP_NAME)
+    app.setStyle("Fusion")
+    app.setStyleSheet(resource("style.qss").read_text(encoding="utf-8"))
+    app.setWindowIcon(QIcon(str(resource("icons", "rockslice.svg"))))
+    return app
+
+
+def wait_for_slicing(session: Session) -> None:
+    """Run the event loop until the session's slicing is done (a result, a failure or a cancel)."""
+    if not session.busy and session.result is not None:
+        return
+    loop = QEventLoop()
+    for signal in (session.outcome_changed, session.slicing_failed, session.slicing_cancelled):
+        signal.connect(loop.quit)
+    check = QTimer()
+    check.timeout.connect(lambda: None if session.busy else loop.quit())
+    check.start(100)
+    while session.busy or session.result is None:
+        loop.exec()
+        if not session.busy and session.result is None:
+            break
+    check.stop()
+
+
+def _open(args: argparse.Namespace) -> ProjectDocument:
+    if args.project is None:
+        return ProjectDocument.open(bundled_folder("samples") / DEFAULT_SAMPLE, read_only=True)
+    return ProjectDocument.open(args.project)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Open the window (or write a screenshot); returns the exit status."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exit_:
+        return int(exit_.code or 0)
+    try:
+        document = _open(args)
+    except InputError as error:
+        print(f"{PROGRAM}: {error}", file=sys.stderr)
+        return _EXIT_BAD_INPUT
+    app = application([PROGRAM])
+    session = Session(document)
+    window = MainWindow(session)
+    window.resize(*args.size)
+    window.show()
+    if args.mode and args.mode != session.project.settings.mode:
+        session.edit(edits.set_setting(session.document, "mode", args.mode))  # slices
+    else:
+        session.reslice()
+    if args.step is not None or args.screenshot:
+        wait_for_slicing(session)
+        if args.step is not None:
+            session.set_step(args.step)
+    if args.screenshot:
+        return _screenshot(app, window, Path(args.screenshot))
+    return app.exec()
+
+
+def _screenshot(app: QApplication, window: MainWindow, path: Path) -> int:
+    app.processEvents()
+    if window.block_view is not None:
+        window.block_view.plotter.render()
+    app.processEvents()
+    image = window.grab().toImage()
+    if not image.save(str(path)):
+        print(f"{PROGRAM}: {path}: cannot write the picture", file=sys.stderr)
+        window.close_discarding()
+        return _EXIT_WRITE_FAILED
+    window.close_discarding()
+    return 0

@@ -1,0 +1,221 @@
+"""The main window: joint tables on the left, the stereonet and the picked block on the right, the
+section (2-D) or block (3-D) view in the middle, the slicing toolbar above and its status below.
+
+The window only lays out widgets and actions; every one of them reads and edits the ``Session``.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QSize, Qt
+from PySide6.QtGui import QAction, QCloseEvent, QIcon, QKeySequence
+from PySide6.QtWidgets import (
+    QDockWidget,
+    QMainWindow,
+    QMessageBox,
+    QStackedWidget,
+    QToolTip,
+    QVBoxLayout,
+    QWidget,
+)
+
+from ..bundled import explain, glossary, resource
+from ..ui.block_info import BlockInfo
+from ..ui.modebar import ModeBar
+from ..ui.panels import JointSetsPanel, JointsPanel
+from ..ui.slicestatus import SliceStatus
+from ..ui.view2d import SectionView
+from ..ui.view_options import ViewOptions
+from ..ui.viewbar import ViewBar
+from .files import FileActions
+from .session import Session
+
+__all__ = ["MainWindow"]
+
+APP_NAME = "rockslice"
+
+
+class MainWindow(QMainWindow):
+    """The rockslice window over one ``Session``."""
+
+    def __init__(self, session: Session | None = None, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.session = session or Session(parent=self)
+        self.session.setParent(self)
+        self.setWindowIcon(QIcon(str(resource("icons", "rockslice.svg"))))
+        self.options = ViewOptions(self)
+        self.files = FileActions(self.session, self)
+        self._build_views()
+        self._build_docks()
+        self._build_toolbars()
+        self._build_menus()
+        self.status = SliceStatus(self.session, self.statusBar(), self)
+        self.statusBar().addPermanentWidget(self.status)
+        self.session.document_replaced.connect(self._new_document)
+        self.session.modified_changed.connect(self.setWindowModified)
+        self.session.history_changed.connect(self._relabel_history)
+        self.session.edit_refused.connect(self._refused)
+        self._new_document()
+        self._relabel_history()
+        self.resize(1600, 1000)
+
+    # ---- layout ------------------------------------------------------------------------------
+    def _build_views(self) -> None:
+        self.view_bar = ViewBar(self.options, self)
+        self.view_bar.standard_view.connect(self._standard_view)
+        self.section_view = SectionView(self.session, self.options)
+        self.block_view = None  # the 3-D view, made when a 3-D project is first shown
+        self.views = QStackedWidget()
+        self.views.addWidget(self.section_view)
+        centre = QWidget()
+        layout = QVBoxLayout(centre)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(self.view_bar)
+        layout.addWidget(self.views, 1)
+        self.setCentralWidget(centre)
+
+    def _dock(self, title: str, widget: QWidget, area: Qt.DockWidgetArea, name: str) -> QDockWidget:
+        dock = QDockWidget(title, self)
+        dock.setObjectName(name)
+        dock.setWidget(widget)
+        dock.setFeatures(
+            QDockWidget.DockWidgetFeature.DockWidgetMovable
+            | QDockWidget.DockWidgetFeature.DockWidgetFloatable
+            | QDockWidget.DockWidgetFeature.DockWidgetClosable
+        )
+        self.addDockWidget(area, dock)
+        return dock
+
+    def _build_docks(self) -> None:
+        self.sets_panel = JointSetsPanel(self.session)
+        self.joints_panel = JointsPanel(self.session)
+        self.block_info = BlockInfo(self.session)
+        left, right = Qt.DockWidgetArea.LeftDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea
+        self.sets_dock = self._dock("Joint sets", self.sets_panel, left, "sets")
+        self.joints_dock = self._dock("Joints", self.joints_panel, left, "joints")
+        self.block_dock = self._dock("Block", self.block_info, right, "block")
+        self.resizeDocks([self.sets_dock, self.joints_dock], [420, 300], Qt.Orientation.Vertical)
+        self.resizeDocks([self.sets_dock], [620], Qt.Orientation.Horizontal)
+        self.resizeDocks([self.block_dock], [360], Qt.Orientation.Horizontal)
+
+    def _build_toolbars(self) -> None:
+        self.undo_action = QAction("Undo", self)
+        self.undo_action.setShortcut(QKeySequence.StandardKey.Undo)
+        self.undo_action.triggered.connect(self.session.undo)
+        self.redo_action = QAction("Redo", self)
+        self.redo_action.setShortcut(QKeySequence.StandardKey.Redo)
+        self.redo_action.triggered.connect(self.session.redo)
+        self.reslice_action = QAction("Re-slice", self)
+        self.reslice_action.setShortcut("F5")
+        self.reslice_action.setStatusTip("Slice the project again from the start")
+        self.reslice_action.triggered.connect(lambda: self.session.reslice())
+        self.cancel_action = QAction("Cancel slicing", self)
+        self.cancel_action.setShortcut("Esc")
+        self.cancel_action.triggered.connect(self.session.cancel)
+        files = self.addToolBar("File")
+        files.setObjectName("file")
+        files.setIconSize(QSize(20, 20))
+        style = self.style()
+        for action, icon in (
+            (self.files.open, style.StandardPixmap.SP_DialogOpenButton),
+            (self.files.save, style.StandardPixmap.SP_DialogSaveButton),
+            (self.undo_action, style.StandardPixmap.SP_ArrowBack),
+            (self.redo_action, style.StandardPixmap.SP_ArrowForward),
+        ):
+            action.setIcon(style.standardIcon(icon))
+            files.addAction(action)
+        self.mode_bar = ModeBar(self.session, self)
+        self.addToolBar(self.mode_bar)
+
+    def _build_menus(self) -> None:
+        bar = self.menuBar()
+        file_menu = bar.addMenu("&File")
+        file_menu.addActions([self.files.new_3d, self.files.new_2d, self.files.open])
+        file_menu.addMenu(self.files.recent_menu)
+        file_menu.addMenu(self.files.samples_menu)
+        file_menu.addSeparator()
+        file_menu.addActions([self.files.save, self.files.save_as])
+        export = file_menu.addMenu("&Export")
+        export.addActions([self.files.export_json, self.files.export_csv])
+        file_menu.addSeparator()
+        quit_action = file_menu.addAction("&Quit")
+        quit_action.setShortcut(QKeySequence.StandardKey.Quit)
+        quit_action.triggered.connect(self.close)
+        edit_menu = bar.addMenu("&Edit")
+        edit_menu.addActions([self.undo_action, self.redo_action])
+        slice_menu = bar.addMenu("&Slice")
+        slice_menu.addActions(list(self.mode_bar.mode_actions.values()))
+        slice_menu.addSeparator()
+        slice_menu.addActions([self.reslice_action, self.cancel_action])
+        view_menu = bar.addMenu("&View")
+        for dock in (self.sets_dock, self.joints_dock, self.block_dock):
+            view_menu.addAction(dock.toggleViewAction())
+        help_menu = bar.addMenu("&Help")
+        help_menu.addAction("&Glossary", self.show_glossary)
+        help_menu.addAction("&About rockslice", self.show_about)
+
+    # ---- following the session ---------------------------------------------------------------
+    def _new_document(self) -> None:
+        dimension = self.session.project.dimension
+        if dimension == 3 and self.block_view is None:
+            from ..ui.view3d import BlockView3D  # VTK starts only when a 3-D project is shown
+
+            self.block_view = BlockView3D(self.session, self.options)
+            self.views.addWidget(self.block_view)
+        self.views.setCurrentWidget(self.block_view if dimension == 3 else self.section_view)
+        self.view_bar.show_for(dimension)
+        self.setWindowTitle(f"{self.session.document.source}[*] — {APP_NAME}")
+        self.setWindowModified(self.session.document.modified)
+
+    def _relabel_history(self) -> None:
+        stack = self.session.stack
+        self.undo_action.setText(stack.undo_label)
+        self.undo_action.setEnabled(stack.can_undo)
+        self.redo_action.setText(stack.redo_label)
+        self.redo_action.setEnabled(stack.can_redo)
+
+    def _refused(self, message: str) -> None:
+        """An edit the file loader refuses: say why, where the user is looking."""
+        self.statusBar().showMessage(f"Not changed: {message}", 10000)
+        focus = self.focusWidget() or self
+        QToolTip.showText(focus.mapToGlobal(focus.rect().center()), f"Not changed: {message}", focus)
+
+    def _standard_view(self, name: str) -> None:
+        if name == "fit":
+            self.section_view.fit()
+        elif self.block_view is not None:
+            getattr(self.block_view, f"view_{name}")()
+
+    # ---- help ---------------------------------------------------------------------------------
+    def show_glossary(self) -> None:
+        rows = "".join(f"<p>{explain(term)}</p>" for term in glossary())
+        box = QMessageBox(QMessageBox.Icon.NoIcon, "Glossary", rows, QMessageBox.StandardButton.Close, self)
+        box.setTextFormat(Qt.TextFormat.RichText)
+        box.open()
+
+    def show_about(self) -> None:
+        from .. import __version__
+
+        QMessageBox.about(
+            self,
+            "About rockslice",
+            f"<b>rockslice {__version__}</b><br>The rock slicing method of Boon, Houlsby &amp; Utili, "
+            "<i>A new rock slicing method based on linear programming</i>: joints cut a rock mass into "
+            "convex blocks, one joint at a time, each cut decided by a linear program.",
+        )
+
+    # ---- closing -------------------------------------------------------------------------------
+    def close_discarding(self) -> None:
+        """Close without asking about unsaved changes (a screenshot run, a test)."""
+        self._discard = True
+        self.close()
+
+    def closeEvent(self, event: QCloseEvent) -> None:
+        if not getattr(self, "_discard", False) and not self.files.confirm_discard():
+            event.ignore()
+            return
+        self.session.cancel()
+        self.session.runner.wait(5.0)
+        if self.block_view is not None:
+            self.block_view.close_view()
+        event.accept()

@@ -1,0 +1,74 @@
+"""Fixtures for the window's tests: a real window on a sample, driven with pytest-qt.
+
+pytest-xvfb gives every test process its own X server (VTK needs a real display, DESIGN.md
+section 8), so the window and its 3-D view are the ones a user sees. The window's settings
+(recent files) go to a temporary folder, never the user's. At teardown each window is closed,
+its slicing thread stopped and its VTK plotter released; a test that leaves a plotter or a
+slicing thread behind fails.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import pytest
+
+from helpers import SAMPLES, wait_for_result
+
+
+@pytest.fixture(scope="session")
+def qapp_args() -> list[str]:
+    return ["rockslice-gui-tests"]
+
+
+@pytest.fixture(autouse=True)
+def _private_settings(request, tmp_path_factory) -> None:
+    """Keep QSettings (recent files) of the tests away from the user's."""
+    if "qapp" not in request.fixturenames and "qtbot" not in request.fixturenames:
+        return
+    from PySide6.QtCore import QCoreApplication, QSettings
+
+    folder = tmp_path_factory.mktemp("settings")
+    QCoreApplication.setOrganizationName("rockslice-tests")
+    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
+    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(folder))
+
+
+@pytest.fixture
+def open_window(qtbot) -> Iterator[Callable[..., object]]:
+    """``open_window("hudson-limestone-3d")`` (a sample's name, or a path): a shown window whose
+    first slicing has finished."""
+    from pyvista.plotting.plotter import _ALL_PLOTTERS
+
+    from rockslice_gui.app.main import application
+    from rockslice_gui.app.mainwindow import MainWindow
+    from rockslice_gui.app.session import Session
+    from rockslice_gui.core.document import ProjectDocument
+
+    application()
+    plotters_before = set(_ALL_PLOTTERS)
+    windows: list[MainWindow] = []
+
+    def make(project: str | Path, size: tuple[int, int] = (1400, 900), wait: bool = True) -> MainWindow:
+        path = Path(project)
+        if not path.exists():
+            path = SAMPLES / f"{project}.rockslice.json"
+        window = MainWindow(Session(ProjectDocument.open(path)))
+        windows.append(window)
+        window.resize(*size)
+        window.show()
+        qtbot.waitExposed(window)
+        window.session.reslice()
+        if wait:
+            wait_for_result(qtbot, window)
+        return window
+
+    yield make
+    for window in windows:
+        window.close_discarding()
+    qtbot.waitUntil(
+        lambda: not any(t.name.startswith("slice-") for t in threading.enumerate()), timeout=10000
+    )
+    assert set(_ALL_PLOTTERS) <= plotters_before, "a VTK plotter was left open"
