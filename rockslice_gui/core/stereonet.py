@@ -100,14 +100,16 @@ def plane_of_axes(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Dip and dip direction (degrees) of the planes normal to ``axes`` (shape ``(..., 3)``, either sign).
 
     The vectorised ``orientation.dip_from_normal``: an axis is first turned down (``z >= 0``); a
-    horizontal plane gets dip direction 0; dip direction is in [0, 360).
+    horizontal plane gets dip direction 0; dip direction is in [0, 360). The dip comes from
+    ``arctan2``, so even a pole a nanometre from the centre of the net keeps its place.
     """
     u = np.asarray(axes, dtype=float)
     u = u / np.linalg.norm(u, axis=-1, keepdims=True)
     u = np.where(u[..., 2:] < 0.0, -u, u)
-    dip = np.degrees(np.arccos(np.clip(u[..., 2], -1.0, 1.0)))
+    horizontal = np.hypot(u[..., 0], u[..., 1])
+    dip = np.degrees(np.arctan2(horizontal, u[..., 2]))  # accurate near 0 and 90, unlike arccos
     dip_direction = np.mod(np.degrees(np.arctan2(-u[..., 1], -u[..., 0])), 360.0)
-    flat = np.hypot(u[..., 0], u[..., 1]) < 1e-12
+    flat = horizontal == 0.0
     dip_direction = np.where(flat | (dip_direction >= 360.0), 0.0, dip_direction)  # mod can round to 360
     return dip, dip_direction
 
@@ -475,11 +477,11 @@ class StereonetSet:
 class StereonetContent:
     """Everything the stereonet draws for a project.
 
-    ``joint_orientations`` is ``(n, 2)`` (dip, dip direction) in 3-D or ``(n, 1)`` (angle) in
-    2-D, one row per joint of ``project.joints``; ``joint_sets[i]`` is that joint's set index
-    (``-1``: none; an index past ``sets`` is a group named only by explicit joints' ``set``);
-    ``joint_colours[i]`` its colour: its set's, a palette colour for such a group (as a set in
-    that position would get), ``NEUTRAL_COLOUR`` without a set.
+    ``sets[i].index == i``. ``joint_orientations`` is ``(n, 2)`` (dip, dip direction) in 3-D or
+    ``(n, 1)`` (angle) in 2-D, one row per joint of ``project.joints``; ``joint_sets[i]`` is that
+    joint's set index (``-1``: none; an index past ``sets`` is a group named only by explicit
+    joints' ``set``); ``joint_colours[i]`` its colour: its set's, a palette colour for such a
+    group (as a set in that position would get), ``NEUTRAL_COLOUR`` without a set.
     """
 
     dimension: int
