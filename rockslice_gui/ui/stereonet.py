@@ -14,8 +14,8 @@ contour lines, clipped to the primitive. A small cross marks the mean of a set's
 **2-D**: the upper half-disc is a rose of line directions (the section's +x to the right, +y
 up, angle 0-180 deg counter-clockwise): each joint's direction is a dot on the rim, each set's
 joints a histogram of petals (area-true, 10 deg bins), each set's angle a line from the centre
-ending in a draggable handle, with the 95 % von Mises spread arc outside the rim. Contours are
-not drawn in 2-D.
+ending in a draggable handle, with the 95 % von Mises spread arc outside the rim; the sets'
+names are in a legend under the diameter. Contours are not drawn in 2-D.
 
 **Dragging** a mean pole (or 2-D handle) moves it live: the widget redraws that set's pole,
 great circle and cone at once and emits ``set_dragged`` on every mouse move. The orientation the
