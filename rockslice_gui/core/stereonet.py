@@ -118,7 +118,7 @@ def _project(u: np.ndarray, projection: str) -> tuple[np.ndarray, np.ndarray]:
     """Net coordinates of unit vectors already in the lower hemisphere (``z`` rounding below 0 is clipped)."""
     z = np.clip(u[..., 2], 0.0, 1.0)
     scale = 1.0 / np.sqrt(1.0 + z) if projection == "equal-area" else 1.0 / (1.0 + z)
-    return u[..., 1] * scale, u[..., 0] * scale
+    return u[..., 1] * scale + 0.0, u[..., 0] * scale + 0.0  # + 0.0: the centre is (0, 0), not (-0, -0)
 
 
 def axes_xy(axes: np.ndarray, projection: str = "equal-area") -> tuple[np.ndarray, np.ndarray]:
