@@ -263,13 +263,13 @@ def test_hover_shows_the_plane_under_the_cursor(qtbot, widget):
     assert near_colour(shown, corner, "#1a1a1a", reach=10, tolerance=120)  # the corner label is drawn
     assert not near_colour(blank, corner, "#1a1a1a", reach=10, tolerance=120)
     qtbot.mouseMove(widget, QPoint(2, widget.height() - 2))  # off the net
-    assert widget.hover_text() == ""
+    qtbot.waitUntil(lambda: widget.hover_text() == "")
 
 
 def test_hover_on_the_equal_angle_net(qtbot, widget):
     widget.set_projection("equal-angle")
     qtbot.mouseMove(widget, pixel_of_pole(widget, 70, 5))
-    assert widget.hover_text() == "dip 70° / dip direction 5°"
+    qtbot.waitUntil(lambda: widget.hover_text() == "dip 70° / dip direction 5°")
 
 
 # --- the picture ---------------------------------------------------------------------------------
@@ -433,7 +433,8 @@ def test_dragging_a_rose_handle_changes_the_angle(qtbot, rose):
 
 
 def test_hover_on_the_rose_gives_the_angle(qtbot, rose):
+    # under X the motion reaches the widget through the event queue: wait for it
     qtbot.mouseMove(rose, rose_pixel(rose, 45, 0.7))
-    assert rose.hover_text() == "angle 45°"
+    qtbot.waitUntil(lambda: rose.hover_text() == "angle 45°")
     qtbot.mouseMove(rose, rose_pixel(rose, 100, 0.4))
-    assert rose.hover_text() == "angle 100°"
+    qtbot.waitUntil(lambda: rose.hover_text() == "angle 100°")

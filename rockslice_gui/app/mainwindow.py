@@ -23,6 +23,7 @@ from ..ui.block_info import BlockInfo
 from ..ui.modebar import ModeBar
 from ..ui.panels import JointSetsPanel, JointsPanel
 from ..ui.slicestatus import SliceStatus
+from ..ui.stereonet_panel import StereonetPanel
 from ..ui.view2d import SectionView
 from ..ui.view_options import ViewOptions
 from ..ui.viewbar import ViewBar
@@ -90,13 +91,15 @@ class MainWindow(QMainWindow):
         self.sets_panel = JointSetsPanel(self.session)
         self.joints_panel = JointsPanel(self.session)
         self.block_info = BlockInfo(self.session)
+        self.stereonet = StereonetPanel(self.session)
         left, right = Qt.DockWidgetArea.LeftDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea
         self.sets_dock = self._dock("Joint sets", self.sets_panel, left, "sets")
         self.joints_dock = self._dock("Joints", self.joints_panel, left, "joints")
+        self.stereonet_dock = self._dock("Stereonet", self.stereonet, right, "stereonet")
         self.block_dock = self._dock("Block", self.block_info, right, "block")
         self.resizeDocks([self.sets_dock, self.joints_dock], [420, 300], Qt.Orientation.Vertical)
-        self.resizeDocks([self.sets_dock], [620], Qt.Orientation.Horizontal)
-        self.resizeDocks([self.block_dock], [360], Qt.Orientation.Horizontal)
+        self.resizeDocks([self.stereonet_dock, self.block_dock], [460, 300], Qt.Orientation.Vertical)
+        self.resizeDocks([self.sets_dock, self.stereonet_dock], [560, 400], Qt.Orientation.Horizontal)
 
     def _build_toolbars(self) -> None:
         self.undo_action = QAction("Undo", self)
@@ -148,7 +151,7 @@ class MainWindow(QMainWindow):
         slice_menu.addSeparator()
         slice_menu.addActions([self.reslice_action, self.cancel_action])
         view_menu = bar.addMenu("&View")
-        for dock in (self.sets_dock, self.joints_dock, self.block_dock):
+        for dock in (self.sets_dock, self.joints_dock, self.stereonet_dock, self.block_dock):
             view_menu.addAction(dock.toggleViewAction())
         help_menu = bar.addMenu("&Help")
         help_menu.addAction("&Glossary", self.show_glossary)

@@ -1,0 +1,88 @@
+"""The stereonet beside the views: the widget wired to the session, with its options above it.
+
+A click on a set's pole or great circle selects that set (and the reverse: a set selected in the
+table is emphasised here). Dragging a set's mean pole edits its dip and dip direction (2-D: its
+angle) live: each mouse move is an edit that re-slices from the first step it changes, without
+cancelling the slice under way; the whole drag is one undo step ("drag pole of set B").
+"""
+
+from __future__ import annotations
+
+import math
+
+from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
+
+from ..core import edits
+from ..core.stereonet import stereonet_content
+from .stereonet import StereonetWidget
+
+__all__ = ["StereonetPanel"]
+
+
+class StereonetPanel(QWidget):
+    """``net`` (the ``StereonetWidget``) with projection, 10° net and contour options."""
+
+    def __init__(self, session, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.session = session
+        self.net = StereonetWidget()
+        options = QHBoxLayout()
+        self.projection = QComboBox()
+        self.projection.addItem("equal-area (Schmidt)", "equal-area")
+        self.projection.addItem("equal-angle (Wulff)", "equal-angle")
+        self.projection.currentIndexChanged.connect(
+            lambda _: self.net.set_projection(self.projection.currentData())
+        )
+        self.grid = QCheckBox("10° net")
+        self.grid.toggled.connect(self.net.set_net_visible)
+        self.contours = QComboBox()
+        self.contours.addItem("no contours", "none")
+        self.contours.addItem("Kamb contours", "kamb")
+        self.contours.addItem("1 % contours", "1%")
+        self.contours.currentIndexChanged.connect(
+            lambda _: self.net.set_contours(self.contours.currentData())
+        )
+        self.three_d = [self.projection, self.grid, self.contours]
+        for widget in self.three_d:
+            options.addWidget(widget)
+        options.addStretch(1)
+        self.hint = QLabel("Drag a set's large marker to change its orientation.")
+        self.hint.setWordWrap(True)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.addLayout(options)
+        layout.addWidget(self.net, 1)
+        layout.addWidget(self.hint)
+        self.net.set_clicked.connect(self._clicked)
+        self.net.joint_clicked.connect(lambda joint: session.select(joint=joint))
+        self.net.set_dragged.connect(self._dragged)
+        self.net.drag_finished.connect(lambda _: session.end_gesture())
+        session.project_changed.connect(self.show_project)
+        session.document_replaced.connect(self.show_project)
+        session.selection_changed.connect(lambda: self.net.set_selected_set(session.selection.joint_set))
+        session.edit_refused.connect(lambda _: self.show_project())  # a refused drag snaps back
+        self.show_project()
+
+    def show_project(self) -> None:
+        project = self.session.project
+        for widget in self.three_d:
+            widget.setVisible(project.dimension == 3)
+        self.net.set_content(stereonet_content(project))
+        self.net.set_selected_set(self.session.selection.joint_set)
+
+    def _clicked(self, index: int) -> None:
+        self.session.select(joint_set=index if 0 <= index < len(self.session.project.joint_sets) else None)
+
+    def _dragged(self, index: int, first: float, second: float) -> None:
+        """One mouse move of a drag: the set's new mean orientation, rounded to 0.1°."""
+        if not 0 <= index < len(self.session.project.joint_sets):
+            return
+        if math.isnan(second):
+            angles = {"angle": round(first, 1) % 180.0}
+        else:
+            angles = {"dip": min(90.0, max(0.0, round(first, 1))), "dip_direction": round(second, 1) % 360.0}
+        current = self.session.project.joint_sets[index].orientation
+        if all(current.get(key) == value for key, value in angles.items()):
+            return
+        command = edits.set_orientation(self.session.document, index, angles, merge_key=("drag", index))
+        self.session.edit(command, supersede=False)
