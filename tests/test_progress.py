@@ -21,7 +21,9 @@ DOMAIN = box_faces(np.zeros(3), np.full(3, 10.0))
 def test_every_joint_step_is_reported_then_the_final_pass():
     joints = orthogonal_sets(3, 2)
     heard: list[Progress] = []
-    result = slice_blocks(DOMAIN, joints, SliceSettings(mode="persistent"), monitor=SliceMonitor(heard.append))
+    result = slice_blocks(
+        DOMAIN, joints, SliceSettings(mode="persistent"), monitor=SliceMonitor(heard.append)
+    )
     steps = [p for p in heard if p.phase == "joints"]
     assert [p.step for p in steps] == list(range(1, len(joints) + 1))
     assert all(p.total == len(joints) for p in heard)
