@@ -143,8 +143,9 @@ def _cell_data(block: Block, geometry: BlockGeometry) -> dict[str, float | int]:
 def _write_vtk(
     path: Path, project: Project, result: SliceResult, geometries: list[tuple[Block, BlockGeometry]]
 ) -> None:
-    """Blocks (one cell each) and joints as drawn in the mode used: persistent mode draws planes."""
-    from .viz import blocks_grid, joint_polydata, write_vtk  # pyvista is only needed here
+    """Blocks (one cell each), joints as drawn in the mode used (persistent mode draws planes),
+    and the blocks' joint faces, all in the project's frame (3-D: z down)."""
+    from .viz import blocks_grid, faces_polydata, joint_polydata, write_vtk  # pyvista is only needed here
 
     grid = blocks_grid(
         [(geometry, _cell_data(block, geometry)) for block, geometry in geometries], project.dimension
@@ -152,7 +153,9 @@ def _write_vtk(
     joints = result.joints
     if not result.settings.uses_extents:
         joints = tuple(replace(joint, extent=None) for joint in joints)
-    write_vtk(path, grid, joint_polydata(joints, project.domain_lower, project.domain_upper))
+    names = {index: str(label) for index, label in project.set_labels.items()}
+    drawn = joint_polydata(joints, project.domain_lower, project.domain_upper, names)
+    write_vtk(path, grid, drawn, faces_polydata(geometries, result.joints, names))
 
 
 def _run_slice(args: argparse.Namespace) -> int:

@@ -210,10 +210,27 @@ def test_vtm_holds_blocks_and_joints_for_paraview(tmp_path, capsys):
     status, _, _ = run(capsys, "slice", SAMPLE_3D, "--out", blocks_path, "--vtk", vtk_path)
     assert status == 0
     data = pv.read(vtk_path)
-    assert isinstance(data, pv.MultiBlock) and list(data.keys()) == ["blocks", "joints"]
+    assert isinstance(data, pv.MultiBlock) and list(data.keys()) == ["blocks", "joints", "faces"]
     ids = [block["id"] for block in json.loads(blocks_path.read_text())["blocks"]]
     np.testing.assert_array_equal(data["blocks"].cell_data["id"], ids)
     assert data["blocks"].n_cells == 21 and data["joints"].n_cells == 7
+    joints = data["joints"]
+    assert list(joints.cell_data["set_name"]) == ["bedding", "bedding", "J1", "J1", "J2", "J2", "bedding"]
+    assert set(joints.cell_data["kind_name"]) == {"joint"}
+    assert set(data["faces"].cell_data["block"]) == set(ids)
+
+
+def test_the_faces_layer_holds_every_fracture_once_for_each_side(tmp_path, capsys):
+    # persistent: the planes z = 3, 6.5, 8, x = 3, 7 and y = 2.5, 5 each cross the 10 m cube whole
+    vtk_path = tmp_path / "cube.vtm"
+    assert run(capsys, "slice", SAMPLE_3D, "--mode", "persistent", "--vtk", vtk_path)[0] == 0
+    faces = pv.read(vtk_path)["faces"].compute_cell_sizes()
+    assert faces.cell_data["Area"].sum() == pytest.approx(2 * 7 * 100.0)
+    by_set = {
+        name: faces.cell_data["Area"][faces.cell_data["set_name"] == name].sum() / 2
+        for name in ("bedding", "J1", "J2")
+    }
+    assert by_set == pytest.approx({"bedding": 300.0, "J1": 200.0, "J2": 200.0})
 
 
 @pytest.mark.parametrize(("mode", "square_area"), [("non-persistent", 4.0), ("persistent", 100.0)])

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import pyvista as pv
 
-from rockslice_gui.core.block import Faces, box_faces
+from rockslice_gui.core.block import Block, Faces, box_faces
 from rockslice_gui.core.geometry import BlockGeometry, block_geometry
 from rockslice_gui.core.joint import FaceKind, Joint, joint_2d, joint_3d
-from rockslice_gui.viz import block_mesh, blocks_grid, joint_polydata, write_vtk
+from rockslice_gui.viz import block_mesh, blocks_grid, faces_polydata, joint_polydata, write_vtk
 
 TOL = 1e-9
 LOWER = np.zeros(3)
@@ -127,6 +127,7 @@ def test_write_vtm_with_joints_and_overwrite(tmp_path: Path) -> None:
     np.testing.assert_allclose(blocks.compute_cell_sizes()["Volume"], [g.volume for g in geometries])
     assert multiblock["joints"].cell_data["joint"].tolist() == [3, 5]
     assert multiblock["joints"].cell_data["kind"].tolist() == [FaceKind.JOINT] * 2
+    assert multiblock["joints"].cell_data["kind_name"].tolist() == ["joint"] * 2
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out", "out.vtm"]
     assert not stale.exists()
 
@@ -193,3 +194,42 @@ def test_joints_2d_are_segments_at_z0() -> None:
     np.testing.assert_array_equal(mesh.points[:, 2], 0.0)
     np.testing.assert_allclose(mesh.compute_cell_sizes()["Length"], [4.0, 2.0, 1.5], rtol=1e-9)
     assert mesh.cell_data["kind"].tolist() == [FaceKind.JOINT, FaceKind.JOINT, FaceKind.CONSTRUCTION]
+
+
+def test_non_persistent_joints_are_clipped_to_the_domain() -> None:
+    # a 2 m square in the plane x = 0.5 centred on (0.5, 1, 0.2): its half below z = 0 is cut off
+    joint = joint_3d(90.0, 0.0, [0.5, 1.0, 0.2], extent={"shape": "square", "length": 2.0})
+    mesh = joint_polydata([joint], LOWER, UPPER)
+    assert mesh.compute_cell_sizes()["Area"][0] == pytest.approx(2.0 * 1.2)
+    np.testing.assert_allclose(mesh.bounds, [0.5, 0.5, 0.0, 2.0, 0.0, 1.2], atol=1e-12)
+    segment = joint_2d(0.0, [3.5, 1.0], length=2.0)  # from x = 2.5 to 4.5 in a box 4 wide
+    lines = joint_polydata([segment], np.zeros(2), np.array([4.0, 2.0]))
+    assert lines.compute_cell_sizes()["Length"][0] == pytest.approx(1.5)
+
+
+def test_joints_carry_their_set_and_kind_as_text() -> None:
+    joints = [
+        joint_3d(0.0, 0.0, [0.5, 1.0, 1.5], index=0, joint_set=1),
+        joint_3d(0.0, 0.0, [0.5, 1.0, 2.5], index=1, kind=FaceKind.CONSTRUCTION),
+        joint_3d(0.0, 0.0, [0.5, 1.0, 0.5], index=2, kind=FaceKind.BOUNDARY, joint_set=4),
+    ]
+    mesh = joint_polydata(joints, LOWER, UPPER, {1: "bedding"})
+    assert mesh.cell_data["set"].tolist() == [1, -1, 4]
+    assert mesh.cell_data["set_name"].tolist() == ["bedding", "", "4"]
+    assert mesh.cell_data["kind_name"].tolist() == ["joint", "construction", "boundary"]
+
+
+def test_faces_of_a_cut_block_name_their_block_joint_and_set() -> None:
+    cube = box_faces(np.zeros(3), np.ones(3))
+    joint = joint_3d(0.0, 0.0, [0.5, 0.5, 0.25], index=7, joint_set=0)
+    blocks = []
+    for number, sign in enumerate((1.0, -1.0)):
+        faces = cube.with_joint_face(joint, sign)
+        inside = np.array([0.5, 0.5, 0.125 if sign > 0 else 0.625])
+        blocks.append((Block(id=number + 1, faces=faces), block_geometry(faces, inside, TOL)))
+    mesh = faces_polydata(blocks, [joint], {0: "bedding"})
+    assert mesh.cell_data["block"].tolist() == [1, 2]  # the domain's faces are left out
+    assert mesh.cell_data["joint"].tolist() == [7, 7]
+    assert mesh.cell_data["set_name"].tolist() == ["bedding", "bedding"]
+    np.testing.assert_allclose(mesh.compute_cell_sizes()["Area"], [1.0, 1.0])
+    np.testing.assert_allclose(mesh.points[:, 2], 0.25)

@@ -16,7 +16,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .distributions import as_box, orthonormal_frame
+from .clipping import joint_shape_in_box, shape_measure
+from .distributions import as_box
 from .joint import Joint
 
 __all__ = ["clipped_size", "crossed_by_line", "p10_along_line", "p21", "p32", "percentiles"]
@@ -76,98 +77,17 @@ def p10_along_line(joints: Sequence[Joint], line_start: np.ndarray, line_end: np
     return int(np.count_nonzero(crossed_by_line(joints, a, b))) / length
 
 
-def _box_halfspaces(lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The box as ``normals @ x <= offsets``: ``x_i <= upper_i`` and ``-x_i <= -lower_i``."""
-    eye = np.eye(lower.size)
-    return np.vstack([eye, -eye]), np.concatenate([upper, -lower])
-
-
-def _clip_polygon(polygon: np.ndarray, normals: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-    """Sutherland–Hodgman: the part of the convex or concave ``polygon`` inside every half-space.
-
-    For each half-space ``a . x <= c`` the edges ``p -> q`` are walked: an inside ``q`` is kept,
-    and where an edge crosses the boundary the point ``p + (q - p) s_p / (s_p - s_q)``,
-    ``s = a . x - c``, is added.
-    """
-    for normal, offset in zip(normals, offsets, strict=True):
-        side = polygon @ normal - offset
-        inside = side <= 0.0
-        if inside.all() or not inside.any():
-            polygon = polygon if inside.all() else polygon[:0]
-            continue
-        kept = []
-        for i in range(len(polygon)):
-            p, q = polygon[i - 1], polygon[i]
-            if inside[i] != inside[i - 1]:
-                kept.append(p + (q - p) * (side[i - 1] / (side[i - 1] - side[i])))
-            if inside[i]:
-                kept.append(q)
-        polygon = np.array(kept)
-    return polygon
-
-
-def _polygon_area(polygon: np.ndarray) -> float:
-    """Area of a planar 3-D polygon: ``|sum_i (p_i - p_0) x (p_(i+1) - p_0)| / 2``."""
-    if len(polygon) < 3:
-        return 0.0
-    relative = polygon - polygon[0]
-    return 0.5 * float(np.linalg.norm(np.cross(relative, np.roll(relative, -1, axis=0)).sum(axis=0)))
-
-
-def _clip_segment(p: np.ndarray, q: np.ndarray, normals: np.ndarray, offsets: np.ndarray) -> float:
-    """Liang–Barsky: the length of the part of segment ``p q`` inside every half-space ``a . x <= c``.
-
-    On ``x = p + t (q - p)`` a half-space reads ``s_p + t r <= 0`` with ``s_p = a . p - c`` and
-    ``r = a . (q - p)``: it bounds ``t <= -s_p / r`` if ``r > 0`` and ``t >= -s_p / r`` if
-    ``r < 0``; if ``r = 0`` it keeps all or nothing.
-    """
-    t_low, t_high = 0.0, 1.0
-    direction = q - p
-    for normal, offset in zip(normals, offsets, strict=True):
-        side, rate = normal @ p - offset, normal @ direction
-        if rate == 0.0:
-            if side > 0.0:
-                return 0.0
-        elif rate > 0.0:
-            t_high = min(t_high, -side / rate)
-        else:
-            t_low = max(t_low, -side / rate)
-    return max(t_high - t_low, 0.0) * float(np.linalg.norm(direction))
-
-
-def _persistent_trace(joint: Joint, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """A square (3-D) or segment (2-D) in the joint's plane covering the plane's section of the box.
-
-    It is centred on the foot ``f`` of the box centre ``c`` on the plane and reaches
-    ``|upper - lower|`` from ``f`` along the in-plane axes; every point ``x`` of the plane in the
-    box has ``|x - f| <= |x - c| <= |upper - lower| / 2``, so it is covered.
-    """
-    scale = float(np.linalg.norm(joint.normal))
-    normal, offset = joint.normal / scale, joint.offset / scale
-    centre = (lower + upper) / 2.0
-    foot = centre - (normal @ centre - offset) * normal
-    reach = float(np.linalg.norm(upper - lower))
-    if lower.size == 2:
-        along = np.array([-normal[1], normal[0]])
-        return foot + reach * np.array([-along, along])
-    e1, e2 = orthonormal_frame(normal)[:, :2].T
-    return foot + reach * np.array([e1 + e2, e2 - e1, -e1 - e2, e1 - e2])
-
-
 def clipped_size(joint: Joint, lower: np.ndarray, upper: np.ndarray) -> float:
     """The joint's area (3-D) or trace length (2-D) inside the box ``[lower, upper]``.
 
     The joint's polygon (its extent's corners, or for a persistent joint a square of its plane
     large enough to cover the box) is clipped against the box's half-spaces with
-    Sutherland–Hodgman (3-D) or Liang–Barsky (2-D) and measured.
+    Sutherland–Hodgman (3-D) or Liang–Barsky (2-D) and measured (``clipping``).
     """
     lo, hi = as_box(lower, upper)
     _check_dimension(joint, lo.size)
-    trace = _persistent_trace(joint, lo, hi) if joint.extent is None else joint.extent.corners
-    normals, offsets = _box_halfspaces(lo, hi)
-    if lo.size == 2:
-        return _clip_segment(trace[0], trace[1], normals, offsets)
-    return _polygon_area(_clip_polygon(trace, normals, offsets))
+    corners = None if joint.extent is None else joint.extent.corners
+    return shape_measure(joint_shape_in_box(joint.normal, joint.offset, corners, lo, hi))
 
 
 def _intensity(joints: Sequence[Joint], lower: np.ndarray, upper: np.ndarray, dimension: int) -> float:

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import copy
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -109,7 +109,9 @@ class Project:
     order comes from ``sequence`` (``run_project``). ``joint_sets`` are the validated sets, whose
     joints were generated with ``seed`` (``settings.seed``; 0 if ``None``). ``excavations`` are
     convex zones as half-spaces. ``raw`` is the validated document, which ``save_project`` writes;
-    ``source`` names the file in messages.
+    ``source`` names the file in messages. ``set_labels`` maps every set index in use to what
+    names it in the file: the ``name`` of an entry of ``joint_sets``, or an explicit joint's
+    ``set`` as written (a name or a number).
     """
 
     title: str
@@ -126,6 +128,7 @@ class Project:
     joint_sets: list[JointSet]
     raw: dict
     source: str = ""
+    set_labels: dict[int, int | str] = field(default_factory=dict)
 
     @property
     def generated_joints(self) -> list[Joint]:
@@ -232,14 +235,18 @@ def _joint(field: Field, index: int, joint_set: int | None, lower: np.ndarray, u
     return build_joint(angles, point, extent, index=index, joint_set=joint_set, **properties)
 
 
-def _joints(field: Field, set_names: list[str], lower: np.ndarray, upper: np.ndarray) -> list[Joint]:
-    """The explicit joints, ``index`` = position; set labels are resolved across all of them first."""
+def _joints(
+    field: Field, set_names: list[str], lower: np.ndarray, upper: np.ndarray
+) -> tuple[list[Joint], dict[int, int | str]]:
+    """The explicit joints, ``index`` = position, and the label each set index they use was given
+    by; set labels are resolved across all of them first."""
     entries = field.items(default=[])
     for entry in entries:
         entry.mapping()
     labels = [_set_label(entry.child("set")) for entry in entries]
     sets = _set_indices(labels, set_names)
-    return [_joint(entry, i, sets[i], lower, upper) for i, entry in enumerate(entries)]
+    joints = [_joint(entry, i, sets[i], lower, upper) for i, entry in enumerate(entries)]
+    return joints, {index: label for index, label in zip(sets, labels, strict=True) if index is not None}
 
 
 def _zone_faces(normals: np.ndarray, offsets: np.ndarray) -> Faces:
@@ -294,7 +301,8 @@ def parse_project(data: Any, source: str) -> Project:
     given = _settings(root.child("settings"))
     max_joints = given.get("max_joints", DEFAULT_MAX_JOINTS)
     joint_sets = parse_joint_sets(root.child("joint_sets"), lower, upper, max_joints)
-    explicit = _joints(root.child("joints"), [joint_set.name for joint_set in joint_sets], lower, upper)
+    set_names = [joint_set.name for joint_set in joint_sets]
+    explicit, explicit_labels = _joints(root.child("joints"), set_names, lower, upper)
     excavations = [_excavation(entry, dimension) for entry in root.child("excavations").items(default=[])]
     seed = given.get("seed")
     generated = generate_joints(joint_sets, lower, upper, seed, first_index=len(explicit))  # all valid now
@@ -313,6 +321,7 @@ def parse_project(data: Any, source: str) -> Project:
         joint_sets=joint_sets,
         raw=copy.deepcopy(data),
         source=source,
+        set_labels={**explicit_labels, **dict(enumerate(set_names))},
     )
 
 

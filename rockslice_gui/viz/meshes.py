@@ -1,23 +1,27 @@
-"""pyvista meshes of blocks (one cell per block) and of joints (one polygon or segment each).
+"""pyvista meshes of blocks (one cell per block), of joints and of the blocks' joint faces.
 
 3-D blocks become ``VTK_POLYHEDRON`` cells built from their face loops; 2-D blocks become
-``VTK_POLYGON`` cells in the plane z = 0, with points ``(x, y, 0)``.
+``VTK_POLYGON`` cells in the plane z = 0, with points ``(x, y, 0)``. Joints and faces are
+polygons in 3-D and line segments in 2-D. Coordinates are the project's: in 3-D x North, y East
+and z **down** (look at them with the view-up vector (0, 0, -1)).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from itertools import product
 
 import numpy as np
 import pyvista as pv
 
-from ..core.geometry import BlockGeometry, order_face_vertices
-from ..core.joint import Joint
+from ..core.block import Block
+from ..core.clipping import joint_shape_in_box, shape_measure
+from ..core.geometry import BlockGeometry
+from ..core.joint import FaceKind, Joint
 
-__all__ = ["block_mesh", "blocks_grid", "joint_polydata"]
+__all__ = ["block_mesh", "blocks_grid", "faces_polydata", "joint_polydata"]
 
-#: Relative tolerance (of the domain diagonal) for merging plane / box-edge intersections.
+#: A joint's part in the domain smaller than this (times the domain's diagonal to the power
+#: dimension - 1) only touches the domain and is not drawn.
 _BOX_TOL = 1e-9
 
 
@@ -84,70 +88,95 @@ def block_mesh(geometry: BlockGeometry, dimension: int) -> pv.UnstructuredGrid:
     return blocks_grid([(geometry, {})], dimension)
 
 
-def _box_edges(lower: np.ndarray, upper: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """The edges of an axis-aligned box (4 in 2-D, 12 in 3-D) as pairs of end points."""
-    edges = []
-    for axis in range(len(lower)):
-        for corner in product(*zip(lower, upper, strict=True)):
-            start = np.array(corner, dtype=float)
-            if start[axis] == lower[axis]:
-                end = start.copy()
-                end[axis] = upper[axis]
-                edges.append((start, end))
-    return edges
+def _text(values: Sequence[str]) -> np.ndarray:
+    """A text array VTK stores as a ``vtkStringArray``, which ParaView shows and can colour by."""
+    return np.array(values, dtype=str)
 
 
-def _plane_in_box(joint: Joint, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """The persistent joint clipped to the box: polygon corners (3-D) or segment ends (2-D), ordered.
-
-    The plane is intersected with every box edge; an edge lying in the plane gives both ends.
-    Returns fewer than ``dim`` points when the plane misses the box or only touches it.
-    """
-    tol = _BOX_TOL * float(np.linalg.norm(upper - lower))
-    found: list[np.ndarray] = []
-    for start, end in _box_edges(lower, upper):
-        f0, f1 = joint.normal @ start - joint.offset, joint.normal @ end - joint.offset
-        if abs(f0) <= tol and abs(f1) <= tol:
-            found += [start, end]
-        elif min(f0, f1) <= tol and max(f0, f1) >= -tol:
-            found.append(start + (end - start) * np.clip(f0 / (f0 - f1), 0.0, 1.0))
-    unique: list[np.ndarray] = []
-    for point in found:
-        if all(np.linalg.norm(point - kept) > tol for kept in unique):
-            unique.append(point)
-    if len(unique) < len(lower):
-        return np.empty((0, len(lower)))
-    points = np.array(unique)
-    return points[list(order_face_vertices(points, joint.normal))]
-
-
-def joint_polydata(
-    joints: Sequence[Joint], domain_lower: np.ndarray, domain_upper: np.ndarray
-) -> pv.PolyData:
-    """Each joint as one cell: a polygon (3-D) or a line segment (2-D, at z = 0).
-
-    A non-persistent joint is drawn as its extent (``joint.extent.corners``); a persistent one as
-    its plane (line) clipped to the domain box. A persistent joint that misses the domain, or only
-    touches it, is not drawn. Cell data: ``"joint"`` (``joint.index``) and ``"kind"`` (the
-    ``FaceKind`` code).
-    """
-    lower = np.asarray(domain_lower, dtype=float)
-    upper = np.asarray(domain_upper, dtype=float)
-    shapes, indices, kinds = [], [], []
-    for joint in joints:
-        corners = _plane_in_box(joint, lower, upper) if joint.extent is None else joint.extent.corners
-        if len(corners) >= len(lower):
-            shapes.append(_points_3d(corners))
-            indices.append(joint.index)
-            kinds.append(int(joint.kind))
-    if not shapes:
-        return pv.PolyData()
+def _shapes_polydata(shapes: Sequence[np.ndarray], dimension: int) -> pv.PolyData:
+    """One cell per shape: a polygon (3-D corners) or a line (2-D segment ends, at z = 0)."""
     stream, first_point = [], 0
     for shape in shapes:
         stream += [len(shape), *range(first_point, first_point + len(shape))]
         first_point += len(shape)
-    cells = {"faces" if len(lower) == 3 else "lines": np.asarray(stream)}
-    mesh = pv.PolyData(np.vstack(shapes), **cells)
-    mesh.cell_data["joint"] = np.asarray(indices, dtype=np.int32)
-    mesh.cell_data["kind"] = np.asarray(kinds, dtype=np.int8)
+    cells = {"faces" if dimension == 3 else "lines": np.asarray(stream)}
+    return pv.PolyData(np.vstack([_points_3d(shape) for shape in shapes]), **cells)
+
+
+def _set_arrays(sets: Sequence[int | None], set_names: Mapping[int, str]) -> dict[str, np.ndarray]:
+    """``set`` (the set's index, -1 for none) and ``set_name`` (its name, "" for none)."""
+    return {
+        "set": np.asarray([-1 if s is None else s for s in sets], dtype=np.int32),
+        "set_name": _text(["" if s is None else str(set_names.get(s, s)) for s in sets]),
+    }
+
+
+def joint_polydata(
+    joints: Sequence[Joint],
+    domain_lower: np.ndarray,
+    domain_upper: np.ndarray,
+    set_names: Mapping[int, str] | None = None,
+) -> pv.PolyData:
+    """Each joint as one cell, clipped to the domain box: a polygon (3-D) or a segment (2-D, at z = 0).
+
+    A non-persistent joint is drawn as its extent (``joint.extent.corners``), a persistent one as
+    its plane (line), each clipped to the domain (``clipping.joint_shape_in_box``); a joint
+    whose clipped part has no area (length), because it misses the domain or only touches it,
+    is not drawn. Cell data: ``joint`` (``joint.index``), ``kind`` (the ``FaceKind`` code) and
+    ``kind_name`` (``joint``, ``boundary``, ``construction``), ``set`` (the set's index, -1 for
+    none) and ``set_name`` (``set_names[set]``, the index itself when it has no name, "" for none).
+    """
+    lower = np.asarray(domain_lower, dtype=float)
+    upper = np.asarray(domain_upper, dtype=float)
+    touching = _BOX_TOL * float(np.linalg.norm(upper - lower)) ** (len(lower) - 1)
+    drawn: list[tuple[Joint, np.ndarray]] = []
+    for joint in joints:
+        corners = None if joint.extent is None else joint.extent.corners
+        shape = joint_shape_in_box(joint.normal, joint.offset, corners, lower, upper)
+        if shape_measure(shape) > touching:
+            drawn.append((joint, shape))
+    if not drawn:
+        return pv.PolyData()
+    mesh = _shapes_polydata([shape for _, shape in drawn], len(lower))
+    mesh.cell_data["joint"] = np.asarray([joint.index for joint, _ in drawn], dtype=np.int32)
+    mesh.cell_data["kind"] = np.asarray([int(joint.kind) for joint, _ in drawn], dtype=np.int8)
+    mesh.cell_data["kind_name"] = _text([joint.kind.label for joint, _ in drawn])
+    for key, array in _set_arrays([joint.joint_set for joint, _ in drawn], set_names or {}).items():
+        mesh.cell_data[key] = array
+    return mesh
+
+
+def faces_polydata(
+    blocks: Sequence[tuple[Block, BlockGeometry]],
+    joints: Sequence[Joint],
+    set_names: Mapping[int, str] | None = None,
+) -> pv.PolyData:
+    """Every face of the blocks that a joint made, one cell each: a polygon (3-D) or an edge (2-D).
+
+    A fracture between two blocks is there twice, once for each. The domain's own faces are left
+    out. ``joints`` are those the faces name (``joint.index``), for their sets. Cell data:
+    ``block`` (the block's id), ``joint``, ``kind``, ``kind_name``, ``set`` and ``set_name`` as in
+    ``joint_polydata``, so that ParaView can colour the fractures by the set that made them.
+    """
+    by_index = {joint.index: joint for joint in joints}
+    shapes, block_ids, joint_ids, kinds = [], [], [], []
+    for block, geometry in blocks:
+        for face, loop in geometry.face_loops:
+            kind = FaceKind(int(block.faces.kinds[face]))
+            if kind == FaceKind.DOMAIN:
+                continue
+            shapes.append(geometry.vertices[list(loop)])
+            block_ids.append(block.id)
+            joint_ids.append(int(block.faces.joints[face]))
+            kinds.append(kind)
+    if not shapes:
+        return pv.PolyData()
+    mesh = _shapes_polydata(shapes, blocks[0][1].dimension)
+    mesh.cell_data["block"] = np.asarray(block_ids, dtype=np.int32)
+    mesh.cell_data["joint"] = np.asarray(joint_ids, dtype=np.int32)
+    mesh.cell_data["kind"] = np.asarray([int(kind) for kind in kinds], dtype=np.int8)
+    mesh.cell_data["kind_name"] = _text([kind.label for kind in kinds])
+    sets = [by_index[index].joint_set for index in joint_ids]
+    for key, array in _set_arrays(sets, set_names or {}).items():
+        mesh.cell_data[key] = array
     return mesh

@@ -25,23 +25,25 @@ __all__ = ["write_vtk"]
 
 
 def write_vtk(
-    path: Path, grid_blocks: pv.UnstructuredGrid, joints_polydata: pv.PolyData | None = None
+    path: Path,
+    grid_blocks: pv.UnstructuredGrid,
+    joints_polydata: pv.PolyData | None = None,
+    faces_polydata: pv.PolyData | None = None,
 ) -> None:
     """Write the blocks grid to ``path``.
 
-    ``.vtu``: the blocks grid alone (``joints_polydata`` is not written: a ``.vtu`` holds one
-    unstructured grid). ``.vtm``: a multiblock with ``"blocks"`` and, when given, ``"joints"``.
-    The extension is matched case-insensitively; any other raises ``ValueError``.
+    ``.vtu``: the blocks grid alone (the other layers are not written: a ``.vtu`` holds one
+    unstructured grid). ``.vtm``: a multiblock with ``"blocks"`` and, when given, ``"joints"``
+    and ``"faces"`` (``meshes.joint_polydata``, ``meshes.faces_polydata``). The extension is
+    matched case-insensitively; any other raises ``ValueError``.
     """
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix == ".vtu":
         _write_vtu(path, grid_blocks)
     elif suffix == ".vtm":
-        blocks = {"blocks": grid_blocks}
-        if joints_polydata is not None:
-            blocks["joints"] = joints_polydata
-        _write_vtm(path, pv.MultiBlock(blocks))
+        layers = {"blocks": grid_blocks, "joints": joints_polydata, "faces": faces_polydata}
+        _write_vtm(path, pv.MultiBlock({name: data for name, data in layers.items() if data is not None}))
     else:
         raise ValueError(f"{path}: cannot write VTK with extension {path.suffix!r}; use .vtu or .vtm")
 
