@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from typing import Any
 
@@ -153,6 +154,55 @@ def test_every_generated_centre_is_in_the_domain_and_on_its_plane():
     for joint in joints:
         assert np.all(joint.centre >= 0) and np.all(joint.centre <= 4)
         assert joint.normal @ joint.centre == pytest.approx(joint.offset, abs=1e-12)
+
+
+def test_sized_joints_on_planes_are_centred_uniformly_over_each_plane_in_the_domain():
+    fixed = {"distribution": "fixed", "value": 1}
+    joints = generated(project(3, set_3d(dip=0, dip_direction=0, placement=spacing(0.01), size=fixed)))
+    centres = np.array([joint.centre for joint in joints])
+    assert len(joints) == 999  # z = 5 + 0.01 k strictly inside (0, 10)
+    np.testing.assert_allclose(centres[:, 2], [joint.offset for joint in joints], atol=1e-12)
+    # uniform on the 10 m x 10 m section: mean 5 (standard error 2.89 / sqrt(999) = 0.09) and a
+    # quarter in each quadrant (standard deviation 14)
+    np.testing.assert_allclose(centres[:, :2].mean(axis=0), [5, 5], atol=0.3)
+    quadrants = np.bincount(2 * (centres[:, 0] > 5) + (centres[:, 1] > 5), minlength=4)
+    assert np.all(np.abs(quadrants - 999 / 4) < 60), quadrants
+
+
+def test_a_2d_sized_set_spreads_its_traces_along_each_line():
+    fixed = {"distribution": "fixed", "value": 0.5}
+    joints = generated(project(2, set_2d(angle=90, placement=spacing(0.02), size=fixed)))
+    xs, ys = np.array([joint.centre for joint in joints]).T
+    np.testing.assert_allclose(xs, -np.array([joint.offset for joint in joints]), atol=1e-12)
+    assert len(joints) == 499 and abs(ys.mean() - 5) < 0.4 and ys.min() < 0.5 and ys.max() > 9.5
+
+
+@pytest.mark.parametrize("method", ["spacing", "exponential"])
+def test_centres_are_drawn_last_so_planes_orientations_and_sizes_stay_as_they_were(method):
+    placement = spacing(1.5) if method == "spacing" else {"method": "exponential", "mean_spacing": 1.5}
+    sized = set_3d(dip=50, dip_direction=10, kappa=40, placement=placement, size=SIZED)
+    persistent = {key: value for key, value in sized.items() if key != "size"}
+    spread, through = generated(project(3, sized)), generated(project(3, persistent))
+    assert [j.orientation for j in spread] == [j.orientation for j in through]
+    np.testing.assert_allclose([j.offset for j in spread], [j.offset for j in through], atol=1e-12)
+    assert not any(np.array_equal(a.centre, b.centre) for a, b in zip(spread, through, strict=True))
+    if method == "spacing":  # with an origin, the sized joints sit where the persistent ones do
+        origin = {**placement, "origin": [5, 5, 5]}
+        near = generated(project(3, {**sized, "placement": origin}))
+        assert same_joints([replace_extent(j, None) for j in near], through)
+        assert [j.extent.description for j in near] == [j.extent.description for j in spread]
+
+
+def replace_extent(joint: Joint, extent: Any) -> Joint:
+    return dataclasses.replace(joint, extent=extent)
+
+
+def test_a_sized_spacing_set_with_an_origin_is_centred_on_the_origins_foot():
+    fixed = {"distribution": "fixed", "value": 1}
+    placement = spacing(1, origin=[2, 3, 0.5])
+    joints = generated(project(3, set_3d(dip=0, dip_direction=0, placement=placement, size=fixed)))
+    assert len(joints) == 10
+    np.testing.assert_allclose([joint.centre for joint in joints], [[2, 3, 0.5 + k] for k in range(10)])
 
 
 def test_a_scattered_spacing_set_passes_each_plane_through_its_point_on_the_mean_normal():

@@ -19,12 +19,12 @@ EXPECTED = [
     ("kim-2d", "persistent", (579, 0, 0), 0.0),
     ("kim-2d", "non-persistent", (141, 0, 0), 0.0),
     ("kim-2d", "min-size", (66, 0, 0), 0.0),
-    ("hudson-limestone-3d", "non-persistent", (168, 0, 0), 0.05),
-    ("hudson-limestone-3d", "min-size", (147, 0, 0), 0.05),
+    ("hudson-limestone-3d", "non-persistent", (160, 0, 0), 0.05),
+    ("hudson-limestone-3d", "min-size", (148, 0, 0), 0.05),
     ("hudson-limestone-3d", "persistent", (1005, 0, 0), 0.05),
     ("vajont-2d", "persistent", (151, 15, 250), 0.05),
-    ("vajont-2d", "non-persistent", (131, 14, 106), 0.05),
-    ("vajont-2d", "min-size", (96, 13, 97), 0.05),
+    ("vajont-2d", "non-persistent", (93, 12, 115), 0.05),
+    ("vajont-2d", "min-size", (80, 12, 102), 0.05),
     ("table3-box", "min-size", (2498, 0, 0), 0.04),
 ]
 

@@ -98,14 +98,15 @@ def test_2d_statistics_use_p21_and_trace_lengths():
             {
                 "name": "bedding",
                 "angle": 0,
-                "placement": {"method": "spacing", "spacing": 1},
+                "placement": {"method": "spacing", "spacing": 1, "origin": [5, 2.5]},
                 "size": SQUARE_2,
             }
         ],
     }
     statistics = joint_statistics(parse_project(document, "p"))
     (row,) = statistics["sets"]
-    # planes y = 2.5 + k inside (0, 5): 0.5, 1.5, 2.5, 3.5, 4.5, with 2 m traces centred at x = 5
+    # planes y = 2.5 + k inside (0, 5): 0.5, 1.5, 2.5, 3.5, 4.5, with 2 m traces centred on the
+    # origin's foot, x = 5
     assert row["joints"] == 5 and row["p10"] == pytest.approx({"x": 0.0, "y": 1.0})
     assert row["intensity"] == pytest.approx(5 * 2 / 50) and row["mean_size"] == 2.0
     assert statistics["intensity_name"] == "P21"

@@ -9,8 +9,9 @@ its normal pointing down, as ``normal_from_dip`` returns it); 2-D x right, y up,
 * Sizes (square side, disc radius, trace length...): fixed, lognormal, exponential and truncated
   power law, with the dispatcher ``sample_sizes`` for the project file's size specs.
 * Positions: regularly spaced or Poisson (exponentially spaced) plane offsets along a set normal,
-  and Poisson joint centres in the domain box. ``expected_plane_count`` and
-  ``expected_poisson_count`` let a caller refuse a huge request *before* sampling.
+  Poisson joint centres in the domain box, and a point uniform on a plane's section of the box.
+  ``expected_plane_count`` and ``expected_poisson_count`` let a caller refuse a huge request
+  *before* sampling.
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ __all__ = [
     "power_law_sizes",
     "sample_sizes",
     "spacing_offsets",
+    "uniform_point_in_shape",
     "von_mises_angles",
 ]
 
@@ -357,3 +359,31 @@ def poisson_centres(
     if density is not None:
         count = int(rng.poisson(expected_poisson_count(lo, hi, density)))
     return rng.uniform(lo, hi, size=(_count(count), lo.size))
+
+
+def uniform_point_in_shape(shape: np.ndarray, rng: np.random.Generator, fallback: np.ndarray) -> np.ndarray:
+    """A point uniform on a 2-D segment (its two ends) or in a convex 3-D polygon (ordered corners).
+
+    Segment ``p q``: ``p + U (q - p)``. Polygon: the triangles ``(c_0, c_k, c_k+1)`` fanned out of
+    the first corner are chosen in proportion to their areas with ``U1``, and a point uniform in
+    the chosen one is ``c_0 + u (c_k - c_0) + v (c_k+1 - c_0)`` with ``(u, v) = (U2, U3)``, or
+    ``(1 - U2, 1 - U3)`` when ``U2 + U3 > 1`` (the square folded onto the triangle). Exactly one
+    (2-D) or three (3-D) numbers are drawn, whatever the shape, so the stream stays in step;
+    ``fallback`` is returned for a shape without length or area.
+    """
+    shape = np.asarray(shape, dtype=float)
+    if shape.shape[1] == 2:
+        t = rng.random()
+        return shape[0] + t * (shape[1] - shape[0]) if len(shape) == 2 else np.asarray(fallback)
+    pick, u, v = rng.random(3)
+    if len(shape) < 3:
+        return np.asarray(fallback)
+    first, second, third = shape[0], shape[1:-1], shape[2:]
+    areas = 0.5 * np.linalg.norm(np.cross(second - first, third - first), axis=1)
+    total = float(areas.sum())
+    if not total > 0.0:
+        return np.asarray(fallback)
+    k = min(int(np.searchsorted(np.cumsum(areas) / total, pick, side="right")), len(areas) - 1)
+    if u + v > 1.0:
+        u, v = 1.0 - u, 1.0 - v
+    return first + u * (second[k] - first) + v * (third[k] - first)

@@ -26,12 +26,15 @@ project's ``joint_sets`` list is one set (keys other than these are refused)::
 **Placement.** ``spacing``: parallel planes ``spacing`` apart along the set's mean normal, one of
 them through ``origin`` (default: the domain centre), every one that cuts the domain
 (``distributions.spacing_offsets``). ``exponential``: a 1-D Poisson process along the mean normal,
-gaps negative-exponential with mean ``mean_spacing`` (``exponential_offsets``). Each such plane
-gets one joint, centred at the point of the plane *inside the domain* nearest the origin (the
-domain centre when there is none; the foot of that point on the plane whenever it lies in the
-domain). With scatter each plane draws its own orientation and passes through the point where
-the mean-normal line through that same point meets the unscattered plane; a scattered plane
-that misses the domain is dropped.
+gaps negative-exponential with mean ``mean_spacing`` (``exponential_offsets``). With scatter each
+plane draws its own orientation and passes through the point where the mean-normal line through
+the origin (the domain centre when there is none) meets the unscattered plane; a scattered plane
+that misses the domain is dropped. Each plane gets one joint. A sized joint is centred at a
+point drawn uniformly on its plane's section of the domain, so the joints of a set spread over
+the domain as the planes do, rather than in one line across it. A sized joint of a ``spacing``
+set that gives an ``origin``, and every persistent joint, is centred at the point of its plane
+*inside the domain* nearest the origin (the foot of the origin on the plane whenever that lies
+in the domain): the origin puts such a set where it belongs.
 ``poisson``: joint centres uniform in the domain (``poisson_centres``), ``density`` per unit volume
 (area in 2-D) or exactly ``count`` of them; each joint draws its own orientation if scattered.
 
@@ -41,8 +44,9 @@ that circle, Fig. 14a) and a 2-D joint's trace length.
 
 **Reproducibility.** Set ``i`` draws from its own stream,
 ``np.random.default_rng(np.random.SeedSequence([seed, i]))`` with ``seed = settings.seed`` (0 when
-absent or null): placement first, then orientations, then sizes. Editing one set never changes
-the joints of another, and the same file always gives the same joints.
+absent or null): placement first, then orientations, then sizes, then the centres of sized
+joints on planes. Editing one set never changes the joints of another, and the same file always
+gives the same joints.
 
 **Safety limit.** Before anything is drawn, the expected number of joints is added up set by set
 (``expected_joint_count``); past ``settings.max_joints`` (default 200,000) the file is refused
@@ -62,6 +66,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
+from .clipping import joint_shape_in_box
 from .distributions import (
     SIZE_DISTRIBUTIONS,
     expected_plane_count,
@@ -72,6 +77,7 @@ from .distributions import (
     poisson_centres,
     sample_sizes,
     spacing_offsets,
+    uniform_point_in_shape,
     von_mises_angles,
 )
 from .joint import FaceKind, Joint
@@ -407,48 +413,78 @@ def _plane_offsets(
     return spacing_offsets(normal, placement.value, origin, lower, upper)
 
 
-def _plane_centres(
+def _planes(
     joint_set: JointSet,
     offsets: np.ndarray,
     angles: Sequence[dict[str, float]],
+    reference: np.ndarray,
+) -> list[tuple[np.ndarray, float]]:
+    """Each plane as ``(normal, offset)``: with scatter it draws its own orientation and passes
+    through the point where the mean-normal line through ``reference`` meets the unscattered plane."""
+    mean = joint_set.mean_normal
+    anchors = reference + np.outer(offsets - mean @ reference, mean)
+    planes = []
+    for angle, anchor in zip(angles, anchors, strict=True):
+        normal = normal_of(angle)
+        planes.append((normal, float(normal @ anchor)))
+    return planes
+
+
+def _plane_centres(
+    joint_set: JointSet,
+    planes: Sequence[tuple[np.ndarray, float]],
+    reference: np.ndarray,
     lower: np.ndarray,
     upper: np.ndarray,
+    rng: np.random.Generator,
 ) -> list[np.ndarray | None]:
-    """Each plane's joint centre: the point of the (scattered) plane in the box nearest the
-    placement's ``origin`` (clipped to the box), or the box's centre when no origin is given, so a
-    set of finite joints on spaced planes sits where its origin puts it (Fig. 24c's bedding).
+    """Each plane's joint centre (the module docstring's *Placement*).
+
+    A persistent joint, and a sized one of a ``spacing`` set with an ``origin``, is centred at the
+    point of its plane in the box nearest ``reference`` (the origin clipped to the box, or the
+    box's centre), so a set of finite joints sits where its origin puts it (the Vajont sample's
+    bedding, Fig. 24c). Any other sized joint is centred at a point drawn uniformly on its plane's
+    section of the box (``uniform_point_in_shape``), from the set's stream after its sizes.
 
     ``None`` for a plane that cuts no block: within the slicer's cut tolerance of the box's
     extreme (``cos 90`` leaves ``1e-16`` in a vertical normal, so a plane lying in a face of the
     box would otherwise seem to cut it).
     """
-    origin = joint_set.placement.origin
-    centre = (lower + upper) / 2.0 if origin is None else np.clip(origin, lower, upper)
     margin = Tolerances.for_domain(lower, upper).cut
-    mean = joint_set.mean_normal
-    anchors = centre + np.outer(offsets - mean @ centre, mean)  # on the mean normal through the centre
-    centres = []
-    for angle, anchor in zip(angles, anchors, strict=True):
-        normal = normal_of(angle)
-        offset = float(normal @ anchor)
-        centres.append(nearest_point_on_plane_in_box(normal, offset, centre, lower, upper, margin))
+    nearest = [
+        nearest_point_on_plane_in_box(normal, offset, reference, lower, upper, margin)
+        for normal, offset in planes
+    ]
+    if joint_set.size is None or joint_set.placement.origin is not None:
+        return nearest
+    centres: list[np.ndarray | None] = []
+    for point, (normal, offset) in zip(nearest, planes, strict=True):
+        if point is not None:
+            section = joint_shape_in_box(normal, offset, None, lower, upper)
+            point = np.clip(uniform_point_in_shape(section, rng, fallback=point), lower, upper)
+        centres.append(point)
     return centres
 
 
 def _set_joints(
     joint_set: JointSet, lower: np.ndarray, upper: np.ndarray, seed: int | None, first_index: int
 ) -> list[Joint]:
-    """One set's joints: placement, then orientations, then sizes, from the set's own stream."""
+    """One set's joints from the set's own stream: placement, orientations, sizes, then the
+    centres of sized joints on planes."""
     rng = set_rng(seed, joint_set.index)
     placement = joint_set.placement
     if placement.method == "poisson":
         centres = list(poisson_centres(lower, upper, rng, **{placement.key: placement.value}))
         angles = _orientations(joint_set, len(centres), rng)
+        extents = _extents(joint_set, len(centres), rng)
     else:
+        origin = placement.origin
+        reference = (lower + upper) / 2.0 if origin is None else np.clip(origin, lower, upper)
         offsets = _plane_offsets(joint_set, lower, upper, rng)
         angles = _orientations(joint_set, len(offsets), rng)
-        centres = _plane_centres(joint_set, offsets, angles, lower, upper)
-    extents = _extents(joint_set, len(centres), rng)
+        extents = _extents(joint_set, len(offsets), rng)
+        planes = _planes(joint_set, offsets, angles, reference)
+        centres = _plane_centres(joint_set, planes, reference, lower, upper, rng)
     kept = [(a, c, e) for a, c, e in zip(angles, centres, extents, strict=True) if c is not None]
     return [
         build_joint(angle, centre, extent, index=first_index + i, **joint_set.properties())
