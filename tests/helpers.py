@@ -11,6 +11,7 @@ from rockslice_gui.core.block import Block
 from rockslice_gui.core.geometry import geometry_of
 from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
 from rockslice_gui.core.result import SliceResult
+from rockslice_gui.core.steplog import JointStep
 
 
 def volume(block: Block, result: SliceResult) -> float:
@@ -57,3 +58,33 @@ def edited(data: dict, path: tuple, value: Any) -> dict:
     else:
         parent[path[-1]] = value
     return data
+
+
+def crossings(result: SliceResult) -> list[tuple[int, int, int]]:
+    """Where a joint of a later set crosses a joint of an earlier set: ``(later, earlier, block)``.
+
+    Joint E cut block P in two. A joint J of a later set crosses E at P when J's faces lie on both
+    sides of E within P's lineage: J cut a descendant of each of P's two children. Found from
+    the blocks' parents and sides alone, not from how the slicer decided.
+    """
+    sets = {joint.index: joint.joint_set for joint in result.joints}
+    made_by = {step.step: step.joint for step in result.steps if isinstance(step, JointStep)}
+    blocks = result.blocks
+    sides: dict[tuple[int, int, int], set[int]] = {}
+    for child in blocks:
+        if child.parent is None or child.side != 1:
+            continue  # one child of each cut stands for the cut
+        later = made_by[child.born]
+        ancestor = blocks[child.parent]  # the block ``later`` cut; its own lineage lies above it
+        while ancestor.parent is not None:
+            earlier = made_by[ancestor.born]
+            sides.setdefault((later, earlier, ancestor.parent), set()).add(ancestor.side)
+            ancestor = blocks[ancestor.parent]
+    return sorted(
+        (later, earlier, block)
+        for (later, earlier, block), found in sides.items()
+        if len(found) == 2
+        and sets[later] is not None
+        and sets[earlier] is not None
+        and sets[earlier] < sets[later]
+    )

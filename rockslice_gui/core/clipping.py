@@ -26,6 +26,7 @@ __all__ = [
     "clip_polygon",
     "clip_segment",
     "clip_shape",
+    "in_plane_halfspaces",
     "joint_shape_in_box",
     "plane_cover",
     "shape_measure",
@@ -148,3 +149,26 @@ def joint_shape_in_box(
     for a persistent joint (``corners`` is ``None``) the plane ``normal . x = offset`` itself."""
     shape = plane_cover(normal, offset, lower, upper) if corners is None else corners
     return clip_shape(shape, *box_halfspaces(lower, upper))
+
+
+def in_plane_halfspaces(
+    normal: np.ndarray, offset: float, normals: np.ndarray, offsets: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Half-spaces ``normals @ x <= offsets`` as unit half-planes of the plane ``normal . x = offset``.
+
+    On the plane (``n`` its unit normal) ``a . x <= c`` reads ``a' . x <= c - (a . n) offset``
+    with ``a' = a - (a . n) n``, the part of ``a`` in the plane, here scaled to unit length so
+    that a polygon edge's slack in Eq. 16 is a distance in the plane. A half-space parallel to
+    the plane holds on all of it (and is left out) or on none of it (kept as ``0 . x <= -1``).
+    """
+    unit = np.asarray(normal, dtype=float)
+    along = normals @ unit
+    in_plane = normals - np.outer(along, unit)
+    lengths = np.linalg.norm(in_plane, axis=1)
+    bounds = offsets - along * offset
+    parallel = lengths < 1e-12
+    safe = np.where(parallel, 1.0, lengths)
+    rows = np.where(parallel[:, None], 0.0, in_plane / safe[:, None])
+    limits = np.where(parallel, -1.0, bounds / safe)
+    kept = ~parallel | (bounds < 0.0)
+    return rows[kept], limits[kept]

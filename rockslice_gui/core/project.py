@@ -28,6 +28,7 @@ from scipy.spatial import ConvexHull, QhullError
 
 from .block import Faces, box_faces
 from .fileheader import check_header
+from .genesis import slice_ending_at_earlier_sets
 from .joint import FaceKind, Joint
 from .jointfields import (
     NON_NEGATIVE,
@@ -40,6 +41,7 @@ from .jointfields import (
 )
 from .jointsets import DEFAULT_MAX_JOINTS, JointSet, generate_joints, parse_joint_sets
 from .jsonfile import read_json, write_json_atomic
+from .progress import UNWATCHED, SliceMonitor
 from .sequence import SEQUENCES, order_joints
 from .settings import MODES, REDUNDANCY, SliceSettings
 from .slicer import SliceResult, slice_blocks
@@ -93,11 +95,12 @@ _SETTING_READERS = {
     "redundancy": lambda f: f.choice(REDUNDANCY),
     "sequence": lambda f: f.choice(SEQUENCES),
     "seed": lambda f: f.integer(NON_NEGATIVE, nullable=True),
+    "end_at_earlier_sets": lambda f: f.boolean(),
     "max_blocks": lambda f: f.integer(Interval(low=1.0)),
     "max_joints": lambda f: f.integer(Interval(low=1.0)),
 }
 SETTING_NAMES = tuple(_SETTING_READERS)
-_PROJECT_SETTINGS = ("sequence", "seed", "max_joints")
+_PROJECT_SETTINGS = ("sequence", "end_at_earlier_sets", "seed", "max_joints")
 
 
 @dataclass(frozen=True, eq=False)
@@ -106,10 +109,12 @@ class Project:
 
     ``joints`` are the explicit joints in the order listed, then the generated ones, with
     ``joints[i].index == i``; the first ``explicit_count`` are the explicit ones. The slicing
-    order comes from ``sequence`` (``run_project``). ``joint_sets`` are the validated sets, whose
-    joints were generated with ``seed`` (``settings.seed``; 0 if ``None``). ``excavations`` are
-    convex zones as half-spaces. ``raw`` is the validated document, which ``save_project`` writes;
-    ``source`` names the file in messages. ``set_labels`` maps every set index in use to what
+    order comes from ``sequence``, and ``end_at_earlier_sets`` holds each non-persistent joint to
+    the block of the older sets that holds its centre (``genesis``; ``run_project``).
+    ``joint_sets`` are the validated sets, whose joints were generated with ``seed``
+    (``settings.seed``; 0 if ``None``). ``excavations`` are convex zones as half-spaces. ``raw``
+    is the validated document, which ``save_project`` writes; ``source`` names the file in
+    messages. ``set_labels`` maps every set index in use to what
     names it in the file: the ``name`` of an entry of ``joint_sets``, or an explicit joint's
     ``set`` as written (a name or a number).
     """
@@ -121,6 +126,7 @@ class Project:
     domain_upper: np.ndarray
     settings: SliceSettings
     sequence: str
+    end_at_earlier_sets: bool
     seed: int | None
     joints: list[Joint]
     explicit_count: int
@@ -314,6 +320,7 @@ def parse_project(data: Any, source: str) -> Project:
         domain_upper=upper,
         settings=SliceSettings(**{k: v for k, v in given.items() if k not in _PROJECT_SETTINGS}),
         sequence=given.get("sequence", DEFAULT_SEQUENCE),
+        end_at_earlier_sets=given.get("end_at_earlier_sets", False),
         seed=seed,
         joints=explicit + generated,
         explicit_count=len(explicit),
@@ -344,13 +351,21 @@ def with_settings(project: Project, overrides: dict[str, Any]) -> Project:
     return parse_project(document, project.source)
 
 
-def run_project(project: Project, overrides: dict[str, Any] | None = None, workers: int = 1) -> SliceResult:
+def run_project(
+    project: Project,
+    overrides: dict[str, Any] | None = None,
+    workers: int = 1,
+    monitor: SliceMonitor = UNWATCHED,
+) -> SliceResult:
     """Slice the project's domain by its joints, in the order its sequence gives.
 
-    ``workers > 1`` slices independent lineages in that many processes (same result).
+    With ``end_at_earlier_sets`` each non-persistent joint ends against the sets older than its
+    own (``genesis``). ``workers > 1`` slices independent lineages in that many processes (same
+    result). ``monitor`` hears of every joint step and may cancel the run (``progress``).
     """
     if overrides:
         project = with_settings(project, overrides)
     joints = order_joints(project.joints, project.sequence)
     domain = box_faces(project.domain_lower, project.domain_upper)
-    return slice_blocks(domain, joints, project.settings, project.excavations, workers=workers)
+    run = slice_ending_at_earlier_sets if project.end_at_earlier_sets else slice_blocks
+    return run(domain, joints, project.settings, project.excavations, workers=workers, monitor=monitor)
