@@ -1,4 +1,5 @@
-"""Every sample runs, and gives the block counts its description promises (section 3's figures)."""
+"""Every sample runs, gives the block counts its description promises, and shows what its
+description and the paper's figure say, measured on the blocks (section 3's figures)."""
 
 import re
 from pathlib import Path
@@ -6,6 +7,8 @@ from pathlib import Path
 import pytest
 
 from rockslice_gui.core.project import load_project, run_project
+
+from helpers import crossings
 
 SAMPLES = Path(__file__).resolve().parents[1] / "samples"
 
@@ -19,9 +22,9 @@ EXPECTED = [
     ("kim-2d", "persistent", (579, 0, 0), 0.0),
     ("kim-2d", "non-persistent", (141, 0, 0), 0.0),
     ("kim-2d", "min-size", (66, 0, 0), 0.0),
-    ("hudson-limestone-3d", "non-persistent", (160, 0, 0), 0.05),
-    ("hudson-limestone-3d", "min-size", (148, 0, 0), 0.05),
-    ("hudson-limestone-3d", "persistent", (1005, 0, 0), 0.05),
+    ("hudson-limestone-3d", "non-persistent", (59, 0, 0), 0.05),
+    ("hudson-limestone-3d", "min-size", (57, 0, 0), 0.05),
+    ("hudson-limestone-3d", "persistent", (1040, 0, 0), 0.05),
     ("vajont-2d", "persistent", (151, 15, 250), 0.05),
     ("vajont-2d", "non-persistent", (93, 12, 115), 0.05),
     ("vajont-2d", "min-size", (80, 12, 102), 0.05),
@@ -79,3 +82,20 @@ def test_table3_in_persistent_mode_stops_at_the_block_limit_with_a_message():
     result = run_project(project, {"mode": "persistent", "max_blocks": 3000})
     assert len(result.final_blocks()) == 3000
     assert "settings.max_blocks" in result.stopped and result.joint_steps < len(project.joints)
+
+
+# --- Hudson's limestone: every set ends against the older ones (Fig. 16, 19e) -------------------
+
+
+@pytest.mark.parametrize("mode", ["non-persistent", "min-size"])
+def test_hudson_no_joint_crosses_a_joint_of_an_older_set(mode):
+    result = run_project(_project("hudson-limestone-3d"), {"mode": mode})
+    assert crossings(result) == []
+    sets = {joint.index: joint.joint_set for joint in result.joints}
+    made = {sets[int(j)] for block in result.final_blocks() for j in block.faces.joints if j >= 0}
+    assert made == {0, 1, 2, 3}  # every one of the four sets is there in the blocks
+
+
+def test_hudson_without_end_at_earlier_sets_the_same_joints_cross_older_ones():
+    result = run_project(_project("hudson-limestone-3d"), {"end_at_earlier_sets": False})
+    assert len(crossings(result)) > 50
