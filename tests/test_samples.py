@@ -4,8 +4,10 @@ description and the paper's figure say, measured on the blocks (section 3's figu
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from rockslice_gui.core.joint import FaceKind
 from rockslice_gui.core.project import load_project, run_project
 
 from helpers import crossings
@@ -25,9 +27,9 @@ EXPECTED = [
     ("hudson-limestone-3d", "non-persistent", (59, 0, 0), 0.05),
     ("hudson-limestone-3d", "min-size", (57, 0, 0), 0.05),
     ("hudson-limestone-3d", "persistent", (1040, 0, 0), 0.05),
-    ("vajont-2d", "persistent", (151, 15, 250), 0.05),
-    ("vajont-2d", "non-persistent", (93, 12, 115), 0.05),
-    ("vajont-2d", "min-size", (80, 12, 102), 0.05),
+    ("vajont-2d", "persistent", (174, 17, 259), 0.05),
+    ("vajont-2d", "non-persistent", (53, 13, 61), 0.05),
+    ("vajont-2d", "min-size", (52, 13, 57), 0.05),
     ("table3-box", "min-size", (2498, 0, 0), 0.04),
 ]
 
@@ -99,3 +101,34 @@ def test_hudson_no_joint_crosses_a_joint_of_an_older_set(mode):
 def test_hudson_without_end_at_earlier_sets_the_same_joints_cross_older_ones():
     result = run_project(_project("hudson-limestone-3d"), {"end_at_earlier_sets": False})
     assert len(crossings(result)) > 50
+
+
+# --- Vajont: bedding that bends at the knee of the chair (Fig. 24c) ------------------------------
+
+
+def _bedding_by_side(mode):
+    """For the blocks in front of the knee joint and behind it, the bedding sets that made faces."""
+    project = _project("vajont-2d")
+    knee = next(j for j in project.joints if j.kind == FaceKind.JOINT and j.joint_set is None)
+    names = {joint_set.name: joint_set.index for joint_set in project.joint_sets}
+    seat, back = names["bedding (seat)"], names["bedding (back)"]
+    front_sign = np.sign(knee.normal @ project.joint_sets[seat].placement.origin - knee.offset)
+    result = run_project(project, {"mode": mode})
+    sets = {joint.index: joint.joint_set for joint in result.joints}
+    found = {"front": set(), "behind": set()}
+    for block in result.final_blocks():
+        side = np.sign(knee.normal @ block.chebyshev_centre - knee.offset)
+        made = {sets[int(j)] for j in block.faces.joints if j >= 0} & {seat, back}
+        found["front" if side == front_sign else "behind"] |= made
+    return found, seat, back
+
+
+@pytest.mark.parametrize("mode", ["non-persistent", "min-size"])
+def test_vajont_non_persistent_bedding_changes_at_the_knee(mode):
+    found, seat, back = _bedding_by_side(mode)
+    assert found == {"front": {seat}, "behind": {back}}
+
+
+def test_vajont_persistent_bedding_runs_through_the_knee():
+    found, seat, back = _bedding_by_side("persistent")
+    assert found == {"front": {seat, back}, "behind": {seat, back}}
