@@ -214,7 +214,9 @@ def _run_generate(args: argparse.Namespace) -> int:
         f"{project.source}: {len(project.generated_joints)} joints from {len(project.joint_sets)} joint sets"
         f" (seed {generation_seed(project.seed)}), {project.explicit_count} explicit joints"
     )
-    print(f"{line}, written to {out}" if out else line)
+    if out:
+        line += f"; {len(project.joints)} joints written to {out} in slicing order ({project.sequence})"
+    print(line)
     print(format_statistics(joint_statistics(project)))
     return 0
 

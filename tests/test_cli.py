@@ -274,7 +274,8 @@ def test_python_dash_m_runs_the_command_line():
 # --- rockslice generate and rockslice stats -------------------------------------------------------
 
 GENERATE = re.compile(
-    r"(.+): (\d+) joints from (\d+) joint sets \(seed (\d+)\), (\d+) explicit joints(, written to .+)?"
+    r"(.+): (\d+) joints from (\d+) joint sets \(seed (\d+)\), (\d+) explicit joints"
+    r"(; \d+ joints written to .+ in slicing order \(.+\))?"
 )
 JOINT_SETS = [
     {"name": "A", "dip": 8, "dip_direction": 122, "placement": {"method": "spacing", "spacing": 3}},
@@ -332,7 +333,7 @@ def test_generate_writes_explicit_joints_that_slice_to_the_same_blocks(tmp_path,
         "3",
         "7",
         "0",
-        f", written to {joints_path}",
+        f"; {match.group(2)} joints written to {joints_path} in slicing order (as-listed)",
     )
     assert table[0] == "joints as sliced in non-persistent mode"
     assert [line.split()[0] for line in table[2:]] == ["A", "B", "C", "total"]

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from rockslice_gui.core.joint import FaceKind
-from rockslice_gui.core.project import load_project, run_project
+from rockslice_gui.core.jointsfile import joints_document
+from rockslice_gui.core.project import load_project, parse_project, run_project
 
 from helpers import crossings
 
@@ -132,3 +133,42 @@ def test_vajont_non_persistent_bedding_changes_at_the_knee(mode):
 def test_vajont_persistent_bedding_runs_through_the_knee():
     found, seat, back = _bedding_by_side("persistent")
     assert found == {"front": {seat, back}, "behind": {seat, back}}
+
+
+# --- the joints file: every joint, in slicing order, slices to the same blocks ----------------------
+
+MODES = ("persistent", "non-persistent", "min-size")
+ROUND_TRIPS = [(name, mode) for name, *_ in EXPECTED for mode in MODES]
+ROUND_TRIPS = sorted(set(ROUND_TRIPS), key=ROUND_TRIPS.index)
+
+
+def _blocks(result):
+    return [
+        (
+            b.id,
+            b.boundary,
+            b.cluster,
+            b.faces.normals.tolist(),
+            b.faces.offsets.tolist(),
+            b.faces.kinds.tolist(),
+        )
+        for b in result.final_blocks()
+    ]
+
+
+@pytest.mark.parametrize(("name", "mode"), ROUND_TRIPS, ids=[f"{n}-{m}" for n, m in ROUND_TRIPS])
+def test_the_joints_generate_writes_slice_as_listed_to_the_same_blocks(name, mode):
+    project = _project(name)
+    document = {key: value for key, value in project.raw.items() if key != "joint_sets"}
+    document["joints"] = joints_document(project)["joints"]
+    document["settings"] = {**document.get("settings", {}), "sequence": "as-listed"}
+    explicit = parse_project(document, "joints.rockslice.json")
+    assert explicit.joint_sets == [] and len(explicit.joints) == len(project.joints)
+    # Table 3 is sliced only up to 600 blocks here: the same stop in both shows the same sequence
+    overrides = {"mode": mode, "max_blocks": 600} if name == "table3-box" else {"mode": mode}
+    original, replayed = run_project(project, overrides), run_project(explicit, overrides)
+    assert (original.cluster_count, original.removed_count) == (
+        replayed.cluster_count,
+        replayed.removed_count,
+    )
+    assert _blocks(replayed) == _blocks(original)

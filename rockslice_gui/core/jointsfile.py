@@ -1,9 +1,11 @@
 """The joints file (``rockslice generate --out``): format ``rockslice-joints`` version 1.
 
-``{"format": "rockslice-joints", "version": 1, "dimension": 3, "joints": [...]}``, each joint in
-the explicit form of a project file's ``joints``, ready to be pasted into one. It sits above
-``project`` (it reads a whole project) and ``jointsets`` (whose joints it writes), so that
-neither of those needs the other to write it.
+``{"format": "rockslice-joints", "version": 1, "dimension": 3, "joints": [...]}``: every joint of
+the project, explicit and generated, in the order the project's ``sequence`` slices them, each
+in the explicit form of a project file's ``joints``. Put them in a project's ``joints`` (without
+its ``joint_sets``) with ``"sequence": "as-listed"`` and the other settings as they were, and
+the project slices to the same blocks. It sits above ``project`` (it reads a whole project) and
+``jointsets`` (whose joints it writes), so that neither of those needs the other to write it.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from typing import Any
 
 from .joint import FaceKind, Joint
 from .project import Project
+from .sequence import order_joints
 
 __all__ = ["JOINTS_FORMAT", "JOINTS_VERSION", "explicit_form", "joints_document"]
 
@@ -34,14 +37,17 @@ def explicit_form(joint: Joint, set_label: int | str | None) -> dict[str, Any]:
 
 
 def joints_document(project: Project) -> dict[str, Any]:
-    """The ``rockslice-joints`` document of the joints a project's sets generate (``rockslice generate``).
+    """The ``rockslice-joints`` document of a project (``rockslice generate --out``).
 
-    Each joint is in the explicit form of a project's ``joints``, ``set`` being its set's name.
+    Every joint, explicit and generated, in slicing order (``sequence.order_joints``), each in
+    the explicit form of a project's ``joints``; ``set`` is what named its set in the project (a
+    joint set's name, or an explicit joint's ``set`` as written), so sets stay apart and keep
+    their order for ``end_at_earlier_sets``.
     """
-    names = [joint_set.name for joint_set in project.joint_sets]
+    ordered = order_joints(project.joints, project.sequence)
     return {
         "format": JOINTS_FORMAT,
         "version": JOINTS_VERSION,
         "dimension": project.dimension,
-        "joints": [explicit_form(joint, names[joint.joint_set]) for joint in project.generated_joints],
+        "joints": [explicit_form(joint, project.set_labels.get(joint.joint_set)) for joint in ordered],
     }
