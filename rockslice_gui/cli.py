@@ -1,13 +1,18 @@
 """The headless command line: ``rockslice slice|generate|stats ...`` (DESIGN.md section 4).
 
 ``rockslice slice`` slices a project file, prints one summary line such as
-``hudson.rockslice.json: 27 blocks, 0 clusters, 0 removed, 412 LP solves, 0.21 s`` and exits 0.
-``rockslice generate PROJECT [--out JOINTS.json]`` writes the explicit joints a project's joint
-sets generate (a ``rockslice-joints`` document) and prints a summary line and the joint statistics;
+``hudson.rockslice.json: 27 blocks, 0 clusters, 0 removed, 412 LP solves, 0.21 s`` (followed,
+after ``;``, by a stop at ``max_blocks``, the slivers and the blocks below ``min_size`` when there
+are any) and exits 0. While it slices it shows its progress on standard error, on one line
+rewritten in place, when standard error is a terminal (``--quiet`` silences it).
+``rockslice generate PROJECT [--out JOINTS.json]`` writes every joint of a project in slicing
+order (a ``rockslice-joints`` document) and prints a summary line and the joint statistics;
 ``rockslice stats BLOCKS.json`` prints the statistics of a blocks file.
-Bad input (a file, a field, an option value) prints one line ``rockslice: <problem>`` on stderr
-and exits 2, like argparse's own usage errors; a file that cannot be written exits 1. Warnings of
-the run (an LP that was not optimal, for example) go to stderr, one line each.
+
+Exit status: 0 success; 2 bad input (a file, a field, an option value) with one line
+``rockslice: <problem>`` on stderr, like argparse's own usage errors; 1 an output that cannot be
+written, with one line naming the path as given. Output paths are checked before any slicing.
+Warnings of the run (an LP that was not optimal, for example) go to stderr, one line each.
 
 Each subcommand is a function that adds its parser and one that runs it; ``main`` dispatches.
 """
@@ -17,6 +22,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -30,10 +36,17 @@ from .core.geometry import BlockGeometry
 from .core.jointsets import generation_seed
 from .core.jointsfile import joints_document
 from .core.jsonfile import read_json, write_json_atomic
+from .core.progress import UNWATCHED, Progress, SliceMonitor
 from .core.project import Project, check_setting, load_project, run_project, with_settings
 from .core.result import SliceResult
 from .core.settings import MODES
-from .core.statistics import block_statistics, format_statistics, joint_statistics
+from .core.statistics import (
+    block_statistics,
+    format_statistics,
+    joint_statistics,
+    thin_block_notes,
+    thin_blocks,
+)
 
 __all__ = ["build_parser", "main", "summary_line"]
 
@@ -51,13 +64,63 @@ def number(text: str) -> int | float:
         return float(text)
 
 
+class CannotWrite(Exception):
+    """An output the user named cannot be written: ``path`` as given, and why."""
+
+    def __init__(self, path: str | os.PathLike[str], reason: str) -> None:
+        super().__init__(f"{path}: cannot write ({reason})")
+
+
 def summary_line(source: str, result: SliceResult) -> str:
-    """The one line ``rockslice slice`` prints."""
+    """The one line ``rockslice slice`` prints: the counts, then a stop at ``max_blocks``, the
+    slivers and the blocks below ``min_size``, if any, each after a ``;``."""
     line = (
         f"{source}: {len(result.final_blocks())} blocks, {result.cluster_count} clusters, "
         f"{result.removed_count} removed, {result.lp_solves} LP solves, {result.seconds:.2f} s"
     )
-    return f"{line}; {result.stopped}" if result.stopped else line
+    notes = ([result.stopped] if result.stopped else []) + thin_block_notes(thin_blocks(result))
+    return "; ".join([line, *notes])
+
+
+class ProgressLine:
+    """``rockslice slice``'s progress: one line on ``stream``, rewritten in place (``\\r``).
+
+    ``joint 412 of 1036, 2,310 blocks, 5,120 LP solves, 81 joints/s``, then ``measuring the
+    2,498 final blocks``; at most ten times a second, and wiped by ``close``. The slicer reports
+    each joint step (``progress``); lineages sliced in other processes (``--workers N``) report
+    nothing until they are done.
+    """
+
+    INTERVAL = 0.1
+
+    def __init__(self, stream: Any) -> None:
+        self.stream = stream
+        self.started = time.monotonic()
+        self.shown = 0.0
+        self.width = 0
+
+    def __call__(self, progress: Progress) -> None:
+        now = time.monotonic()
+        if now - self.shown < self.INTERVAL and progress.phase == "joints" and progress.step < progress.total:
+            return
+        self.shown = now
+        if progress.phase == "final":
+            text = f"measuring the {progress.blocks:,} final blocks"
+        else:
+            rate = progress.step / max(now - self.started, 1e-9)
+            text = (
+                f"joint {progress.step:,} of {progress.total:,}, {progress.blocks:,} blocks, "
+                f"{progress.lp_solves:,} LP solves, {rate:,.0f} joints/s"
+            )
+        self.stream.write("\r" + text.ljust(self.width))
+        self.stream.flush()
+        self.width = len(text)
+
+    def close(self) -> None:
+        """Wipe the line, so the summary line starts on a clean one."""
+        if self.width:
+            self.stream.write("\r" + " " * self.width + "\r")
+            self.stream.flush()
 
 
 # --- rockslice slice ----------------------------------------------------------------------------
@@ -94,7 +157,15 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
         help="slice independent blocks in N processes (the same blocks; faster on large runs)",
     )
     parser.add_argument("--out", metavar="BLOCKS.json", help="write the blocks (rockslice-blocks format)")
-    parser.add_argument("--vtk", metavar="OUT.vtm", help="write the blocks (and joints, .vtm) for ParaView")
+    parser.add_argument(
+        "--vtk",
+        metavar="OUT.vtm",
+        help="write the blocks (.vtu), or the blocks, joints and joint faces (.vtm), for ParaView;"
+        " 3-D coordinates are z down: view them with view-up (0, 0, -1)",
+    )
+    parser.add_argument(
+        "--quiet", action="store_true", help="show no progress (shown on stderr only when it is a terminal)"
+    )
     parser.set_defaults(run=_run_slice)
 
 
@@ -112,26 +183,39 @@ def _slice_overrides(args: argparse.Namespace) -> dict[str, Any]:
         for name, (option, value) in given.items()
         if value is not None
     }
-    if "min_size" in overrides and "mode" not in overrides:
-        overrides["mode"] = "min-size"
+    if "min_size" in overrides:
+        mode = overrides.setdefault("mode", "min-size")
+        if mode != "min-size":
+            raise InputError(
+                "", "--min-size", args.min_size, f"only applies in min-size mode, not with --mode {mode}"
+            )
     return overrides
 
 
-def _cannot_write(error: OSError, path: Path | None) -> int:
-    print(f"{PROGRAM}: {error.filename or path}: cannot write ({error.strerror})", file=sys.stderr)
-    return _EXIT_WRITE_FAILED
-
-
-def _output_path(option: str, value: str | None, suffixes: Sequence[str] = ()) -> Path | None:
-    """An output file option, checked before any slicing is done."""
+def _output_path(option: str, value: str | None, suffixes: Sequence[str] = ()) -> str | None:
+    """An output file option as given, checked before any slicing is done (``CannotWrite``)."""
     if value is None:
         return None
     path = Path(value)
     if suffixes and path.suffix.lower() not in suffixes:
         raise InputError("", option, value, f"must end in {' or '.join(suffixes)}")
-    if not path.parent.is_dir():
-        raise InputError("", option, value, "is in a directory that does not exist")
-    return path
+    folder = path.parent
+    if path.is_dir():
+        raise CannotWrite(value, "it is a directory")
+    if not folder.is_dir():
+        raise CannotWrite(value, f"there is no directory {str(folder)!r}")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise CannotWrite(value, f"the directory {str(folder)!r} is not writable")
+    return value
+
+
+def _write(path: str, write: Any, *arguments: Any) -> None:
+    """``write(path, *arguments)``; an ``OSError`` becomes ``CannotWrite`` naming ``path`` as given,
+    not the temporary file the writer was renaming."""
+    try:
+        write(path, *arguments)
+    except OSError as error:
+        raise CannotWrite(path, error.strerror or str(error)) from error
 
 
 def _cell_data(block: Block, geometry: BlockGeometry) -> dict[str, float | int]:
@@ -141,7 +225,7 @@ def _cell_data(block: Block, geometry: BlockGeometry) -> dict[str, float | int]:
 
 
 def _write_vtk(
-    path: Path, project: Project, result: SliceResult, geometries: list[tuple[Block, BlockGeometry]]
+    path: str, project: Project, result: SliceResult, geometries: list[tuple[Block, BlockGeometry]]
 ) -> None:
     """Blocks (one cell each), joints as drawn in the mode used (persistent mode draws planes),
     and the blocks' joint faces, all in the project's frame (3-D: z down)."""
@@ -167,15 +251,18 @@ def _run_slice(args: argparse.Namespace) -> int:
     project = load_project(args.project)
     if overrides:
         project = with_settings(project, overrides)
-    result = run_project(project, workers=args.workers)
-    geometries = final_geometries(result) if out or vtk else []
+    progress = ProgressLine(sys.stderr) if sys.stderr.isatty() and not args.quiet else None
+    monitor = UNWATCHED if progress is None else SliceMonitor(progress)
     try:
-        if out:
-            write_blocks(out, blocks_document(result, project, geometries))
-        if vtk:
-            _write_vtk(vtk, project, result, geometries)
-    except OSError as error:
-        return _cannot_write(error, out or vtk)
+        result = run_project(project, workers=args.workers, monitor=monitor)
+    finally:
+        if progress is not None:
+            progress.close()
+    geometries = final_geometries(result) if out or vtk else []
+    if out:
+        _write(out, write_blocks, blocks_document(result, project, geometries))
+    if vtk:
+        _write(vtk, _write_vtk, project, result, geometries)
     print(summary_line(project.source, result))
     for warning in result.warnings:
         if warning != result.stopped:  # already on the summary line
@@ -206,10 +293,7 @@ def _run_generate(args: argparse.Namespace) -> int:
     if overrides:
         project = with_settings(project, overrides)
     if out:
-        try:
-            write_json_atomic(out, joints_document(project))
-        except OSError as error:
-            return _cannot_write(error, out)
+        _write(out, write_json_atomic, joints_document(project))
     line = (
         f"{project.source}: {len(project.generated_joints)} joints from {len(project.joint_sets)} joint sets"
         f" (seed {generation_seed(project.seed)}), {project.explicit_count} explicit joints"
@@ -259,7 +343,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status (0 success, 2 bad input, 1 write failure)."""
+    """Run the command line; returns the exit status (0 success, 2 bad input, 1 an output that
+    cannot be written)."""
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -270,6 +355,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as error:
         print(f"{PROGRAM}: {error}", file=sys.stderr)
         return _EXIT_BAD_INPUT
+    except CannotWrite as error:
+        print(f"{PROGRAM}: {error}", file=sys.stderr)
+        return _EXIT_WRITE_FAILED
     except BrokenPipeError:  # the reader went away (rockslice generate p.json | head): not an error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0

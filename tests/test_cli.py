@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import re
 import subprocess
@@ -52,7 +53,7 @@ def sample_with(tmp_path: Path, sample: Path, **changes) -> Path:
         (SAMPLE_3D, [], 21),
         (SAMPLE_3D, ["--mode", "persistent", "--no-bounding-spheres"], 36),
         (SAMPLE_3D, ["--min-size", "1.8"], 19),  # --min-size alone implies min-size mode
-        (SAMPLE_3D, ["--min-size", "1.8", "--mode", "non-persistent"], 21),  # an explicit mode wins
+        (SAMPLE_3D, ["--min-size", "1.8", "--mode", "min-size"], 19),
         # only the joint y = 5 leaves children no more elongated than 3: radii 7.5 / 2.5
         (SAMPLE_3D, ["--max-aspect", "3"], 2),
         (SAMPLE_3D, ["--seed", "4"], 21),
@@ -83,8 +84,12 @@ def test_the_summary_line_reports_a_stop_at_max_blocks(tmp_path, capsys):
         (["--workers", "0"], "--workers: 0 must be at least 1"),
         (["--vtk", "blocks.png"], '--vtk: "blocks.png" must end in .vtu or .vtm'),
         (
-            ["--out", "no/such/dir/b.json"],
-            '--out: "no/such/dir/b.json" is in a directory that does not exist',
+            ["--min-size", "1.8", "--mode", "non-persistent"],
+            "--min-size: 1.8 only applies in min-size mode, not with --mode non-persistent",
+        ),
+        (
+            ["--mode", "persistent", "--min-size", "2"],
+            "--min-size: 2 only applies in min-size mode, not with --mode persistent",
         ),
     ],
 )
@@ -142,11 +147,32 @@ def test_help_exits_0(capsys):
     assert status == 0 and "--no-bounding-spheres" in out
 
 
-def test_an_output_that_cannot_be_written_exits_1(tmp_path, capsys):
-    (tmp_path / "taken").mkdir()
-    status, out, err = run(capsys, "slice", SAMPLE_2D, "--out", tmp_path / "taken")
+@pytest.mark.parametrize(
+    ("option", "name", "reason"),
+    [
+        ("--out", "no/such/dir/b.json", "there is no directory 'no/such/dir'"),
+        ("--vtk", "no/such/dir/b.vtm", "there is no directory 'no/such/dir'"),
+        ("--out", "taken", "it is a directory"),
+        ("--out", "taken/", "it is a directory"),
+    ],
+)
+def test_an_output_that_cannot_be_written_exits_1_naming_it_before_slicing(
+    tmp_path, capsys, monkeypatch, option, name, reason
+):
+    monkeypatch.chdir(tmp_path)
+    Path("taken").mkdir()
+    monkeypatch.setattr("rockslice_gui.cli.run_project", lambda *a, **k: pytest.fail("sliced first"))
+    status, out, err = run(capsys, "slice", SAMPLE_2D, option, name)
+    assert (status, out, err) == (1, "", f"rockslice: {name}: cannot write ({reason})\n")
+
+
+def test_a_write_that_fails_after_slicing_names_the_users_path_not_a_temporary(tmp_path, capsys):
+    (tmp_path / "section").write_text("a file where the .vtm's data folder must go")
+    target = tmp_path / "section.vtm"
+    status, out, err = run(capsys, "slice", SAMPLE_2D, "--vtk", target)
     assert (status, out) == (1, "")
-    assert err.startswith("rockslice: ") and "cannot write" in err and err.count("\n") == 1
+    assert err.startswith(f"rockslice: {target}: cannot write (") and err.count("\n") == 1
+    assert ".tmp" not in err and sorted(p.name for p in tmp_path.iterdir()) == ["section"]
 
 
 @pytest.mark.parametrize(("sample", "volume"), [(SAMPLE_2D, 60.0), (SAMPLE_3D, 1000.0)])
@@ -155,10 +181,13 @@ def test_out_writes_a_blocks_file_whose_volumes_fill_the_domain(tmp_path, capsys
     status, out, _ = run(capsys, "slice", sample, "--out", out_path)
     assert status == 0
     blocks_file = json.loads(out_path.read_text(encoding="utf-8"))
-    assert list(blocks_file) == ["format", "version", "dimension", "summary", "blocks"]
+    assert list(blocks_file) == ["format", "version", "dimension", "domain", "summary", "blocks"]
     assert (blocks_file["format"], blocks_file["version"]) == ("rockslice-blocks", 1)
     summary, blocks = blocks_file["summary"], blocks_file["blocks"]
-    assert list(summary) == ["blocks", "clusters", "removed", "lp_solves", "seconds", "warnings"]
+    assert list(summary) == [
+        "blocks", "clusters", "removed", "lp_solves", "seconds", "warnings", "mode", "min_size",
+    ]  # fmt: skip
+    assert blocks_file["domain"]["max"] == ([10.0, 6.0] if sample == SAMPLE_2D else [10.0] * 3)
     assert summary["blocks"] == len(blocks) == summary_blocks(sample, out)
     assert sum(block["volume"] for block in blocks) == pytest.approx(volume, rel=1e-9)
     dimension = blocks_file["dimension"]
@@ -381,11 +410,6 @@ def test_generate_without_out_only_prints(tmp_path, capsys):
             " settings.max_joints (200000); lower the density or raise settings.max_joints",
         ),
         (None, ["--seed", "-1"], "--seed: -1 must be >= 0"),
-        (
-            None,
-            ["--out", "no/such/dir/j.json"],
-            '--out: "no/such/dir/j.json" is in a directory that does not exist',
-        ),
     ],
 )
 def test_generate_bad_input_gives_one_line_and_exit_2(tmp_path, capsys, joint_sets, options, message):
@@ -394,11 +418,15 @@ def test_generate_bad_input_gives_one_line_and_exit_2(tmp_path, capsys, joint_se
     assert (status, out, err) == (2, "", f"rockslice: {message.format(p=project)}\n")
 
 
-def test_generate_to_an_unwritable_path_exits_1(tmp_path, capsys):
-    (tmp_path / "taken").mkdir()
-    status, out, err = run(capsys, "generate", sets_project(tmp_path), "--out", tmp_path / "taken")
-    assert (status, out) == (1, "")
-    assert err.startswith("rockslice: ") and "cannot write" in err and err.count("\n") == 1
+@pytest.mark.parametrize(
+    ("name", "reason"),
+    [("taken", "it is a directory"), ("no/such/dir/j.json", "there is no directory 'no/such/dir'")],
+)
+def test_generate_to_an_unwritable_path_exits_1(tmp_path, capsys, monkeypatch, name, reason):
+    monkeypatch.chdir(tmp_path)
+    Path("taken").mkdir()
+    status, out, err = run(capsys, "generate", sets_project(tmp_path), "--out", name)
+    assert (status, out, err) == (1, "", f"rockslice: {name}: cannot write ({reason})\n")
 
 
 def test_stats_prints_the_block_statistics_of_a_blocks_file(tmp_path, capsys):
@@ -434,6 +462,80 @@ def test_stats_bad_files_exit_2_with_one_line(tmp_path, capsys, text, message):
     if text is not None:
         path.write_text(text, encoding="utf-8")
     assert run(capsys, "stats", path) == (2, "", f"rockslice: {path}: {message}\n")
+
+
+# Two persistent planes 0.001 degrees apart meeting on a line through the cube's centre: the wedges
+# between them are 5 m long and at most 5 tan(0.001 deg) = 8.7e-5 m thick, far below 1e-4 of the
+# diagonal (0.00173 m).
+WEDGES = [
+    {"dip": 0, "dip_direction": 0, "point": [5, 5, 5]},
+    {"dip": 0.001, "dip_direction": 0, "point": [5, 5, 5]},
+]
+SLIVER_NOTE = (
+    "2 slivers (inscribed diameter below 0.00173, 0.0001 of the domain's diagonal;"
+    " min-size mode, --min-size D, refuses the cuts that leave them)"
+)
+
+
+def test_slice_and_stats_report_slivers_with_the_hint_that_min_size_avoids_them(tmp_path, capsys):
+    project, blocks = sets_project(tmp_path, joint_sets=[], joints=WEDGES), tmp_path / "blocks.json"
+    status, out, err = run(capsys, "slice", project, "--mode", "persistent", "--out", blocks)
+    assert (status, err) == (0, "")
+    assert out.endswith(f" s; {SLIVER_NOTE}\n") and summary_blocks(project, out.split("; ")[0] + "\n") == 4
+    assert json.loads(blocks.read_text())["summary"]["mode"] == "persistent"
+    assert run(capsys, "stats", blocks)[1].splitlines()[-1] == SLIVER_NOTE
+    status, out, _ = run(capsys, "slice", project, "--min-size", "0.01")
+    assert summary_blocks(project, out) == 2  # the cut that made the wedges is refused
+
+
+def test_min_size_mode_says_how_many_blocks_construction_joints_left_below_it(tmp_path, capsys):
+    vajont, blocks = SAMPLES / "vajont-2d.rockslice.json", tmp_path / "blocks.json"
+    status, out, _ = run(capsys, "slice", vajont, "--mode", "min-size", "--out", blocks)
+    note = "13 blocks below min_size 15, made by construction joints (their cuts are never refused)"
+    assert status == 0 and out.endswith(f" s; {note}\n")
+    assert run(capsys, "stats", blocks)[1].splitlines()[-1] == note
+    document = json.loads(blocks.read_text())
+    below = [b for b in document["blocks"] if 2 * b["inscribed_radius"] < 15]
+    assert len(below) == 13 and all(any(f["kind"] == "construction" for f in b["faces"]) for b in below)
+
+
+def test_stats_of_a_blocks_file_without_domain_or_mode_leaves_the_thin_blocks_out(tmp_path, capsys):
+    project, blocks = sets_project(tmp_path, joint_sets=[], joints=WEDGES), tmp_path / "blocks.json"
+    assert run(capsys, "slice", project, "--mode", "persistent", "--out", blocks)[0] == 0
+    document = json.loads(blocks.read_text())
+    del document["domain"], document["summary"]["mode"], document["summary"]["min_size"]
+    blocks.write_text(json.dumps(document))
+    status, out, err = run(capsys, "stats", blocks)
+    assert (status, err) == (0, "") and len(out.splitlines()) == 4 and "sliver" not in out
+
+
+class Terminal(io.StringIO):
+    """Standard error as a terminal."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_shows_on_a_terminal_and_is_wiped_before_the_summary(capsys, monkeypatch):
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    status = main(["slice", str(SAMPLE_3D)])
+    shown = terminal.getvalue()
+    assert status == 0 and summary_blocks(SAMPLE_3D, capsys.readouterr().out) == 21
+    lines = shown.split("\r")
+    assert "joint 7 of 7, 21 blocks, " in shown and "joints/s" in shown
+    assert "measuring the 21 final blocks" in shown
+    assert lines[-1] == "" and lines[-2].strip() == ""  # the last write blanks the line and returns
+
+
+def test_quiet_and_a_non_terminal_show_no_progress(capsys, monkeypatch):
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    assert main(["slice", str(SAMPLE_3D), "--quiet"]) == 0
+    assert terminal.getvalue() == ""
+    monkeypatch.undo()
+    status, _, err = run(capsys, "slice", SAMPLE_3D)  # capsys's stderr is no terminal
+    assert (status, err) == (0, "")
 
 
 @pytest.mark.parametrize(("command", "option"), [("generate", "--out"), ("stats", "BLOCKS.json")])

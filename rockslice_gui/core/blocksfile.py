@@ -3,8 +3,10 @@
 The layout is DESIGN.md section 4::
 
     {"format": "rockslice-blocks", "version": 1, "dimension": 3,
+     "domain": {"min": [0, 0, 0], "max": [10, 10, 10]},
      "summary": {"blocks": 18, "clusters": 0, "removed": 0, "lp_solves": 212, "seconds": 0.05,
-                 "warnings": 0},                      # plus "stopped": "..." if max_blocks was hit
+                 "warnings": 0,                       # plus "stopped": "..." if max_blocks was hit
+                 "mode": "non-persistent", "min_size": 0.0},
      "blocks": [{"id": 7,
                  "faces": [{"normal": [...], "d": 5.0, "kind": "joint", "joint": 2,
                             "friction": 30.0, "cohesion": 0.0, "redundant": false}, ...],
@@ -15,6 +17,9 @@ The layout is DESIGN.md section 4::
 Faces are ``normal . x <= d`` in global coordinates; ``joint`` is the index of the joint in the
 project's ``joints`` list, ``null`` for a domain face; ``redundant`` is ``null`` when redundancy
 was not checked. ``volume`` is the area in 2-D. Numbers are written at full precision.
+``domain`` (the project's box) and the summary's ``mode`` and ``min_size`` (the settings the
+blocks were made with) were added within version 1, so that ``rockslice stats`` can tell
+slivers and blocks below the minimum size; files without them still read.
 """
 
 from __future__ import annotations
@@ -92,6 +97,8 @@ def _summary(result: SliceResult, block_count: int) -> dict[str, Any]:
     if result.stopped:
         summary["stopped"] = result.stopped
     summary["warnings"] = len(result.warnings)
+    summary["mode"] = result.settings.mode
+    summary["min_size"] = float(result.settings.min_size)
     return summary
 
 
@@ -107,6 +114,7 @@ def blocks_document(
         "format": FORMAT,
         "version": VERSION,
         "dimension": project.dimension,
+        "domain": {"min": _floats(project.domain_lower), "max": _floats(project.domain_upper)},
         "summary": _summary(result, len(geometries)),
         "blocks": [_block(block, geometry) for block, geometry in geometries],
     }

@@ -8,7 +8,9 @@ the usual measure of a set's spacing, and along each axis), ``P32`` in 3-D or ``
 trace length in 2-D, whatever the mode). Joints outside every entry of ``joint_sets`` make one
 more row, ``other``. ``block_statistics`` gives the block count, clusters and removed blocks, the
 total volume and the 5/25/50/75/95th percentiles of block volume and inscribed-sphere diameter
-(Eq. 18), from a ``SliceResult`` or a blocks file's document. ``format_statistics`` prints either.
+(Eq. 18), from a ``SliceResult`` or a blocks file's document, with the thin blocks
+(``thin_blocks``): slivers, and in min-size mode the blocks below ``min_size`` that construction
+joints made (their cuts are never refused, section 3.4). ``format_statistics`` prints either.
 """
 
 from __future__ import annotations
@@ -28,12 +30,26 @@ from .joint import Joint
 from .jointfields import NON_NEGATIVE
 from .project import Project
 from .result import SliceResult
+from .settings import MODES
 from .tolerance import Tolerances
 from .validate import Field
 
-__all__ = ["PERCENTILES", "block_statistics", "format_statistics", "joint_statistics", "scan_line"]
+__all__ = [
+    "PERCENTILES",
+    "SLIVER_FRACTION",
+    "block_statistics",
+    "format_statistics",
+    "joint_statistics",
+    "scan_line",
+    "thin_block_notes",
+    "thin_blocks",
+]
 
 PERCENTILES = (5, 25, 50, 75, 95)
+SLIVER_FRACTION = 1e-4
+"""A block whose inscribed diameter (Eq. 18) is below this fraction of the domain's diagonal is a
+sliver: the slicer cuts whenever Eq. 7 gives ``s < -cut`` (1e-9 of the diagonal), so persistent
+joints that nearly meet inside the domain leave blocks microns thick."""
 _AXES = "xyz"
 
 
@@ -133,24 +149,90 @@ def joint_statistics(project: Project) -> dict[str, Any]:
 # --- blocks -----------------------------------------------------------------------------------
 
 
-def _result_measures(result: SliceResult) -> tuple[int, int, int, list[float], list[float]]:
+def _thin(diameters: Sequence[float], diagonal: float | None, mode: str | None, min_size: float) -> dict:
+    """``thin_blocks`` from the final blocks' inscribed diameters and what made them."""
+    sliver = None if diagonal is None else SLIVER_FRACTION * diagonal
+    checked = mode == "min-size" and min_size > 0
+    return {
+        "mode": mode,
+        "sliver_diameter": sliver,
+        "slivers": None if sliver is None else sum(1 for d in diameters if d < sliver),
+        "min_size": min_size if checked else None,
+        "below_min_size": sum(1 for d in diameters if d < min_size) if checked else None,
+    }
+
+
+def thin_blocks(result: SliceResult) -> dict[str, Any]:
+    """The run's thin final blocks: ``{"mode", "sliver_diameter", "slivers", "min_size",
+    "below_min_size"}``.
+
+    ``slivers`` counts the blocks whose inscribed diameter is below ``sliver_diameter``
+    (``SLIVER_FRACTION`` of the domain's diagonal). In min-size mode ``below_min_size`` counts
+    those below ``min_size``: only cuts along construction joints can make them, because those
+    are never refused (refusing one would leave the free surface unbuilt, section 3.4); it and
+    ``min_size`` are ``None`` in the other modes.
+    """
+    diameters = [2.0 * block.inscribed_radius for block in result.final_blocks()]
+    return _thin(diameters, result.tolerances.length, result.settings.mode, result.settings.min_size)
+
+
+def thin_block_notes(thin: dict[str, Any]) -> list[str]:
+    """One note for the slivers and one for the blocks below ``min_size``, for those there are."""
+    notes = []
+    if thin["slivers"]:
+        note = (
+            f"{thin['slivers']} slivers (inscribed diameter below {thin['sliver_diameter']:.3g},"
+            f" {SLIVER_FRACTION:g} of the domain's diagonal"
+        )
+        if thin["mode"] != "min-size":
+            note += "; min-size mode, --min-size D, refuses the cuts that leave them"
+        notes.append(note + ")")
+    if thin["below_min_size"]:
+        notes.append(
+            f"{thin['below_min_size']} blocks below min_size {thin['min_size']:g}, made by construction"
+            " joints (their cuts are never refused)"
+        )
+    return notes
+
+
+def _result_measures(result: SliceResult) -> tuple[int, int, int, list[float], list[float], dict]:
     geometries = final_geometries(result)
     volumes = [geometry.volume for _, geometry in geometries]
     diameters = [
         2.0 * block.inscribed_radius for block, _ in geometries if block.inscribed_radius is not None
     ]
-    return result.dimension, result.cluster_count, result.removed_count, volumes, diameters
+    return (
+        result.dimension,
+        result.cluster_count,
+        result.removed_count,
+        volumes,
+        diameters,
+        thin_blocks(result),
+    )
 
 
-def _document_measures(document: Any, source: str) -> tuple[int, int, int, list[float], list[float]]:
+def _diagonal(field: Field, dimension: int) -> float | None:
+    """The diagonal of a blocks file's ``domain``, ``None`` for a file written without one."""
+    if field.missing:
+        return None
+    field.mapping()
+    what = f"the file is {dimension}-D"
+    lower, upper = (field.child(key).vector(dimension, what=what) for key in ("min", "max"))
+    return float(np.linalg.norm(upper - lower))
+
+
+def _document_measures(document: Any, source: str) -> tuple[int, int, int, list[float], list[float], dict]:
     """The same from a blocks file's document, each field checked (errors name ``source``)."""
     root = Field(source, "", document)
     check_header(root, BLOCKS_FORMAT, BLOCKS_VERSION, "a rockslice blocks file")
     dimension = root.child("dimension").choice((2, 3))
+    diagonal = _diagonal(root.child("domain"), dimension)
     summary = root.child("summary")
     summary.mapping()
     clusters = summary.child("clusters").integer(NON_NEGATIVE)
     removed = summary.child("removed").integer(NON_NEGATIVE)
+    mode = summary.child("mode").choice(MODES, default=None)
+    min_size = summary.child("min_size").number(NON_NEGATIVE, default=0.0)
     volumes, diameters = [], []
     for block in root.child("blocks").items():
         block.mapping()
@@ -158,21 +240,24 @@ def _document_measures(document: Any, source: str) -> tuple[int, int, int, list[
         radius = block.child("inscribed_radius").number(NON_NEGATIVE, nullable=True)
         if radius is not None:
             diameters.append(2.0 * radius)
-    return dimension, clusters, removed, volumes, diameters
+    return dimension, clusters, removed, volumes, diameters, _thin(diameters, diagonal, mode, min_size)
 
 
 def block_statistics(blocks: SliceResult | Any, source: str = "") -> dict[str, Any]:
-    """Block count, clusters, removed, total volume and percentiles of volume and inscribed diameter.
+    """Block count, clusters, removed, total volume, percentiles of volume and inscribed diameter,
+    and the thin blocks.
 
     ``blocks`` is a ``SliceResult`` or a ``rockslice-blocks`` document (as ``jsonfile.read_json``
     returns it, checked here: ``InputError`` naming ``source``). Returns ``{"dimension", "blocks",
     "clusters", "removed", "total_volume", "volume": {5: .., 25: .., ...}, "inscribed_diameter":
-    {...}}``; volumes are areas in 2-D; a percentile table is ``None`` when there are no values.
+    {...}, "thin": thin_blocks(...)}``; volumes are areas in 2-D; a percentile table is ``None``
+    when there are no values. A blocks file without ``domain`` (or without the summary's
+    ``mode``) gives ``None`` for its slivers (for its blocks below ``min_size``).
     """
     if isinstance(blocks, SliceResult):
-        dimension, clusters, removed, volumes, diameters = _result_measures(blocks)
+        dimension, clusters, removed, volumes, diameters, thin = _result_measures(blocks)
     else:
-        dimension, clusters, removed, volumes, diameters = _document_measures(blocks, source)
+        dimension, clusters, removed, volumes, diameters, thin = _document_measures(blocks, source)
     return {
         "dimension": dimension,
         "blocks": len(volumes),
@@ -181,6 +266,7 @@ def block_statistics(blocks: SliceResult | Any, source: str = "") -> dict[str, A
         "total_volume": float(sum(volumes)),
         "volume": percentiles(volumes, PERCENTILES) if volumes else None,
         "inscribed_diameter": percentiles(diameters, PERCENTILES) if diameters else None,
+        "thin": thin,
     }
 
 
@@ -238,9 +324,10 @@ def _block_text(statistics: dict[str, Any]) -> str:
     )
     tables = {volume: statistics["volume"], "inscribed diameter": statistics["inscribed_diameter"]}
     rows = [[name, *map(_number, values.values())] for name, values in tables.items() if values is not None]
-    if not rows:
-        return line
-    return line + "\n" + _table([["", *(f"p{q}" for q in PERCENTILES)], *rows])
+    lines = [line]
+    if rows:
+        lines.append(_table([["", *(f"p{q}" for q in PERCENTILES)], *rows]))
+    return "\n".join(lines + thin_block_notes(statistics["thin"]))
 
 
 def format_statistics(statistics: dict[str, Any]) -> str:
