@@ -138,7 +138,8 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
         "--min-size",
         metavar="D",
         type=number,
-        help="minimum inscribed diameter of a block; implies --mode min-size unless --mode is given",
+        help="minimum inscribed diameter of a block, in min-size mode: implies --mode min-size and is"
+        " refused with another --mode",
     )
     parser.add_argument(
         "--max-aspect", metavar="R", type=number, help="maximum bounding/inscribed radius ratio"
@@ -154,7 +155,8 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
         metavar="N",
         type=int,
         default=1,
-        help="slice independent blocks in N processes (the same blocks; faster on large runs)",
+        help="slice independent blocks in N processes (the same blocks; faster on large runs; the"
+        " progress line stops while the other processes slice)",
     )
     parser.add_argument("--out", metavar="BLOCKS.json", help="write the blocks (rockslice-blocks format)")
     parser.add_argument(

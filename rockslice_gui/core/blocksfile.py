@@ -61,7 +61,7 @@ def _faces(block: Block) -> list[dict[str, Any]]:
     return [
         {
             "normal": _floats(faces.normals[i]),
-            "d": float(faces.offsets[i]),
+            "d": float(faces.offsets[i]) + 0.0,
             "kind": FaceKind(int(faces.kinds[i])).label,
             "joint": None if faces.joints[i] < 0 else int(faces.joints[i]),
             "friction": float(faces.friction[i]),
