@@ -271,6 +271,16 @@ def test_vtk_joints_are_drawn_as_the_mode_uses_them(tmp_path, capsys, mode, squa
     assert joints.cell_data["Area"][square] == pytest.approx(square_area)
 
 
+def test_hudsons_joints_are_drawn_inside_the_4_m_slab_with_their_set_names(tmp_path, capsys):
+    vtk_path = tmp_path / "hudson.vtm"
+    hudson = SAMPLES / "hudson-limestone-3d.rockslice.json"
+    assert run(capsys, "slice", hudson, "--vtk", vtk_path)[0] == 0
+    joints = pv.read(vtk_path)["joints"]
+    low, high = np.array(joints.bounds).reshape(3, 2).T
+    assert np.all(low >= -1e-9) and np.all(high <= np.array([20, 20, 4]) + 1e-9)  # z was -3.1 to 8.6
+    assert set(joints.cell_data["set_name"]) == {"1 (master joints)", "2", "3", "4"}
+
+
 def test_vtu_holds_the_2d_blocks(tmp_path, capsys):
     vtk_path = tmp_path / "section.vtu"
     assert run(capsys, "slice", SAMPLE_2D, "--vtk", vtk_path)[0] == 0
