@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import warnings
 from typing import Any
 
 import numpy as np
@@ -133,6 +134,13 @@ def test_a_plane_whose_foot_is_outside_the_domain_is_centred_at_its_nearest_poin
     assert (
         nearest_point_on_plane_in_box(normal, 101 / np.sqrt(2), centre, lower, upper) is None
     )  # misses the box
+
+
+def test_a_normal_with_a_vanishing_component_places_its_joints_without_overflow():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # 5 / 1.7e-308 would overflow to inf
+        joints = generated(project(2, set_2d(angle=1e-306, placement=spacing(3))))
+    np.testing.assert_allclose([joint.centre for joint in joints], [[5, 2], [5, 5], [5, 8]])
 
 
 def test_every_generated_centre_is_in_the_domain_and_on_its_plane():

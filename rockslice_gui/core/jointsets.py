@@ -359,13 +359,15 @@ def nearest_point_on_plane_in_box(
     ``|x - point|`` on the plane within the box is ``x(t) = clip(point + t normal, lower, upper)``
     for the ``t`` with ``normal . x(t) = offset`` (its optimality conditions); ``normal . x(t)`` is
     piecewise linear and increasing between the breakpoints ``t`` where a coordinate reaches a box
-    face, so ``t`` is interpolated exactly between them.
+    face, so ``t`` is interpolated exactly between them. Components below 1e-12 of the largest
+    are left out of the breakpoints (dividing by them would overflow); they move ``x(t)`` by
+    less than 1e-12 of the box.
     """
     low, high = offset_range(normal, lower, upper)
     scale = float(np.linalg.norm(normal))
     if not low + margin < offset / scale < high - margin:
         return None
-    moving = normal != 0.0
+    moving = np.abs(normal) > 1e-12 * np.max(np.abs(normal))  # a 1e-308 component moves nothing
     reach = np.concatenate([lower[moving] - point[moving], upper[moving] - point[moving]])
     breaks = np.sort(reach / np.tile(normal[moving], 2))
     values = np.clip(point + breaks[:, None] * normal, lower, upper) @ normal
