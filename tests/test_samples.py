@@ -164,9 +164,14 @@ def test_the_joints_generate_writes_slice_as_listed_to_the_same_blocks(name, mod
     document["settings"] = {**document.get("settings", {}), "sequence": "as-listed"}
     explicit = parse_project(document, "joints.rockslice.json")
     assert explicit.joint_sets == [] and len(explicit.joints) == len(project.joints)
-    # Table 3 is sliced only up to 600 blocks here: the same stop in both shows the same sequence
-    overrides = {"mode": mode, "max_blocks": 600} if name == "table3-box" else {"mode": mode}
+    # Table 3 and persistent Hudson stop at 600 blocks here (the others never reach it): the same
+    # stop, at the same step and block, in both runs shows the same joints in the same order.
+    overrides = {"mode": mode, "max_blocks": 600}
     original, replayed = run_project(project, overrides), run_project(explicit, overrides)
+    assert bool(original.stopped) == (
+        name == "table3-box" or (name, mode) == ("hudson-limestone-3d", "persistent")
+    )
+    assert original.stopped == replayed.stopped
     assert (original.cluster_count, original.removed_count) == (
         replayed.cluster_count,
         replayed.removed_count,
