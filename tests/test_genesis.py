@@ -13,6 +13,7 @@ from rockslice_gui.core.block import box_faces
 from rockslice_gui.core.errors import InputError
 from rockslice_gui.core.genesis import held_to_compartment, set_starts
 from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
+from rockslice_gui.core.progress import Progress, SliceMonitor
 from rockslice_gui.core.project import parse_project, run_project
 from rockslice_gui.core.sequence import order_joints
 from rockslice_gui.core.slicer import slice_blocks
@@ -147,6 +148,18 @@ def test_a_run_that_reaches_max_blocks_in_a_later_set_stops_as_a_single_run_does
     assert len(result.final_blocks()) == 4 and "settings.max_blocks" in result.stopped
     assert total_volume(result) == pytest.approx(SIZE**3, rel=1e-9)
     assert crossings(result) == []
+
+
+@pytest.mark.parametrize("rule", [True, False])
+def test_run_project_reports_every_step_once_in_order_then_the_final_blocks(rule):
+    project = parse_project(document_with(CROSSING, end_at_earlier_sets=rule), "p")
+    heard: list[Progress] = []
+    result = run_project(project, monitor=SliceMonitor(heard.append))
+    joints = [p for p in heard if p.phase == "joints"]
+    assert [p.step for p in joints] == list(range(1, len(project.joints) + 1))
+    assert {p.total for p in joints} == {len(project.joints)}
+    assert [p.phase for p in heard[len(joints) :]] == ["final"]
+    assert heard[-1].blocks == len(result.final_blocks())
 
 
 def test_a_square_across_its_compartment_is_clipped_to_it():
