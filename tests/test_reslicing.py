@@ -8,6 +8,7 @@ import pytest
 from rockslice_gui.core import edits
 from rockslice_gui.core.commands import CommandStack
 from rockslice_gui.core.document import ProjectDocument
+from rockslice_gui.core.project import run_project
 from rockslice_gui.core.reslicing import reslice
 from rockslice_gui.core.sequence import order_joints
 from rockslice_gui.core.shapes import BlockShapes
@@ -35,7 +36,8 @@ def test_an_edit_of_a_later_set_keeps_the_steps_of_the_sets_before_it(hudson):
     first_of_set_2 = next(k for k, joint in enumerate(sequence) if joint.joint_set == 2)
     assert edited.kept == first_of_set_2 > 0
     fresh = reslice(document.project)
-    assert _signature(edited.result) == _signature(fresh.result)
+    assert document.project.end_at_earlier_sets  # Hudson's joints end at the older sets (genesis)
+    assert _signature(edited.result) == _signature(fresh.result) == _signature(run_project(document.project))
     assert len(edited.result.final_blocks()) == len(fresh.result.final_blocks())
 
 
@@ -83,3 +85,13 @@ def test_a_resumed_run_shares_the_shapes_of_the_blocks_born_before_the_edit(huds
     assert total == pytest.approx(
         float(np.prod(document.project.domain_upper - document.project.domain_lower))
     )
+
+
+def test_a_plain_project_resumes_too(hudson):
+    document, stack = hudson
+    stack.do(edits.set_setting(document, "end_at_earlier_sets", False))
+    first = reslice(document.project)
+    stack.do(edits.set_set_field(document, 3, "dip_direction", 150))
+    edited = reslice(document.project, first)
+    assert edited.kept > 0
+    assert _signature(edited.result) == _signature(run_project(document.project))

@@ -21,10 +21,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Protocol
-
-if TYPE_CHECKING:
-    from .document import ProjectDocument
+from typing import Any, Protocol
 
 __all__ = ["Batch", "Command", "CommandStack", "InsertItem", "RemoveItem", "SetValue", "TreePath"]
 
@@ -215,6 +212,13 @@ class _Merged:
         return _Merged(self, later)
 
 
+class Editable(Protocol):
+    """What a command stack edits: something that makes a change to its tree, or refuses it
+    (``document.ProjectDocument``)."""
+
+    def apply(self, change: Callable[[dict], None]) -> None: ...
+
+
 class CommandStack:
     """The history of edits of one document: ``do``, ``undo``, ``redo``.
 
@@ -222,7 +226,7 @@ class CommandStack:
     window can relabel its actions.
     """
 
-    def __init__(self, document: ProjectDocument) -> None:
+    def __init__(self, document: Editable) -> None:
         self.document = document
         self._done: list[Command] = []
         self._undone: list[Command] = []

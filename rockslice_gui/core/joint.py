@@ -8,6 +8,7 @@ The same class serves 2-D (a line and a segment) and 3-D (a plane and a polygon)
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import IntEnum
 
@@ -25,6 +26,7 @@ __all__ = [
     "rectangle_extent",
     "same_joint",
     "segment_extent",
+    "shared_prefix",
     "square_extent",
 ]
 
@@ -130,6 +132,16 @@ def same_joint(a: Joint, b: Joint) -> bool:
     return np.array_equal(a.extent.edge_normals, b.extent.edge_normals) and np.array_equal(
         a.extent.edge_offsets, b.extent.edge_offsets
     )
+
+
+def shared_prefix(old: Sequence[Joint], new: Sequence[Joint]) -> int:
+    """How many leading joints two joint sequences have in common (``same_joint``)."""
+    shared = 0
+    for a, b in zip(old, new, strict=False):
+        if not same_joint(a, b):
+            break
+        shared += 1
+    return shared
 
 
 def _extent_from_local_edges(

@@ -14,11 +14,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from .block import Faces, box_faces
+from .genesis import slice_ending_at_earlier_sets
+from .joint import shared_prefix
 from .progress import UNWATCHED, SliceMonitor
 from .project import Project
 from .result import SliceResult
 from .sequence import order_joints
-from .slicer import resume_slice, slice_blocks, unchanged_steps
+from .slicer import resume_slice, slice_blocks
 
 __all__ = ["Run", "reslice"]
 
@@ -45,20 +47,41 @@ def _same_zones(a: Sequence[Faces], b: Sequence[Faces]) -> bool:
     return len(a) == len(b) and all(_same_faces(x, y) for x, y in zip(a, b, strict=True))
 
 
+def _kept_steps(project: Project, previous: Run | None, joints: list, domain: Faces) -> int:
+    """The leading steps of ``previous`` that slicing ``project`` would repeat exactly."""
+    if previous is None or not _same_faces(previous.result.blocks[0].faces, domain):
+        return 0
+    before = previous.project
+    if before.settings != project.settings or before.end_at_earlier_sets != project.end_at_earlier_sets:
+        return 0
+    old = order_joints(before.joints, before.sequence)  # as given: genesis holds them while slicing
+    return min(shared_prefix(old, joints), previous.result.joint_steps)
+
+
 def reslice(project: Project, previous: Run | None = None, monitor: SliceMonitor = UNWATCHED) -> Run:
     """Slice ``project``, re-using the leading steps of the ``previous`` run its edit left unchanged.
 
     With no ``previous``, another domain or other settings this is a fresh run (``kept == 0``).
+    A project whose joints end at the earlier sets (``genesis``) resumes the same way.
     """
     joints = order_joints(project.joints, project.sequence)
     domain = box_faces(project.domain_lower, project.domain_upper)
-    if previous is not None and _same_faces(previous.result.blocks[0].faces, domain):
+    kept = _kept_steps(project, previous, joints, domain)
+    if kept:
         old = previous.result
-        kept = unchanged_steps(old, joints, project.settings)
         finished = old.stopped is None and old.joint_steps == len(old.joints)
         same_zones = _same_zones(project.excavations, previous.project.excavations)
         if kept == len(joints) == len(old.joints) and finished and same_zones:
             return Run(project, old, kept, unchanged=True)
-        if kept > 0:
-            return Run(project, resume_slice(old, kept, joints, project.excavations, monitor=monitor), kept)
-    return Run(project, slice_blocks(domain, joints, project.settings, project.excavations, monitor=monitor))
+    else:
+        old = None
+    zones, settings = project.excavations, project.settings
+    if project.end_at_earlier_sets:
+        result = slice_ending_at_earlier_sets(
+            domain, joints, settings, zones, monitor=monitor, previous=old, kept=kept
+        )
+    elif kept:
+        result = resume_slice(old, kept, joints, zones, monitor=monitor)
+    else:
+        result = slice_blocks(domain, joints, settings, zones, monitor=monitor)
+    return Run(project, result, kept)

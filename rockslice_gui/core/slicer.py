@@ -15,7 +15,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .block import Block, Faces
-from .joint import Joint, same_joint
+from .joint import Joint, shared_prefix
 from .lp import LPSolver
 from .parallel import slice_in_parallel
 from .progress import UNWATCHED, Progress, SliceMonitor
@@ -139,12 +139,7 @@ def unchanged_steps(previous: SliceResult, joints: Sequence[Joint], settings: Sl
     """
     if previous.settings != settings:
         return 0
-    shared = 0
-    for old, new in zip(previous.joints[: previous.joint_steps], joints, strict=False):
-        if not same_joint(old, new):
-            break
-        shared += 1
-    return shared
+    return shared_prefix(previous.joints[: previous.joint_steps], joints)
 
 
 def _box_of(domain: Faces) -> tuple[np.ndarray, np.ndarray]:
