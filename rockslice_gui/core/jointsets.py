@@ -61,7 +61,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, NoReturn
 
 import numpy as np
@@ -468,11 +468,50 @@ def _plane_centres(
     return centres
 
 
+def _set_key(joint_set: JointSet, lower: np.ndarray, upper: np.ndarray, seed: int | None) -> tuple:
+    """Everything a set's joints depend on, hashable: its fields but the name and colour (which no
+    joint carries), the domain and the seed."""
+    placement = joint_set.placement
+    origin = None if placement.origin is None else tuple(placement.origin.tolist())
+    return (
+        joint_set.index,
+        tuple(sorted(joint_set.orientation.items())),
+        (placement.method, placement.key, placement.value, origin),
+        joint_set.kappa,
+        None if joint_set.size is None else tuple(sorted(joint_set.size.items())),
+        tuple(sorted(joint_set.shape.items())),
+        tuple(sorted(joint_set.properties().items())),
+        tuple(lower.tolist()),
+        tuple(upper.tolist()),
+        seed,
+    )
+
+
+_GENERATED: dict[tuple, list[Joint]] = {}
+"""The joints of the sets generated lately, by ``_set_key``: an edit of one set (a stereonet drag
+validates the whole project on every mouse move) draws only that set's joints again."""
+_GENERATED_KEPT = 64
+
+
 def _set_joints(
     joint_set: JointSet, lower: np.ndarray, upper: np.ndarray, seed: int | None, first_index: int
 ) -> list[Joint]:
+    """One set's joints, numbered from ``first_index`` (``_draw_set_joints``, remembered)."""
+    key = _set_key(joint_set, lower, upper, seed)
+    joints = _GENERATED.get(key)
+    if joints is None:
+        joints = _draw_set_joints(joint_set, lower, upper, seed)
+        if len(_GENERATED) >= _GENERATED_KEPT:
+            _GENERATED.pop(next(iter(_GENERATED)))
+        _GENERATED[key] = joints
+    return [replace(joint, index=first_index + i) for i, joint in enumerate(joints)]
+
+
+def _draw_set_joints(
+    joint_set: JointSet, lower: np.ndarray, upper: np.ndarray, seed: int | None
+) -> list[Joint]:
     """One set's joints from the set's own stream: placement, orientations, sizes, then the
-    centres of sized joints on planes."""
+    centres of sized joints on planes (numbered from 0)."""
     rng = set_rng(seed, joint_set.index)
     placement = joint_set.placement
     if placement.method == "poisson":
@@ -489,7 +528,7 @@ def _set_joints(
         centres = _plane_centres(joint_set, planes, reference, lower, upper, rng)
     kept = [(a, c, e) for a, c, e in zip(angles, centres, extents, strict=True) if c is not None]
     return [
-        build_joint(angle, centre, extent, index=first_index + i, **joint_set.properties())
+        build_joint(angle, centre, extent, index=i, **joint_set.properties())
         for i, (angle, centre, extent) in enumerate(kept)
     ]
 
