@@ -24,20 +24,17 @@ import os
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from . import __version__
-from .core.block import Block
 from .core.blocksfile import blocks_document, final_geometries, write_blocks
 from .core.errors import InputError
-from .core.geometry import BlockGeometry
 from .core.jointsets import generation_seed
 from .core.jointsfile import joints_document
 from .core.jsonfile import read_json, write_json_atomic
 from .core.progress import UNWATCHED, Progress, SliceMonitor
-from .core.project import Project, check_setting, load_project, run_project, with_settings
+from .core.project import check_setting, load_project, run_project, with_settings
 from .core.result import SliceResult
 from .core.settings import MODES
 from .core.statistics import (
@@ -220,30 +217,6 @@ def _write(path: str, write: Any, *arguments: Any) -> None:
         raise CannotWrite(path, error.strerror or str(error)) from error
 
 
-def _cell_data(block: Block, geometry: BlockGeometry) -> dict[str, float | int]:
-    """What ParaView can colour a block by."""
-    cluster = -1 if block.cluster is None else block.cluster
-    return {"id": block.id, "volume": geometry.volume, "cluster": cluster, "boundary": int(block.boundary)}
-
-
-def _write_vtk(
-    path: str, project: Project, result: SliceResult, geometries: list[tuple[Block, BlockGeometry]]
-) -> None:
-    """Blocks (one cell each), joints as drawn in the mode used (persistent mode draws planes),
-    and the blocks' joint faces, all in the project's frame (3-D: z down)."""
-    from .viz import blocks_grid, faces_polydata, joint_polydata, write_vtk  # pyvista is only needed here
-
-    grid = blocks_grid(
-        [(geometry, _cell_data(block, geometry)) for block, geometry in geometries], project.dimension
-    )
-    joints = result.joints
-    if not result.settings.uses_extents:
-        joints = tuple(replace(joint, extent=None) for joint in joints)
-    names = {index: str(label) for index, label in project.set_labels.items()}
-    drawn = joint_polydata(joints, project.domain_lower, project.domain_upper, names)
-    write_vtk(path, grid, drawn, faces_polydata(geometries, result.joints, names))
-
-
 def _run_slice(args: argparse.Namespace) -> int:
     overrides = _slice_overrides(args)
     if args.workers < 1:
@@ -264,7 +237,9 @@ def _run_slice(args: argparse.Namespace) -> int:
     if out:
         _write(out, write_blocks, blocks_document(result, project, geometries))
     if vtk:
-        _write(vtk, _write_vtk, project, result, geometries)
+        from .viz.vtk_export import write_result_vtk  # pyvista is only needed here
+
+        _write(vtk, write_result_vtk, project, result, geometries)
     print(summary_line(project.source, result))
     for warning in result.warnings:
         if warning != result.stopped:  # already on the summary line

@@ -19,6 +19,7 @@ from ..bundled import samples
 from ..core.blocksfile import blocks_document, write_blocks
 from ..core.errors import InputError
 from ..core.jsonfile import atomic_text_file
+from ..viz.vtk_export import write_result_vtk
 from .session import Session
 
 __all__ = ["FileActions", "block_rows"]
@@ -79,6 +80,9 @@ class FileActions(QObject):
             "Blocks as &JSON…", self.export_blocks_json, tip="The rockslice-blocks file"
         )
         self.export_csv = action("Blocks as &CSV table…", self.export_blocks_csv, tip="One row per block")
+        self.export_vtk = action(
+            "Blocks for &ParaView (VTK)…", self.export_vtk_file, tip="Blocks, joints and joint faces (.vtm)"
+        )
         self.recent_menu = QMenu("Open &Recent", window)
         self.samples_menu = QMenu("Sa&mples", window)
         for sample in samples():
@@ -185,13 +189,29 @@ class FileActions(QObject):
         if path is not None:
             self.write_blocks_json(path)
 
+    def _final_geometries(self) -> list:
+        """The final blocks with their vertices (already computed by the slicing worker)."""
+        shapes = self.session.shapes
+        final = self.session.result.final_blocks()
+        return [
+            (block, shapes.geometry(block.id)) for block in final if shapes.geometry(block.id) is not None
+        ]
+
     def write_blocks_json(self, path: Path) -> None:
-        session = self.session
-        final = session.result.final_blocks()
-        geometries = [(block, session.shapes.geometry(block.id)) for block in final]
-        self._write(
-            path, lambda: write_blocks(path, blocks_document(session.result, session.project, geometries))
-        )
+        run = self.session.outcome.run  # the project as sliced, which the blocks belong to
+        document = blocks_document(run.result, run.project, self._final_geometries())
+        self._write(path, lambda: write_blocks(path, document))
+
+    def export_vtk_file(self) -> None:
+        path = self._export_path("Export for ParaView", ".vtm", "VTK multiblock (*.vtm);;VTK grid (*.vtu)")
+        if path is not None:
+            self.write_vtk_file(path)
+
+    def write_vtk_file(self, path: Path) -> None:
+        if path.suffix.lower() not in (".vtm", ".vtu"):
+            path = path.with_suffix(".vtm")
+        run = self.session.outcome.run
+        self._write(path, lambda: write_result_vtk(path, run.project, run.result, self._final_geometries()))
 
     def export_blocks_csv(self) -> None:
         path = self._export_path("Export the block table", ".csv", "CSV tables (*.csv)")

@@ -22,7 +22,7 @@ from ..bundled import explain, glossary, resource
 from ..ui.block_info import BlockInfo
 from ..ui.modebar import ModeBar
 from ..ui.panels import JointSetsPanel, JointsPanel
-from ..ui.slicestatus import SliceStatus
+from ..ui.slicestatus import SliceStatus, SlicingBanner
 from ..ui.stereonet_panel import StereonetPanel
 from ..ui.view2d import SectionView
 from ..ui.view_options import ViewOptions
@@ -74,6 +74,7 @@ class MainWindow(QMainWindow):
         layout.addWidget(self.view_bar)
         layout.addWidget(self.views, 1)
         self.setCentralWidget(centre)
+        self.banner = SlicingBanner(self.session, self.views)
 
     def _dock(self, title: str, widget: QWidget, area: Qt.DockWidgetArea, name: str) -> QDockWidget:
         dock = QDockWidget(title, self)
@@ -139,7 +140,7 @@ class MainWindow(QMainWindow):
         file_menu.addSeparator()
         file_menu.addActions([self.files.save, self.files.save_as])
         export = file_menu.addMenu("&Export")
-        export.addActions([self.files.export_json, self.files.export_csv])
+        export.addActions([self.files.export_json, self.files.export_csv, self.files.export_vtk])
         file_menu.addSeparator()
         quit_action = file_menu.addAction("&Quit")
         quit_action.setShortcut(QKeySequence.StandardKey.Quit)

@@ -3,7 +3,7 @@
 ``SliceRunner.request(project)`` slices a project in a background thread, from the first step
 it changed since the last run (``core.reslicing``), then computes the display geometry of the
 final blocks there too, so the window only has to draw. Progress comes from the engine's
-``SliceMonitor`` and reaches the window as a queued signal, at most every 50 ms.
+``SliceMonitor`` and reaches the window as a queued signal, at most every 250 ms.
 
 At most one slice runs at a time and at most one waits. A request that ``supersede``\\ s (a mode
 switch, a typed value) cancels the running slice; one that does not (each mouse move of a
@@ -28,8 +28,9 @@ from ..core.shapes import BlockShapes
 
 __all__ = ["Outcome", "SliceRunner"]
 
-_PROGRESS_INTERVAL = 0.05
-"""Seconds between two progress signals: often enough for a smooth bar, rare enough to be free."""
+_PROGRESS_INTERVAL = 0.25
+"""Seconds between two progress signals: often enough for a live bar, rare enough that redrawing
+the window (costly on a software OpenGL renderer) takes little of the GUI thread."""
 
 
 @dataclass(frozen=True)

@@ -199,11 +199,14 @@ class Session(QObject):
         self.outcome = outcome
         self.stale = outcome.run.project is not self.project
         last = outcome.run.result.last_step
-        self.step = last if at_end else min(self.step, last)
+        step = last if at_end else min(self.step, last)
+        moved = step != self.step
+        self.step = step
         if self.selection.block is not None and self.selection.block >= len(outcome.run.result.blocks):
             self.selection = replace(self.selection, block=None)
-        self.outcome_changed.emit()
-        self.step_changed.emit(self.step)
+        self.outcome_changed.emit()  # views redraw at the new step; step_changed is for moves in time
+        if moved:
+            self.step_changed.emit(step)
 
     # ---- the step shown and the selection ----------------------------------------------------
     def set_step(self, step: int) -> None:

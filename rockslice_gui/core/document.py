@@ -58,7 +58,8 @@ class ProjectDocument:
     ) -> None:
         self.path = None if path is None else Path(path)
         self.read_only = read_only
-        self._project = parse_project(tree, self.source)
+        # a file is named as given when it is opened (like the command line), by its name in edits
+        self._project = parse_project(tree, UNTITLED if path is None else str(path))
         self._saved = copy.deepcopy(self._project.raw)
         self.listeners: list[Callable[[], None]] = []
 

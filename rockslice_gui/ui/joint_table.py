@@ -12,7 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt
+from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt, QTimer
 from PySide6.QtGui import QColor
 
 from ..bundled import explain
@@ -191,6 +191,10 @@ class JointTableModel(QAbstractTableModel):
         self.session = session
         self.columns = _columns(session.project.dimension)
         self._rows = len(session.project.joints)
+        self._repaint = QTimer(self)
+        self._repaint.setSingleShot(True)
+        self._repaint.setInterval(150)
+        self._repaint.timeout.connect(self._values_changed)
         session.document_replaced.connect(self._reset)
         session.project_changed.connect(self._refresh)
 
@@ -269,8 +273,14 @@ class JointTableModel(QAbstractTableModel):
         self.endResetModel()
 
     def _refresh(self) -> None:
-        rows = len(self.session.project.joints)
-        if rows != self._rows:
+        """A new row count at once; new values are repainted a moment later, once for a burst of
+        edits (a pole drag changes hundreds of joints on every mouse move)."""
+        if len(self.session.project.joints) != self._rows:
+            self._repaint.stop()
             self._reset()
-        elif rows:
-            self.dataChanged.emit(self.index(0, 0), self.index(rows - 1, len(self.columns) - 1))
+        else:
+            self._repaint.start()
+
+    def _values_changed(self) -> None:
+        if self._rows:
+            self.dataChanged.emit(self.index(0, 0), self.index(self._rows - 1, len(self.columns) - 1))

@@ -7,14 +7,16 @@ follow; a set selected elsewhere (a click on its pole) selects its row here.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QItemSelectionModel, Qt
+from PySide6.QtCore import QItemSelectionModel
 from PySide6.QtWidgets import (
     QAbstractItemView,
+    QFrame,
     QHBoxLayout,
     QHeaderView,
     QLabel,
     QPushButton,
     QTableView,
+    QTextBrowser,
     QVBoxLayout,
     QWidget,
 )
@@ -60,10 +62,11 @@ class JointSetsPanel(QWidget):
         self.session = session
         self.model = JointSetTableModel(session, self)
         self.table = _table(self.model, session.project.dimension)
-        self.description = QLabel()
+        self.description = QTextBrowser()
         self.description.setObjectName("description")
-        self.description.setWordWrap(True)
-        self.description.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.description.setMaximumHeight(118)
+        self.description.setFrameShape(QFrame.Shape.NoFrame)
+        self.description.setToolTip("What this project shows (its title and description)")
         buttons = QHBoxLayout()
         self.add = _button("Add", "Add a joint set (last in the genesis order)", self._add)
         self.duplicate = _button("Duplicate", "A copy of the selected set, right after it", self._duplicate)

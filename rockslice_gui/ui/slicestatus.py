@@ -7,14 +7,14 @@ pass (Eq. 17, 18, 8) and the blocks' geometry for display. A run stopped by ``ma
 
 from __future__ import annotations
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer
+from PySide6.QtGui import QColor, QPainter
 from PySide6.QtWidgets import (
     QDialog,
     QDialogButtonBox,
     QHBoxLayout,
     QLabel,
     QListWidget,
-    QProgressBar,
     QPushButton,
     QStatusBar,
     QVBoxLayout,
@@ -24,7 +24,7 @@ from PySide6.QtWidgets import (
 from ..bundled import explain
 from ..core.progress import Progress
 
-__all__ = ["SliceStatus"]
+__all__ = ["SliceStatus", "SlicingBanner"]
 
 _PHASES = {
     "final": "measuring the final blocks (Eq. 17, 18, 8)",
@@ -60,9 +60,7 @@ class SliceStatus(QWidget):
         self.warnings.setToolTip(explain("warnings"))
         self.warnings.clicked.connect(self.show_warnings)
         row.addWidget(self.warnings)
-        self.progress = QProgressBar()
-        self.progress.setMaximumWidth(260)
-        self.progress.setTextVisible(True)
+        self.progress = ProgressStrip()
         self.cancel = QPushButton("Cancel")
         self.cancel.setToolTip("Stop slicing; the previous result stays on screen (Esc)")
         self.cancel.clicked.connect(session.cancel)
@@ -77,22 +75,17 @@ class SliceStatus(QWidget):
         self._finished()
 
     def _running(self, running: bool) -> None:
-        self.progress.setVisible(running)
-        self.cancel.setVisible(running)
-        if running:
-            self.progress.setRange(0, 0)  # busy until the first report
-            self.progress.setFormat("slicing…")
+        # shown and hidden without changing the layout: a re-laid-out window is a redrawn one
+        self.cancel.setEnabled(running)
+        self.progress.show_progress(0.0, "slicing…" if running else "")
 
     def _progress(self, progress: Progress) -> None:
         if progress.phase == "joints":
-            self.progress.setRange(0, max(1, progress.total))
-            self.progress.setValue(progress.step)
-            self.progress.setFormat(f"joint {progress.step} of {progress.total}: {progress.blocks:,} blocks")
+            text = f"joint {progress.step:,} of {progress.total:,}: {progress.blocks:,} blocks"
+            self.progress.show_progress(progress.fraction, text)
         else:
-            self.progress.setRange(0, 0)
-            self.progress.setFormat(
-                f"{_PHASES.get(progress.phase, progress.phase)}: {progress.blocks:,} blocks"
-            )
+            phase = _PHASES.get(progress.phase, progress.phase)
+            self.progress.show_progress(1.0, f"{phase}: {progress.blocks:,} blocks")
 
     def _finished(self) -> None:
         session = self.session
@@ -153,3 +146,91 @@ class SliceStatus(QWidget):
         dialog.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
         dialog.open()
         self.warnings_dialog = dialog
+
+
+class ProgressStrip(QWidget):
+    """A progress bar that only asks to be repainted (``QProgressBar.setValue`` repaints at once,
+    and every repaint of a window holding the 3-D view redraws the whole window), of fixed size,
+    blank when nothing runs."""
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setFixedSize(340, 20)
+        self.fraction = 0.0
+        self.text = ""
+
+    def show_progress(self, fraction: float, text: str) -> None:
+        if (fraction, text) != (self.fraction, self.text):
+            self.fraction, self.text = fraction, text
+            self.update()
+
+    def paintEvent(self, event) -> None:
+        if not self.text:
+            return
+        painter = QPainter(self)
+        frame = self.rect().adjusted(0, 2, -1, -3)
+        painter.setPen(QColor("#8a8a8a"))
+        painter.setBrush(QColor("#f4f1ec"))
+        painter.drawRect(frame)
+        done = frame.adjusted(1, 1, 0, 0)
+        done.setWidth(int((frame.width() - 1) * self.fraction))
+        painter.fillRect(done, QColor("#9cc3e6"))
+        painter.setPen(QColor("#1a1a1a"))
+        painter.drawText(frame, Qt.AlignmentFlag.AlignCenter, self.text)
+        painter.end()
+
+
+class SlicingBanner(QLabel):
+    """A note over the view while a slice takes more than a moment: what runs, how far it is,
+    and that the picture is the previous result until it is done."""
+
+    _DELAY_MS = 400
+
+    def __init__(self, session, view: QWidget) -> None:
+        super().__init__(view)
+        self.session = session
+        self.view = view
+        self.setObjectName("banner")
+        self.setStyleSheet(
+            "QLabel#banner { background: rgba(40, 40, 40, 190); color: white; padding: 8px 14px;"
+            " border-radius: 6px; font-size: 11pt; }"
+        )
+        self.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents)
+        self.hide()
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.timeout.connect(self._appear)
+        view.installEventFilter(self)
+        session.slicing_started.connect(lambda: self._timer.start(self._DELAY_MS))
+        session.slicing_progress.connect(self._progress)
+        for ended in (session.outcome_changed, session.slicing_cancelled, session.slicing_failed):
+            ended.connect(self._ended)
+
+    def _appear(self) -> None:
+        if self.session.busy:
+            self._progress(self.session.last_progress)
+            self.show()
+            self.raise_()
+
+    def _progress(self, progress: Progress | None) -> None:
+        mode = self.session.project.settings.mode
+        if progress is None or progress.phase != "joints":
+            where = "" if progress is None else f" — {_PHASES.get(progress.phase, progress.phase)}"
+        else:
+            where = f" — joint {progress.step:,} of {progress.total:,}, {progress.blocks:,} blocks"
+        self.setText(f"Slicing in {mode} mode{where}. The view shows the previous result; Esc cancels.")
+        self.adjustSize()
+        self._place()
+
+    def _ended(self) -> None:
+        self._timer.stop()
+        if not self.session.busy:
+            self.hide()
+
+    def _place(self) -> None:
+        self.move(max(0, (self.view.width() - self.width()) // 2), 12)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        if watched is self.view and event.type() == QEvent.Type.Resize:
+            self._place()
+        return False

@@ -163,6 +163,7 @@ class StereonetWidget(QWidget):
         self._joint_xy = np.zeros((0, 2))
         self._net_lines: list[np.ndarray] = []
         self._density: tuple[DensityGrid, QImage, list[np.ndarray]] | None = None
+        self._polygons: dict[int, tuple[np.ndarray, tuple[float, float, float], QPolygonF]] = {}
         self._rebuild()
 
     # --- the interface the window uses ------------------------------------------------------------
@@ -292,6 +293,7 @@ class StereonetWidget(QWidget):
 
     def _rebuild(self) -> None:
         """Recompute every mark in net coordinates (after new content or a new projection)."""
+        self._polygons.clear()
         content = self._content
         self._shapes = [self._shape(marks) for marks in content.sets]
         if content.dimension == 3:
@@ -489,7 +491,14 @@ class StereonetWidget(QWidget):
         return path
 
     def _polyline(self, painter: QPainter, line: np.ndarray) -> None:
-        painter.drawPolyline(_polygon(self._pixels(line)))
+        """Draw a polyline in net coordinates; its pixels are kept until the marks or the size change
+        (turning hundreds of points into a QPolygonF is most of a paint's cost)."""
+        frame = self._frame()
+        cached = self._polygons.get(id(line))
+        if cached is None or cached[0] is not line or cached[1] != frame:
+            cached = (line, frame, _polygon(self._pixels(line)))
+            self._polygons[id(line)] = cached
+        painter.drawPolyline(cached[2])
 
     def _paint_3d(self, painter: QPainter) -> None:
         density = self._density_layer()

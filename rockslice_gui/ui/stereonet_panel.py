@@ -56,14 +56,16 @@ class StereonetPanel(QWidget):
         self.net.set_clicked.connect(self._clicked)
         self.net.joint_clicked.connect(lambda joint: session.select(joint=joint))
         self.net.set_dragged.connect(self._dragged)
-        self.net.drag_finished.connect(lambda _: session.end_gesture())
+        self.net.drag_finished.connect(self._drag_finished)
+        self._dragging = False
         session.project_changed.connect(self.show_project)
         session.document_replaced.connect(self.show_project)
         session.selection_changed.connect(lambda: self.net.set_selected_set(session.selection.joint_set))
-        session.edit_refused.connect(lambda _: self.show_project())  # a refused drag snaps back
         self.show_project()
 
     def show_project(self) -> None:
+        if self._dragging:
+            return  # the net shows the dragged set itself; the rest follows when the drag ends
         project = self.session.project
         for widget in self.three_d:
             widget.setVisible(project.dimension == 3)
@@ -85,4 +87,12 @@ class StereonetPanel(QWidget):
         if all(current.get(key) == value for key, value in angles.items()):
             return
         command = edits.set_orientation(self.session.document, index, angles, merge_key=("drag", index))
-        self.session.edit(command, supersede=False)
+        self._dragging = True
+        if not self.session.edit(command, supersede=False):
+            self._dragging = False
+            self.show_project()  # refused (the loader says why): the pole snaps back
+
+    def _drag_finished(self, _index: int) -> None:
+        self._dragging = False
+        self.session.end_gesture()
+        self.show_project()

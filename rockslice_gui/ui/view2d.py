@@ -8,8 +8,6 @@ Construction faces are red dots (Fig. 24), boundary blocks grey, joints in their
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QPainter, QPen, QPolygonF, QTransform
@@ -17,7 +15,7 @@ from PySide6.QtWidgets import QWidget
 
 from ..core.joint import FaceKind
 from ..viz.colours import hex_rgb, viridis
-from ..viz.meshes import joint_segments_2d
+from ..viz.meshes import drawn_joints, joint_segments_2d
 from ..viz.scene import Moment
 from .view_options import ViewOptions
 
@@ -174,10 +172,9 @@ class SectionView(QWidget):
         if not self.options.show_joints or result is None:
             return
         project = self.session.project
-        joints = result.joints
-        if not result.settings.uses_extents:
-            joints = tuple(replace(joint, extent=None) for joint in joints)
-        for joint, (a, b) in joint_segments_2d(joints, project.domain_lower, project.domain_upper):
+        for joint, (a, b) in joint_segments_2d(
+            drawn_joints(result), project.domain_lower, project.domain_upper
+        ):
             colour = QColor("#5a5a5a")
             if joint.joint_set is not None and joint.joint_set < len(project.joint_sets):
                 colour = _qcolour(hex_rgb(project.joint_sets[joint.joint_set].colour))

@@ -10,8 +10,6 @@ selection is outlined.
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 import pyvista as pv
 import vtk
@@ -23,7 +21,7 @@ from ..core.joint import FaceKind
 from ..viz.blockmesh import BlockSurfaces
 from ..viz.colours import hex_rgb
 from ..viz.dashes import dash_segments
-from ..viz.meshes import joint_polydata
+from ..viz.meshes import drawn_joints, joint_polydata
 from ..viz.scene import Moment
 from .view_options import ViewOptions
 
@@ -46,6 +44,7 @@ class BlockView3D(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         self.plotter = QtInteractor(self, auto_update=False)
         layout.addWidget(self.plotter.interactor)
+        self._software_checked = False
         self.plotter.set_background("white")
         self.plotter.add_axes(xlabel="N", ylabel="E", zlabel="Down", line_width=3)
         self.blocks_mesh = pv.PolyData()
@@ -55,37 +54,61 @@ class BlockView3D(QWidget):
         self._scheme_shown: str | None = None
         self._press: QPoint | None = None
         self._camera_set = False
+        self._joints_shown = False
         self._clip_plane = vtk.vtkPlane()
         self.plotter.interactor.installEventFilter(self)
         session.outcome_changed.connect(self._new_outcome)
         session.step_changed.connect(lambda _: self.refresh())
         session.selection_changed.connect(self._draw_selection)
         session.document_replaced.connect(self._new_document)
-        options.changed.connect(self.refresh)
+        options.changed.connect(self._options_changed)
 
     # ---- drawing ---------------------------------------------------------------------------
     def _new_document(self) -> None:
+        """Another project: its domain's outline, and a fresh camera once it has blocks."""
         self._camera_set = False
+        project = self.session.project
+        if project.dimension != 3:
+            return
+        bounds = [v for axis in range(3) for v in (project.domain_lower[axis], project.domain_upper[axis])]
+        self.plotter.add_mesh(
+            pv.Box(bounds).outline(), color="#555555", line_width=2, name="domain", reset_camera=False
+        )
 
     def _new_outcome(self) -> None:
         shapes = self.session.shapes
         self._surfaces = None if shapes is None else BlockSurfaces(shapes)
+        self._draw_joints()
         self.refresh()
 
+    def _options_changed(self) -> None:
+        if self.options.show_joints != self._joints_shown:
+            self._draw_joints()
+        self.refresh()
+
+    def shell_only(self) -> bool:
+        """Whether only the blocks' faces on the domain's boundary can be seen: the blocks fill the
+        domain (none exploded, clipped or excavated), so every inner face is hidden behind it.
+        Drawing only those is what keeps a 2,500-block frame fast on a software renderer."""
+        session, options = self.session, self.options
+        if options.explode or options.clip_axis != "off" or session.result is None:
+            return False
+        return not any(block.removed and block.died <= session.step for block in session.result.blocks)
+
     def refresh(self) -> None:
-        """Redraw everything for the session's step and the view options, then render once."""
+        """Redraw the blocks for the session's step and the view options, then render once."""
         session = self.session
         project = session.project
         plotter = self.plotter
         if session.result is None or self._surfaces is None or session.result.dimension != 3:
             self.moment = None
-            self.blocks_mesh.copy_from(pv.PolyData())
+            self._show_blocks(pv.PolyData())
             plotter.render()
             return
         options = self.options
         self.moment = Moment.of(session.result, session.shapes, session.step, options.colour_by)
         centre = (project.domain_lower + project.domain_upper) / 2.0
-        arrays = self._surfaces.arrays(self.moment.ids, options.explode, centre)
+        arrays = self._surfaces.arrays(self.moment.ids, options.explode, centre, shell_only=self.shell_only())
         mesh = arrays.polydata()
         if len(arrays.block):
             where = np.searchsorted(self.moment.ids, arrays.block)
@@ -93,15 +116,25 @@ class BlockView3D(QWidget):
             if options.colour_by == "volume":
                 mesh.cell_data["log10 volume"] = np.log10(np.maximum(self.moment.volumes[where], 1e-300))
         self._show_blocks(mesh)
-        self._draw_outline()
-        self._draw_joints()
         self._draw_construction(arrays)
         self._apply_clip()
         self._draw_selection(render=False)
         if not self._camera_set:
             self.view_iso(render=False)
             self._camera_set = True
+        self._fit_anti_aliasing()
         plotter.render()
+
+    def _fit_anti_aliasing(self) -> None:
+        """Multisampling costs a software renderer (Mesa's llvmpipe, as under Xvfb) five times the
+        frame; there, FXAA smooths the edges for a fraction of that."""
+        if self._software_checked:
+            return
+        self._software_checked = True
+        capabilities = self.plotter.ren_win.ReportCapabilities() or ""
+        if any(name in capabilities for name in ("llvmpipe", "softpipe", "Software Rasterizer")):
+            self.plotter.ren_win.SetMultiSamples(0)
+            self.plotter.enable_anti_aliasing("fxaa")
 
     def _show_blocks(self, mesh: pv.PolyData) -> None:
         """Swap the blocks' arrays into the one actor; re-add it only when the colour scheme changes."""
@@ -111,7 +144,7 @@ class BlockView3D(QWidget):
             if scheme == "volume":
                 self._blocks_actor.mapper.scalar_range = self.moment.log_range
             return
-        self.plotter.remove_actor("blocks")
+        self.plotter.remove_actor("blocks", render=False)
         if self.plotter.scalar_bars:
             self.plotter.remove_scalar_bar()
         self.blocks_mesh = mesh
@@ -125,6 +158,10 @@ class BlockView3D(QWidget):
             "edge_color": "#303030",
             "line_width": 1,
             "reset_camera": False,
+            "culling": "back",  # faces run counter-clockwise seen from outside their block
+            "ambient": 0.3,
+            "diffuse": 0.75,
+            "render": False,
         }
         if scheme == "volume":
             self._blocks_actor = self.plotter.add_mesh(
@@ -145,23 +182,14 @@ class BlockView3D(QWidget):
                 mesh, scalars="rgb", rgb=True, show_scalar_bar=False, **common
             )
 
-    def _draw_outline(self) -> None:
-        project = self.session.project
-        bounds = [v for axis in range(3) for v in (project.domain_lower[axis], project.domain_upper[axis])]
-        self.plotter.add_mesh(
-            pv.Box(bounds).outline(), color="#555555", line_width=2, name="domain", reset_camera=False
-        )
-
     def _draw_joints(self) -> None:
-        self.plotter.remove_actor("joints")
+        self.plotter.remove_actor("joints", render=False)
         result = self.session.result
-        if not self.options.show_joints or result is None:
+        self._joints_shown = self.options.show_joints
+        if not self.options.show_joints or result is None or result.dimension != 3:
             return
-        joints = result.joints
-        if not result.settings.uses_extents:
-            joints = tuple(replace(joint, extent=None) for joint in joints)
         project = self.session.project
-        mesh = joint_polydata(joints, project.domain_lower, project.domain_upper)
+        mesh = joint_polydata(drawn_joints(result), project.domain_lower, project.domain_upper)
         if not mesh.n_cells:
             return
         mesh.cell_data["rgb"] = np.array(
@@ -186,7 +214,7 @@ class BlockView3D(QWidget):
 
     def _draw_construction(self, arrays) -> None:
         """Construction faces (section 3.4) as red dotted outlines, like the paper's Fig. 24."""
-        self.plotter.remove_actor("construction")
+        self.plotter.remove_actor("construction", render=False)
         cells = np.flatnonzero(arrays.kind == FaceKind.CONSTRUCTION)
         if not len(cells):
             return
@@ -236,7 +264,7 @@ class BlockView3D(QWidget):
         mapper.AddClippingPlane(self._clip_plane)
 
     def _draw_selection(self, render: bool = True) -> None:
-        self.plotter.remove_actor("selection")
+        self.plotter.remove_actor("selection", render=False)
         block = self.session.selection.block
         if block is not None and self.blocks_mesh.n_cells and "block" in self.blocks_mesh.cell_data:
             cells = np.flatnonzero(self.blocks_mesh.cell_data["block"] == block)

@@ -31,18 +31,28 @@ class _Pieces:
     is_index: np.ndarray
     faces: np.ndarray
     kinds: np.ndarray
+    sizes: np.ndarray
     centroid: np.ndarray
 
 
 @dataclass(frozen=True)
 class SurfaceArrays:
-    """Concatenated surfaces of several blocks, ready for ``pyvista.PolyData``."""
+    """Concatenated surfaces of several blocks, ready for ``pyvista.PolyData``; ``sizes[c]`` is
+    how many entries cell ``c`` takes in the ``polygons`` stream (its corner count plus one)."""
 
     points: np.ndarray
     polygons: np.ndarray
     block: np.ndarray
     face: np.ndarray
     kind: np.ndarray
+    sizes: np.ndarray
+
+    def only(self, keep: np.ndarray) -> SurfaceArrays:
+        """The cells where ``keep`` is true (the points stay: unused ones cost nothing to draw)."""
+        stream = self.polygons[np.repeat(keep, self.sizes)]
+        return SurfaceArrays(
+            self.points, stream, self.block[keep], self.face[keep], self.kind[keep], self.sizes[keep]
+        )
 
     def polydata(self) -> pv.PolyData:
         mesh = pv.PolyData(self.points, faces=self.polygons) if len(self.block) else pv.PolyData()
@@ -71,14 +81,9 @@ def _pieces(geometry: BlockGeometry, kinds: np.ndarray) -> _Pieces:
         position += len(loop) + 1
     faces = np.array([face for face, _ in loops], dtype=np.int32)
     face_kinds = np.array([kinds[f] if f >= 0 else FaceKind.DOMAIN for f in faces], dtype=np.int8)
-    return _Pieces(
-        _points_3d(geometry.vertices),
-        stream,
-        is_index,
-        faces,
-        face_kinds,
-        _points_3d(geometry.centroid[None, :])[0],
-    )
+    sizes = np.array([len(loop) + 1 for _, loop in loops], dtype=np.int64)
+    centroid = _points_3d(geometry.centroid[None, :])[0]
+    return _Pieces(_points_3d(geometry.vertices), stream, is_index, faces, face_kinds, sizes, centroid)
 
 
 class BlockSurfaces:
@@ -100,15 +105,20 @@ class BlockSurfaces:
         return None if pieces is None else pieces.centroid
 
     def arrays(
-        self, block_ids: Sequence[int], explode: float = 0.0, centre: np.ndarray | None = None
+        self,
+        block_ids: Sequence[int],
+        explode: float = 0.0,
+        centre: np.ndarray | None = None,
+        shell_only: bool = False,
     ) -> SurfaceArrays:
         """The blocks' surfaces together; ``explode`` moves each block away from ``centre`` by that
-        fraction of its centroid's distance from it (an exploded view)."""
+        fraction of its centroid's distance from it (an exploded view). ``shell_only`` keeps only
+        the faces on the domain's boundary: all that can be seen of blocks that fill the domain."""
         found = [(block_id, pieces) for block_id in block_ids if (pieces := self._of(block_id)) is not None]
         if not found:
             empty = np.empty(0, dtype=np.int64)
             return SurfaceArrays(
-                np.empty((0, 3)), empty, empty, empty.astype(np.int32), empty.astype(np.int8)
+                np.empty((0, 3)), empty, empty, empty.astype(np.int32), empty.astype(np.int8), empty
             )
         point_counts = np.array([len(p.points) for _, p in found])
         offsets = np.concatenate([[0], np.cumsum(point_counts)[:-1]])
@@ -124,4 +134,6 @@ class BlockSurfaces:
         block = np.repeat(np.array([block_id for block_id, _ in found], dtype=np.int64), cells)
         face = np.concatenate([p.faces for _, p in found])
         kind = np.concatenate([p.kinds for _, p in found])
-        return SurfaceArrays(points, polygons, block, face, kind)
+        sizes = np.concatenate([p.sizes for _, p in found])
+        arrays = SurfaceArrays(points, polygons, block, face, kind, sizes)
+        return arrays.only(kind == FaceKind.DOMAIN) if shell_only else arrays

@@ -9,6 +9,7 @@ and z **down** (look at them with the view-up vector (0, 0, -1)).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 
 import numpy as np
 import pyvista as pv
@@ -17,8 +18,16 @@ from ..core.block import Block
 from ..core.clipping import joint_shape_in_box, shape_measure
 from ..core.geometry import BlockGeometry
 from ..core.joint import FaceKind, Joint
+from ..core.result import SliceResult
 
-__all__ = ["block_mesh", "blocks_grid", "faces_polydata", "joint_polydata", "joint_segments_2d"]
+__all__ = [
+    "block_mesh",
+    "blocks_grid",
+    "drawn_joints",
+    "faces_polydata",
+    "joint_polydata",
+    "joint_segments_2d",
+]
 
 #: A joint's part in the domain smaller than this (times the domain's diagonal to the power
 #: dimension - 1) only touches the domain and is not drawn.
@@ -198,3 +207,11 @@ def joint_segments_2d(
         if len(shape) >= 2 and shape_measure(shape) > touching:
             drawn.append((joint, np.asarray(shape[:2], dtype=float)))
     return drawn
+
+
+def drawn_joints(result: SliceResult) -> tuple[Joint, ...]:
+    """The joints as the run used them, to draw: in persistent mode every joint is its whole plane
+    (Eq. 7), whatever extent the file gives it."""
+    if result.settings.uses_extents:
+        return result.joints
+    return tuple(replace(joint, extent=None) for joint in result.joints)

@@ -17,11 +17,18 @@ import os
 import shutil
 import tempfile
 import uuid
+from collections.abc import Sequence
 from pathlib import Path
 
 import pyvista as pv
 
-__all__ = ["write_vtk"]
+from ..core.block import Block
+from ..core.geometry import BlockGeometry
+from ..core.project import Project
+from ..core.result import SliceResult
+from .meshes import blocks_grid, drawn_joints, faces_polydata, joint_polydata
+
+__all__ = ["write_result_vtk", "write_vtk"]
 
 
 def write_vtk(
@@ -72,3 +79,26 @@ def _write_vtm(path: Path, multiblock: pv.MultiBlock) -> None:
         os.replace(written / path.name, path)
     finally:
         shutil.rmtree(staging)
+
+
+def _cell_data(block: Block, geometry: BlockGeometry) -> dict[str, float | int]:
+    """What ParaView can colour a block by."""
+    cluster = -1 if block.cluster is None else block.cluster
+    return {"id": block.id, "volume": geometry.volume, "cluster": cluster, "boundary": int(block.boundary)}
+
+
+def write_result_vtk(
+    path: str | os.PathLike[str],
+    project: Project,
+    result: SliceResult,
+    geometries: Sequence[tuple[Block, BlockGeometry]],
+) -> None:
+    """A slicing run for ParaView (``rockslice slice --vtk`` and the window's export): the final
+    blocks (one cell each), the joints as the run used them (planes in persistent mode) and the
+    blocks' joint faces, all in the project's frame (3-D: z down)."""
+    grid = blocks_grid(
+        [(geometry, _cell_data(block, geometry)) for block, geometry in geometries], project.dimension
+    )
+    names = {index: str(label) for index, label in project.set_labels.items()}
+    drawn = joint_polydata(drawn_joints(result), project.domain_lower, project.domain_upper, names)
+    write_vtk(Path(path), grid, drawn, faces_polydata(geometries, result.joints, names))

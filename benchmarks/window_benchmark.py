@@ -1,0 +1,152 @@
+"""How fast the window draws and follows a drag (run by hand under Xvfb, never in the tests).
+
+    xvfb-run -a -s "-screen 0 1920x1200x24" .venv/bin/python benchmarks/window_benchmark.py
+
+Prints a table of medians:
+
+* **frame**: the 3-D view redrawing the Table 3 sample (about 2,500 blocks): the blocks' mesh for
+  the step, its colours, and one render (``BlockView3D.refresh``); the render alone; and the 2-D
+  view painting Kim's section and the Vajont slope;
+* **pole drag on Hudson**: a set's mean pole dragged across the stereonet at 60 mouse moves a
+  second for a few seconds, as a lecturer would; how many re-sliced pictures reach the screen
+  per second, and how long the last one takes to arrive after the mouse stops.
+
+Timings on these shared 2-core machines move by tens of percent between runs: read the medians.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+from PySide6.QtCore import QCoreApplication, QElapsedTimer, QPoint, Qt
+from PySide6.QtTest import QTest
+
+from rockslice_gui.app.main import application, wait_for_slicing
+from rockslice_gui.app.mainwindow import MainWindow
+from rockslice_gui.app.session import Session
+from rockslice_gui.bundled import bundled_folder
+from rockslice_gui.core.document import ProjectDocument
+from rockslice_gui.core.stereonet import pole_xy
+
+
+def _window(sample: str) -> MainWindow:
+    document = ProjectDocument.open(bundled_folder("samples") / f"{sample}.rockslice.json", read_only=True)
+    window = MainWindow(Session(document))
+    window.resize(1600, 1000)
+    window.show()
+    window.session.reslice()
+    wait_for_slicing(window.session)
+    for _ in range(3):
+        QCoreApplication.processEvents()
+    return window
+
+
+def _median_ms(action, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        action()
+        times.append(time.perf_counter() - started)
+    return 1000.0 * statistics.median(times)
+
+
+def frames(repeats: int) -> list[tuple[str, str]]:
+    rows = []
+    window = _window("table3-box")
+    view = window.block_view
+    blocks = len(window.session.result.final_blocks())
+    view.refresh()
+    rows.append(
+        (
+            f"3-D view, Table 3 ({blocks:,} blocks): mesh + colours + render",
+            f"{_median_ms(view.refresh, repeats):.1f} ms",
+        )
+    )
+    rows.append(
+        (
+            f"3-D view, Table 3 ({blocks:,} blocks): render only",
+            f"{_median_ms(view.plotter.render, repeats):.1f} ms",
+        )
+    )
+    window.close_discarding()
+    for sample in ("kim-2d", "vajont-2d"):
+        window = _window(sample)
+        section = window.section_view
+        count = len(window.session.result.final_blocks())
+        rows.append(
+            (f"2-D view, {sample} ({count} blocks): paint", f"{_median_ms(section.repaint, repeats):.1f} ms")
+        )
+        window.close_discarding()
+    return rows
+
+
+def pole_drag(seconds: float) -> list[tuple[str, str]]:
+    """Drag set 3's mean pole on the real stereonet widget (mouse press, moves, release)."""
+    window = _window("hudson-limestone-3d")
+    session, net = window.session, window.stereonet.net
+    arrived: list[float] = []
+    session.outcome_changed.connect(lambda: arrived.append(time.perf_counter()))
+    dip, direction = (session.project.joint_sets[2].orientation[k] for k in ("dip", "dip_direction"))
+
+    def pixel(fraction: float) -> QPoint:
+        return net.net_to_widget(*pole_xy(dip - 30 * fraction, direction + 40 * fraction)).toPoint()
+
+    QTest.mousePress(net, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, pixel(0.0))
+    clock = QElapsedTimer()
+    clock.start()
+    moves = 0
+    began = time.perf_counter()
+    while clock.elapsed() < seconds * 1000:
+        QTest.mouseMove(net, pixel(clock.elapsed() / (seconds * 1000)))
+        moves += 1
+        next_move = time.perf_counter() + 1 / 60
+        while time.perf_counter() < next_move:
+            QCoreApplication.processEvents()
+    stopped = time.perf_counter()
+    QTest.mouseRelease(net, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, pixel(1.0))
+    wait_for_slicing(session)
+    while session.stale:
+        QCoreApplication.processEvents()
+    during = [t for t in arrived if t <= stopped]
+    final = session.project.joint_sets[2].orientation
+    rows = [
+        (
+            "pole drag on Hudson: mouse moves handled",
+            f"{moves} in {stopped - began:.1f} s ({moves / (stopped - began):.0f}/s)",
+        ),
+        (
+            "pole drag on Hudson: pictures re-sliced and shown",
+            f"{len(during) / (stopped - began):.1f} per second",
+        ),
+        (
+            "pole drag on Hudson: last picture after the mouse stopped",
+            f"{1000 * (arrived[-1] - stopped):.0f} ms",
+        ),
+        ("pole drag on Hudson: set 3 ends at", f"{final['dip']:g} / {final['dip_direction']:g}"),
+        (
+            "pole drag on Hudson: undo steps the drag made",
+            f"{1 if session.stack.undo_label.startswith('Undo drag') else 0}",
+        ),
+    ]
+    window.close_discarding()
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=15, help="frames timed for each median")
+    parser.add_argument("--drag-seconds", type=float, default=5.0, help="how long the drag lasts")
+    args = parser.parse_args()
+    application()
+    rows = frames(args.repeats) + pole_drag(args.drag_seconds)
+    width = max(len(name) for name, _ in rows)
+    print(f"{'measure':<{width}}  median")
+    print(f"{'-' * width}  ------")
+    for name, value in rows:
+        print(f"{name:<{width}}  {value}")
+
+
+if __name__ == "__main__":
+    main()
