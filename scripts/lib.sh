@@ -1,4 +1,4 @@
-# Shared by scripts/run.sh and scripts/test.sh (sourced, not run): the repository's virtual
+# Shared by scripts/run.sh, scripts/rockslice.sh and scripts/test.sh (sourced, not run): the repository's virtual
 # environment and the Debian packages the program and its tests need.
 #
 # ROCKSLICE_VENV overrides where the virtual environment lives (default: .venv in the repository);
@@ -8,6 +8,19 @@ REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="${ROCKSLICE_VENV:-$REPO_ROOT/.venv}"
 PYTHON="${PYTHON:-python3}"
 export PIP_DISABLE_PIP_VERSION_CHECK=1
+
+# What Qt's xcb platform and VTK's OpenGL need at run time, Xvfb and Mesa's software OpenGL for a
+# machine without a screen or a GPU (DESIGN.md section 8), and a font.
+QT_PACKAGES=(
+    xvfb xauth libxkbcommon-x11-0 libxcb-cursor0 libxcb-icccm4 libxcb-keysyms1 libxcb-shape0
+    libxcb-xinerama0 libxcb-randr0 libxcb-render-util0 libxcb-image0 libegl1 libgl1-mesa-dri
+    libglx-mesa0 libglib2.0-0 libfontconfig1 libdbus-1-3 libxrender1 fonts-dejavu-core
+)
+
+# has_display: true if there is a screen to open a window on (X11 or Wayland).
+has_display() {
+    [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]
+}
 
 say() {
     echo "rockslice: $*" >&2
