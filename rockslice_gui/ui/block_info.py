@@ -12,7 +12,7 @@ from PySide6.QtWidgets import QFormLayout, QLabel, QTreeWidget, QTreeWidgetItem,
 from ..bundled import explain
 from ..core.joint import FaceKind
 from ..core.lp import LPSolver
-from .joint_table import joint_names
+from ..core.replay import joint_names
 
 __all__ = ["BlockInfo"]
 

@@ -21,22 +21,13 @@ from ..core.commands import ABSENT, Command
 from ..core.document import ProjectDocument
 from ..core.joint import Joint
 from ..core.project import Project
+from ..core.replay import joint_names
 from .editors import kind_choice, kind_fields
 
-__all__ = ["JointTableModel", "extent_text", "joint_names"]
+__all__ = ["JointTableModel", "extent_text"]
 
 _Index = QModelIndex | QPersistentModelIndex
 _NEUTRAL = "#7f7f7f"
-
-
-def joint_names(project: Project) -> list[str]:
-    """How the window names each joint: ``"J3"`` (explicit joint 3), ``"B-4"`` (set B's 4th joint)."""
-    names = [f"J{i + 1}" for i in range(project.explicit_count)]
-    counts: dict[int, int] = {}
-    for joint in project.generated_joints:
-        counts[joint.joint_set] = counts.get(joint.joint_set, 0) + 1
-        names.append(f"{project.joint_sets[joint.joint_set].name}-{counts[joint.joint_set]}")
-    return names
 
 
 def extent_text(extent: dict[str, Any] | None) -> str:
