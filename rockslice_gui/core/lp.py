@@ -26,10 +26,20 @@ from dataclasses import dataclass
 import highspy
 import numpy as np
 
+from . import lpkernel
 from .block import BlockMeasures, Faces
 from .tolerance import Tolerances
 
-__all__ = ["BlockMeasures", "IntersectionLP", "LPResult", "LPSolver", "intersection_lp"]
+__all__ = [
+    "BlockMeasures",
+    "IntersectionLP",
+    "LPResult",
+    "LPSolver",
+    "ScipyLPSolver",
+    "inherited_optima",
+    "intersection_lp",
+    "scaled_offsets",
+]
 
 _INF = highspy.kHighsInf
 _COLWISE = 1
@@ -126,28 +136,32 @@ _RAY_MARGIN = 10.0
 test and in the LP it replaces cannot tell the two apart."""
 
 
-def _reached_first(normals: np.ndarray, offsets: np.ndarray, centre: np.ndarray, margin: float) -> np.ndarray:
-    """Faces proven non-redundant (Eq. 8) by a ray from the interior point ``centre``.
+def scaled_offsets(normals: np.ndarray, offsets: np.ndarray, origin: np.ndarray, scale: float) -> np.ndarray:
+    """``(offsets - normals @ origin) / scale``, the offsets in centred, unit-diagonal coordinates,
+    summed column by column so that one face gives the same bits in a batch as alone."""
+    return (offsets - _dots(normals, origin)) / scale
 
-    Walking from ``centre`` along face ``i``'s unit normal ``a_i`` meets face ``i`` after
-    ``t_i = d_i - a_i . c`` and each other face ``j`` with ``a_j . a_i > 0`` after
-    ``t_j = (d_j - a_j . c) / (a_j . a_i)``; faces turned away are never met. The point
-    ``c + t a_i`` with ``t = min t_j`` satisfies every face but ``i``, so ``max a_i . x`` without
-    face ``i`` is at least ``d_i + (t - t_i)``: face ``i`` is not redundant once ``t - t_i``
-    exceeds the threshold. One n x n product settles this way every face whose foot, seen from
-    the centre, lies on the face itself — most faces of a block that is not a sliver.
+
+def _dots(vectors: np.ndarray, other: np.ndarray) -> np.ndarray:
+    """Row-wise dot products summed in a fixed order (a matrix product may round differently
+    with the shape of the matrix, and the batches must not)."""
+    total = vectors[..., 0] * other[..., 0]
+    for k in range(1, vectors.shape[-1]):
+        total = total + vectors[..., k] * other[..., k]
+    return total
+
+
+def inherited_optima(faces: Faces, parent: BlockMeasures) -> tuple[bool, np.ndarray]:
+    """Which of the parent's optima the child ``faces`` (the parent's faces and one more) keeps.
+
+    The parent's inscribed sphere, when wholly on the inner side of the new (last) face, is the
+    child's (Eq. 18); each of the parent's Eq. 17 extreme points that satisfies the new face is
+    the child's optimum too — the child is the parent less a part that does not hold it.
+    Returns (Chebyshev centre kept, mask of the 2 x dimension extreme points kept).
     """
-    slack = offsets - normals @ centre
-    cosines = normals @ normals.T  # row i: the ray along a_i
-    with np.errstate(over="ignore"):  # a ray grazing a face meets it at infinity, which is right
-        reach = np.divide(slack[None, :], cosines, out=np.full_like(cosines, np.inf), where=cosines > 0.0)
-    np.fill_diagonal(reach, np.inf)
-    return reach.min(axis=1) - slack > margin
-
-
-def _holds(faces: Faces, point: np.ndarray) -> bool:
-    """Whether ``point`` satisfies the last face of ``faces`` (the one a cut added)."""
-    return bool(faces.normals[-1] @ point <= faces.offsets[-1])
+    normal, offset = faces.normals[-1], faces.offsets[-1]
+    centre_kept = bool(offset - _dots(normal, parent.chebyshev_centre) >= parent.inscribed_radius)
+    return centre_kept, _dots(parent.extreme_points, normal) <= offset
 
 
 _SETTLED = frozenset({"optimal", "infeasible", "unbounded", "unbounded-or-infeasible"})
@@ -177,7 +191,7 @@ class LPSolver:
     # ---- scaling -------------------------------------------------------------------------
     def _scaled_offsets(self, normals: np.ndarray, offsets: np.ndarray) -> np.ndarray:
         """Offsets of ``normals @ x <= offsets`` in the centred, unit-diagonal coordinates."""
-        return (offsets - normals @ self._origin) / self._scale
+        return scaled_offsets(normals, offsets, self._origin, self._scale)
 
     def _scaled_point(self, point: np.ndarray) -> np.ndarray:
         return (point - self._origin) / self._scale
@@ -290,6 +304,12 @@ class LPSolver:
     def _set_cost(self, cost: np.ndarray) -> None:
         self._highs.changeColsCost(cost.size, np.arange(cost.size, dtype=np.int32), cost.astype(float))
 
+    def _fix_column(self, column: int, value: float) -> None:
+        self._highs.changeColBounds(column, value, value)
+
+    def _set_row_upper(self, row: int, upper: float) -> None:
+        self._highs.changeRowBounds(row, -_INF, upper)
+
     def chebyshev(self, faces: Faces) -> LPResult:
         """Eq. 18 alone: ``objective`` is the inscribed radius, ``point`` the Chebyshev centre."""
         self._pass_block(faces)
@@ -302,14 +322,10 @@ class LPSolver:
         return LPResult(status, -objective * self._scale, self._global_point(solution[:dim]))
 
     def _extents_on_passed(
-        self, faces: Faces, parent: BlockMeasures | None
+        self, faces: Faces, parent: BlockMeasures | None, kept: np.ndarray
     ) -> tuple[str, np.ndarray, np.ndarray, np.ndarray]:
-        """Eq. 17 along -/+ each axis, with ``t`` already fixed at 0.
-
-        A parent's optimal point that satisfies the child's new (last) face is the child's
-        optimum too — the child is the parent less a part that does not hold it — so that LP
-        is not solved again.
-        """
+        """Eq. 17 along -/+ each axis, with ``t`` already fixed at 0; the parent's extreme points
+        that ``kept`` marks (``inherited_optima``) are the child's without an LP."""
         dim = faces.dimension
         lower = np.full(dim, np.nan)
         upper = np.full(dim, np.nan)
@@ -318,7 +334,7 @@ class LPSolver:
         for axis in range(dim):
             for side, (sign, out) in enumerate(((1.0, lower), (-1.0, upper))):
                 index = 2 * axis + side
-                if parent is not None and _holds(faces, parent.extreme_points[index]):
+                if kept[index]:
                     points[index] = parent.extreme_points[index]
                     out[axis] = points[index][axis]
                     continue
@@ -350,16 +366,14 @@ class LPSolver:
         """
         dim = faces.dimension
         self._pass_block(faces)
-        centre = None
-        if parent is not None and parent.optimal:
-            slack = faces.offsets[-1] - faces.normals[-1] @ parent.chebyshev_centre
-            if slack >= parent.inscribed_radius:
-                centre = LPResult("optimal", parent.inscribed_radius, parent.chebyshev_centre)
-        if centre is None:
-            centre = self._chebyshev_on_passed(dim)
-        self._highs.changeColBounds(dim, 0.0, 0.0)  # t = 0: the block itself
         parent = parent if parent is not None and parent.optimal else None
-        status, lower, upper, points = self._extents_on_passed(faces, parent)
+        centre_kept, kept = inherited_optima(faces, parent) if parent else (False, np.zeros(2 * dim, bool))
+        if centre_kept:
+            centre = LPResult("optimal", parent.inscribed_radius, parent.chebyshev_centre)
+        else:
+            centre = self._chebyshev_on_passed(dim)
+        self._fix_column(dim, 0.0)  # t = 0: the block itself
+        status, lower, upper, points = self._extents_on_passed(faces, parent, kept)
         if not centre.optimal:
             status = centre.status
         measures = BlockMeasures(status, centre.point, centre.objective, lower, upper, points)
@@ -382,30 +396,129 @@ class LPSolver:
         along its normal reaches before any other face is not (``_reached_first``).
         """
         self._pass_block(faces)
-        self._highs.changeColBounds(faces.dimension, 0.0, 0.0)
+        self._fix_column(faces.dimension, 0.0)
         return self._redundant_on_passed(faces, measures)
 
-    def _redundant_on_passed(self, faces: Faces, measures: BlockMeasures | None) -> np.ndarray:
-        count, dim = faces.normals.shape
+    def settled_by_measures(self, faces: Faces, measures: BlockMeasures | None) -> np.ndarray:
+        """Eq. 8 decided without an LP where the block's optimal measures allow it
+        (``lpkernel.settle_by_measures``: the extent box, and the rays from the Chebyshev centre);
+        ``lpkernel.SETTLED_*`` codes per face, all ``SETTLED_BY_LP`` without measures."""
+        settled = np.zeros(len(faces), dtype=np.int8)
+        if measures is None or not measures.optimal:
+            return settled
         upper = self._scaled_offsets(faces.normals, faces.offsets)
         threshold = self.tolerances.relative_redundancy
-        redundant = np.zeros(count, dtype=bool)
-        essential = np.zeros(count, dtype=bool)
-        if measures is not None and measures.optimal:
-            low, high = self._scaled_point(measures.lower), self._scaled_point(measures.upper)
-            box_reach = np.maximum(faces.normals * low, faces.normals * high).sum(axis=1)  # max a_i . x
-            redundant = box_reach < upper - threshold
-            centre = self._scaled_point(measures.chebyshev_centre)
-            essential = _reached_first(faces.normals, upper, centre, _RAY_MARGIN * threshold) & ~redundant
-        for i in np.flatnonzero(~redundant & ~essential):
-            self._highs.changeRowBounds(int(i), -_INF, _INF)
-            cost = np.zeros(dim + 1)
-            cost[:dim] = -faces.normals[i]
-            self._set_cost(cost)
-            status, objective, _ = self._run()
-            # Unbounded without face i (or any failure): face i is kept — the safe side.
-            if status == "optimal" and -objective <= upper[i] + threshold:
-                redundant[i] = True
-            else:
-                self._highs.changeRowBounds(int(i), -_INF, float(upper[i]))
+        lpkernel.settle_by_measures(
+            faces.normals,
+            upper,
+            np.array([0]),
+            np.array([len(faces)]),
+            self._scaled_point(measures.chebyshev_centre)[None, :],
+            self._scaled_point(measures.lower)[None, :],
+            self._scaled_point(measures.upper)[None, :],
+            threshold,
+            _RAY_MARGIN * threshold,
+            settled,
+        )
+        return settled
+
+    def _redundant_on_passed(self, faces: Faces, measures: BlockMeasures | None) -> np.ndarray:
+        settled = self.settled_by_measures(faces, measures)
+        redundant = settled == lpkernel.SETTLED_REDUNDANT
+        for i in np.flatnonzero(settled == lpkernel.SETTLED_BY_LP):
+            redundant[i] = self._redundant_without(faces, int(i))
         return redundant
+
+    def _redundant_without(self, faces: Faces, face: int) -> bool:
+        """Eq. 8 for one face on the passed block (``t`` fixed at 0), whose rows already leave
+        out the faces found redundant: relax ``face``, maximise its normal, and leave it out if
+        the block reaches no further than its offset plus the threshold."""
+        dim = faces.dimension
+        upper = float(self._scaled_offsets(faces.normals[face : face + 1], faces.offsets[face : face + 1])[0])
+        self._set_row_upper(face, _INF)
+        cost = np.zeros(dim + 1)
+        cost[:dim] = -faces.normals[face]
+        self._set_cost(cost)
+        status, objective, _ = self._run()
+        # Unbounded without the face (or any failure): the face is kept — the safe side.
+        if status == "optimal" and -objective <= upper + self.tolerances.relative_redundancy:
+            return True
+        self._set_row_upper(face, upper)
+        return False
+
+    def redundant_without(self, faces: Faces, face: int, without: np.ndarray) -> bool:
+        """Eq. 8 for face ``face`` alone, with the faces ``without`` marks already left out as
+        redundant (the batched solver's confirmation of one decision)."""
+        self._pass_block(faces)
+        self._fix_column(faces.dimension, 0.0)
+        for i in np.flatnonzero(without):
+            self._set_row_upper(int(i), _INF)
+        return self._redundant_without(faces, face)
+
+
+_LINPROG_STATUS = {0: "optimal", 1: "iteration-limit", 2: "infeasible", 3: "unbounded", 4: "numerical-error"}
+
+
+class ScipyLPSolver(LPSolver):
+    """The same LPs, each one a cold ``scipy.optimize.linprog(method="highs")`` call: the baseline a
+    newcomer would write (``--lp-backend scipy``), about ten times slower than a warm HiGHS."""
+
+    def __init__(self, tolerances: Tolerances) -> None:
+        self.tolerances = tolerances
+        self._origin = np.asarray(tolerances.origin, dtype=float)
+        self._scale = tolerances.length
+        self.solves = 0
+        self._model: dict[str, np.ndarray] = {}
+
+    def _pass_model(
+        self,
+        cost: np.ndarray,
+        matrix: np.ndarray,
+        row_lower: np.ndarray,
+        row_upper: np.ndarray,
+        col_lower: np.ndarray,
+        col_upper: np.ndarray,
+    ) -> None:
+        self._model = {
+            "cost": np.array(cost, dtype=float),
+            "matrix": np.array(matrix, dtype=float),
+            "row_lower": np.array(row_lower, dtype=float),
+            "row_upper": np.array(row_upper, dtype=float),
+            "col_lower": np.array(col_lower, dtype=float),
+            "col_upper": np.array(col_upper, dtype=float),
+        }
+
+    def _set_cost(self, cost: np.ndarray) -> None:
+        self._model["cost"] = np.array(cost, dtype=float)
+
+    def _fix_column(self, column: int, value: float) -> None:
+        self._model["col_lower"][column] = self._model["col_upper"][column] = value
+
+    def _set_row_upper(self, row: int, upper: float) -> None:
+        self._model["row_upper"][row] = upper
+
+    def _run(self) -> tuple[str, float, np.ndarray]:
+        from scipy.optimize import linprog
+
+        self.solves += 1
+        model = self._model
+        lower, upper, matrix = model["row_lower"], model["row_upper"], model["matrix"]
+        equal = lower == upper
+        bounded = ~equal & np.isfinite(upper)
+        bounds = [
+            (None if not np.isfinite(low) else low, None if not np.isfinite(high) else high)
+            for low, high in zip(model["col_lower"], model["col_upper"], strict=True)
+        ]
+        result = linprog(
+            model["cost"],
+            A_ub=matrix[bounded] if bounded.any() else None,
+            b_ub=upper[bounded] if bounded.any() else None,
+            A_eq=matrix[equal] if equal.any() else None,
+            b_eq=upper[equal] if equal.any() else None,
+            bounds=bounds,
+            method="highs",
+        )
+        status = _LINPROG_STATUS.get(result.status, f"status-{result.status}")
+        if status != "optimal":
+            return status, float("nan"), np.array([])
+        return status, float(result.fun), np.asarray(result.x, dtype=float)
