@@ -4,10 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["MODES", "REDUNDANCY", "SliceSettings"]
+__all__ = ["LP_BACKENDS", "MODES", "REDUNDANCY", "SliceSettings"]
 
 MODES = ("persistent", "non-persistent", "min-size")
 REDUNDANCY = ("end", "each-step", "off")
+LP_BACKENDS = ("batched", "highs", "scipy")
+"""Who solves the LPs (``batch``): the compiled batches with HiGHS for doubtful decisions, HiGHS
+for every LP, or a cold ``scipy.optimize.linprog`` per LP. All three give the same result."""
 
 
 @dataclass(frozen=True)
@@ -25,6 +28,7 @@ class SliceSettings:
     * ``redundancy``: find redundant faces (Eq. 8) at the ``end`` (kept and marked), at
       ``each-step`` (dropped from both children after every cut), or ``off``.
     * ``max_blocks``: a safety limit; slicing stops, with a message, when it is reached.
+    * ``lp_backend``: who solves the LPs (``LP_BACKENDS``); it changes the time, not the result.
     """
 
     mode: str = "non-persistent"
@@ -33,6 +37,7 @@ class SliceSettings:
     bounding_spheres: bool = True
     redundancy: str = "end"
     max_blocks: int = 100_000
+    lp_backend: str = "batched"
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
@@ -45,6 +50,10 @@ class SliceSettings:
             raise ValueError(f"min_size must not be negative, got {self.min_size}")
         if self.max_aspect is not None and self.max_aspect <= 1:
             raise ValueError(f"max_aspect must be greater than 1, got {self.max_aspect}")
+        if self.lp_backend not in LP_BACKENDS:
+            raise ValueError(
+                f"unknown LP backend {self.lp_backend!r}; expected one of {', '.join(LP_BACKENDS)}"
+            )
         if self.max_blocks < 1:
             raise ValueError(f"max_blocks must be at least 1, got {self.max_blocks}")
 

@@ -31,12 +31,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .batch import BatchSolver
 from .block import Block, BlockMeasures, Faces
 from .clustering import cluster_construction_faces
 from .excavation import excavate
 from .joint import FaceKind, Joint
-from .lp import IntersectionLP, LPSolver, intersection_lp
-from .progress import CHECK_EVERY, UNWATCHED, Progress, SliceMonitor
+from .lp import IntersectionLP, intersection_lp
+from .progress import UNWATCHED, Progress, SliceMonitor
 from .settings import SliceSettings
 from .steplog import Cut, JointStep, LPSolve, RedundancyStep, Refusal, Step
 from .tolerance import Tolerances
@@ -60,6 +61,18 @@ def joint_lp(faces: Faces, joint: Joint, settings: SliceSettings) -> Intersectio
             faces, joint.normal, joint.offset, joint.extent.edge_normals, joint.extent.edge_offsets
         )
     return intersection_lp(faces, joint.normal, joint.offset)
+
+
+@dataclass(frozen=True)
+class _Children:
+    """The two would-be children of one cut: faces, measures to record and to decide by, the
+    faces each lost to Eq. 8 (``each-step``), and the LPs they cost."""
+
+    faces: tuple[Faces, Faces]
+    recorded: tuple[BlockMeasures | None, BlockMeasures | None]
+    deciding: tuple[BlockMeasures | None, BlockMeasures | None]
+    dropped: tuple[int, int]
+    lps: int
 
 
 @dataclass
@@ -140,7 +153,7 @@ class Slicer:
     ) -> None:
         self.settings = settings
         self.tol = tolerances
-        self.lp = LPSolver(tolerances)
+        self.lp = BatchSolver(tolerances, settings)
         self.blocks = blocks
         self.steps = steps
         self.next_id = next_id
@@ -151,56 +164,71 @@ class Slicer:
 
     def measure_domain(self) -> None:
         """Bounding sphere and inscribed sphere of the domain block, before the first joint."""
-        self.blocks[0].measures = self.lp.measures(self.blocks[0].faces)
+        (self.blocks[0].measures,), _, _ = self.lp.measures([self.blocks[0].faces], [None], self.monitor)
         self.alive = AliveBlocks([self.blocks[0]])
 
     # ---- one joint ----------------------------------------------------------------------
     def introduce(self, joint: Joint, step: int, total: int) -> None:
-        """Introduce ``joint`` as step ``step`` (of ``total``) and record the step."""
+        """Introduce ``joint`` as step ``step`` (of ``total``) and record the step.
+
+        The tested blocks' LPs (Eq. 7 / 16) are solved as one batch, then the would-be
+        children's measures (Eq. 18, 17) and, at ``each-step``, their redundant faces (Eq. 8) as
+        another; the decisions are then taken block by block in id order, as a sequential run
+        takes them, and a run that reaches ``max_blocks`` keeps nothing after the block that
+        reached it (its LPs included).
+        """
         settings = self.settings
         solves_before = self.lp.solves
         use_extent = uses_extent(settings, joint)
         candidates = self.alive.blocks
         if settings.bounding_spheres:
-            reach = self.alive.reachable(joint, use_extent, self.tol.cut)
-            tested = [candidates[i] for i in np.flatnonzero(reach)]
+            tested = [
+                candidates[i] for i in np.flatnonzero(self.alive.reachable(joint, use_extent, self.tol.cut))
+            ]
         else:
             tested = list(candidates)
+        found = self.lp.intersections([b.faces for b in tested], joint, use_extent, self.monitor)
+        cutting = [k for k in range(len(tested)) if found.cuts[k] and not tested[k].boundary]
+        children = self._children([tested[k] for k in cutting], joint)
         solves: list[LPSolve] = []
         cuts: list[Cut] = []
         refusals: list[Refusal] = []
-        children: list[Block] = []
+        born: list[Block] = []
         cut_ids: set[int] = set()
-        for count, block in enumerate(tested):
-            if count % CHECK_EVERY == 0:
-                self.monitor.check()
-            model = joint_lp(block.faces, joint, settings)
-            result = self.lp.solve_intersection(model)
+        lps = 0
+        edges = len(joint.extent.edge_offsets) if use_extent else 0
+        pairs = iter(children)
+        for k, block in enumerate(tested):
+            lps += 1
+            status = found.status[k]
             solves.append(
-                LPSolve(block.id, result.objective, tuple(result.point.tolist()), result.status, model.edges)
+                LPSolve(block.id, float(found.s[k]), tuple(found.points[k].tolist()), status, edges)
             )
-            if not result.optimal:
-                refusals.append(Refusal(block.id, "lp-not-optimal", f"Eq. 7/16 ended {result.status!r}"))
+            if status != "optimal":
+                refusals.append(Refusal(block.id, "lp-not-optimal", f"Eq. 7/16 ended {status!r}"))
                 continue
-            if result.objective >= -self.tol.cut:
+            if not found.cuts[k]:
                 continue
             if block.boundary:
                 refusals.append(Refusal(block.id, "boundary-block", "boundary blocks are never cut again"))
                 continue
-            pair = self._cut(block, joint, step, refusals)
+            child = next(pairs)
+            lps += child.lps
+            pair = self._cut(block, joint, step, child, refusals)
             if pair is None:
                 continue
             cuts.append(pair[0])
-            children.extend(pair[1])
+            born.extend(pair[1])
             cut_ids.add(block.id)
             block.died = step
-            if len(self.alive.blocks) - len(cut_ids) + len(children) >= self.max_blocks:
+            if len(self.alive.blocks) - len(cut_ids) + len(born) >= self.max_blocks:
                 self.stopped = (
                     f"stopped at {self.max_blocks} blocks (settings.max_blocks) during joint step "
                     f"{step} of {total}; raise settings.max_blocks to slice further"
                 )
                 break
-        self.alive.replace(cut_ids, children)
+        self.lp.solves = solves_before + lps  # LPs after a stop were never the method's
+        self.alive.replace(cut_ids, born)
         self.steps.append(
             JointStep(
                 step=step,
@@ -210,52 +238,72 @@ class Slicer:
                 solves=tuple(solves),
                 cuts=tuple(cuts),
                 refusals=tuple(refusals),
-                lp_solves=self.lp.solves - solves_before,
+                lp_solves=lps,
                 stopped=self.stopped,
             )
         )
 
+    def _children(self, parents: list[Block], joint: Joint) -> list[_Children]:
+        """The two children of each parent the joint would cut, measured when the settings
+        need it (Eq. 18, 17; one batch) and at ``each-step`` rid of their redundant faces (Eq. 8)."""
+        settings = self.settings
+        faces = [parent.faces.with_joint_face(joint, sign) for parent in parents for sign in (1.0, -1.0)]
+        count = len(faces)
+        recorded: list[BlockMeasures | None] = [None] * count
+        deciding: list[BlockMeasures | None] = [None] * count
+        lps = np.zeros(count, dtype=np.int64)
+        dropped = np.zeros(count, dtype=np.int64)
+        if count and (settings.needs_child_measures or settings.redundancy == "each-step"):
+            recorded, deciding, lps = self.lp.measures(
+                faces, [parent.measures for parent in parents for _ in (0, 1)], self.monitor
+            )
+            if settings.redundancy == "each-step":
+                masks, eq8 = self.lp.redundant_faces(faces, recorded, self.monitor)
+                lps = lps + eq8
+                for i, mask in enumerate(masks):
+                    dropped[i] = int(mask.sum())
+                    faces[i] = faces[i].subset(~mask)
+        return [
+            _Children(
+                (faces[i], faces[i + 1]),
+                (recorded[i], recorded[i + 1]),
+                (deciding[i], deciding[i + 1]),
+                (int(dropped[i]), int(dropped[i + 1])),
+                int(lps[i] + lps[i + 1]),
+            )
+            for i in range(0, count, 2)
+        ]
+
     def _cut(
-        self, parent: Block, joint: Joint, step: int, refusals: list[Refusal]
+        self, parent: Block, joint: Joint, step: int, child: _Children, refusals: list[Refusal]
     ) -> tuple[Cut, list[Block]] | None:
         """Make the two children, or refuse the cut (returning None) for size or aspect."""
         settings = self.settings
-        faces = [parent.faces.with_joint_face(joint, sign) for sign in (1.0, -1.0)]
-        measures: list[BlockMeasures | None] = [None, None]
-        dropped = [0, 0]
         if settings.needs_child_measures or settings.redundancy == "each-step":
-            for i in range(2):
-                measure, redundant = self.lp.analyse(
-                    faces[i], redundancy=settings.redundancy == "each-step", parent=parent.measures
-                )
-                measures[i] = measure
-                if redundant is not None:
-                    dropped[i] = int(redundant.sum())
-                    faces[i] = faces[i].subset(~redundant)
-            failed = [m for m in measures if not m.optimal]
+            failed = [m for m in child.deciding if not m.optimal]
             if failed:
                 refusals.append(Refusal(parent.id, "lp-not-optimal", f"Eq. 17/18 ended {failed[0].status!r}"))
                 return None
             conditioned = joint.kind != FaceKind.CONSTRUCTION
-            if conditioned and self._refuse_for_size(parent, measures, refusals):
+            if conditioned and self._refuse_for_size(parent, list(child.deciding), refusals):
                 return None
         below = 1 if joint.below_sign() > 0 else 0
         boundary_child = below if joint.boundary_side == "below" else 1 - below
         pair = []
         for i in range(2):
-            child = Block(
+            block = Block(
                 id=self.next_id + i,
-                faces=faces[i],
+                faces=child.faces[i],
                 born=step,
                 parent=parent.id,
                 side=1 if i == 0 else -1,
                 boundary=joint.kind == FaceKind.BOUNDARY and i == boundary_child,
             )
-            child.measures = measures[i]
-            pair.append(child)
+            block.measures = child.recorded[i]
+            pair.append(block)
         self.next_id += 2
         self.blocks.extend(pair)
-        return Cut(parent.id, (pair[0].id, pair[1].id), (dropped[0], dropped[1])), pair
+        return Cut(parent.id, (pair[0].id, pair[1].id), child.dropped), pair
 
     def _refuse_for_size(self, parent: Block, measures: list[BlockMeasures], refusals: list[Refusal]) -> bool:
         settings = self.settings
@@ -283,18 +331,24 @@ class Slicer:
     # ---- after the last joint -----------------------------------------------------------------
     def measure_final(self) -> None:
         """Measures (Eq. 17, 18) and redundant faces (Eq. 8) of every alive block that lacks them."""
-        check_redundancy = self.settings.redundancy == "end"
-        for count, block in enumerate(self.alive.blocks):
-            if count % CHECK_EVERY == 0:
-                self.monitor.check()
-            redundant = None
-            if block.chebyshev_centre is None:
-                block.measures, redundant = self.lp.analyse(block.faces, redundancy=check_redundancy)
-            elif check_redundancy:
-                redundant = self.lp.redundant_faces(block.faces, block.measures)
-            if self.settings.redundancy == "each-step":
-                redundant = np.zeros(len(block.faces), dtype=bool)  # dropped as the block was made
-            block.redundant = redundant
+        alive = self.alive.blocks
+        unmeasured = [b for b in alive if b.chebyshev_centre is None]
+        recorded, _, _ = self.lp.measures(
+            [b.faces for b in unmeasured], [None] * len(unmeasured), self.monitor
+        )
+        for block, measures in zip(unmeasured, recorded, strict=True):
+            block.measures = measures
+        if self.settings.redundancy == "end":
+            masks, _ = self.lp.redundant_faces(
+                [b.faces for b in alive], [b.measures for b in alive], self.monitor
+            )
+        else:
+            masks = [
+                np.zeros(len(b.faces), dtype=bool) if self.settings.redundancy == "each-step" else None
+                for b in alive
+            ]  # fmt: skip  (each-step: dropped as the block was made)
+        for block, mask in zip(alive, masks, strict=True):
+            block.redundant = mask
 
     def finish(self, excavations: Sequence[Faces], measuring_lps: int) -> None:
         """Excavation, clustering and the redundancy record, once the final blocks are measured."""
@@ -303,7 +357,7 @@ class Slicer:
             self.steps.append(excavate(final, excavations, len(self.steps) + 1, self.tol))
             final = [b for b in final if not b.removed]
         if any((b.faces.kinds == FaceKind.CONSTRUCTION).any() for b in final):
-            self.steps.append(cluster_construction_faces(final, len(self.steps) + 1, self.lp))
+            self.steps.append(cluster_construction_faces(final, len(self.steps) + 1, self.lp.reference))
         if self.settings.redundancy == "end":
             self.steps.append(
                 RedundancyStep(
