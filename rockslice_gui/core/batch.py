@@ -30,7 +30,6 @@ solver re-solved.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,20 +37,21 @@ import numpy as np
 from . import lpkernel
 from .block import BlockMeasures, Faces
 from .joint import Joint
-from .lp import (
-    _RAY_MARGIN,
-    LPResult,
-    LPSolver,
-    ScipyLPSolver,
-    inherited_optima,
-    intersection_lp,
-    scaled_offsets,
-)
+from .lp import _RAY_MARGIN, LPResult, LPSolver, ScipyLPSolver, _dots, intersection_lp, scaled_offsets
 from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
-from .settings import LP_BACKENDS, SliceSettings
+from .settings import SliceSettings
+from .store import flat_ranges
 from .tolerance import Tolerances
 
-__all__ = ["AGREEMENT", "CONFIRM_MARGIN", "BatchSolver", "Intersections", "intersection_rows"]
+__all__ = [
+    "AGREEMENT",
+    "CONFIRM_MARGIN",
+    "BatchSolver",
+    "Intersections",
+    "MeasureArrays",
+    "Rows",
+    "intersection_rows",
+]
 
 CONFIRM_MARGIN = 1e-6
 """A decision closer than this to its threshold (in units of the domain's diagonal) is HiGHS's."""
@@ -60,6 +60,88 @@ TRUSTED_VIOLATION = 1e-11
 AGREEMENT = 1e-9
 """How close (domain diagonals) a reference's answer must be to the kernel's for the kernel's
 numbers to be recorded."""
+
+
+@dataclass(frozen=True)
+class Rows:
+    """Blocks' faces as LP rows, stacked: block ``k``'s rows are ``starts[k]`` to ``starts[k + 1]``."""
+
+    normals: np.ndarray
+    offsets: np.ndarray
+    starts: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.starts) - 1
+
+    def faces(self, k: int) -> Faces:
+        """Block ``k``'s rows as ``Faces`` (for a reference solver: only the half-spaces count)."""
+        lo, hi = self.starts[k], self.starts[k + 1]
+        count = int(hi - lo)
+        zeros = np.zeros(count)
+        return Faces(self.normals[lo:hi], self.offsets[lo:hi], zeros.astype(np.int8), zeros.astype(np.int32),
+                     zeros, zeros)  # fmt: skip
+
+
+def intersection_rows(rows: Rows, joint: Joint, use_extent: bool) -> Rows:
+    """Every block's Eq. 7 / Eq. 16 rows: exactly those of ``lp.intersection_lp``
+    (``subdivision.joint_lp``), the block's faces then the joint polygon's edges."""
+    if not use_extent:
+        return rows
+    edge_normals, edge_offsets = joint.extent.edge_normals, joint.extent.edge_offsets
+    edges, count = len(edge_offsets), len(rows)
+    sizes = np.diff(rows.starts) + edges
+    starts = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    total = int(starts[-1])
+    is_edge = np.zeros(total, dtype=bool)
+    is_edge[flat_ranges(starts[1:] - edges, np.full(count, edges))] = True
+    normals = np.empty((total, rows.normals.shape[1]))
+    offsets = np.empty(total)
+    normals[~is_edge], offsets[~is_edge] = rows.normals, rows.offsets
+    normals[is_edge], offsets[is_edge] = np.tile(edge_normals, (count, 1)), np.tile(edge_offsets, count)
+    return Rows(normals, offsets, starts)
+
+
+@dataclass
+class MeasureArrays:
+    """Eq. 18 and Eq. 17 for a batch of blocks, as arrays (global coordinates); ``ok`` where every
+    LP ended optimal, else ``status`` says how one ended."""
+
+    ok: np.ndarray
+    status: list[str]
+    centres: np.ndarray
+    radii: np.ndarray
+    lowers: np.ndarray
+    uppers: np.ndarray
+    extremes: np.ndarray
+
+    def one(self, k: int) -> BlockMeasures:
+        return BlockMeasures(
+            self.status[k],
+            self.centres[k],
+            float(self.radii[k]),
+            self.lowers[k],
+            self.uppers[k],
+            self.extremes[k],
+        )
+
+    def set_one(self, k: int, measures: BlockMeasures) -> None:
+        self.ok[k], self.status[k] = measures.optimal, measures.status
+        self.centres[k], self.radii[k] = measures.chebyshev_centre, measures.inscribed_radius
+        self.lowers[k], self.uppers[k], self.extremes[k] = (
+            measures.lower,
+            measures.upper,
+            measures.extreme_points,
+        )
+
+    @property
+    def sphere_radii(self) -> np.ndarray:
+        return np.sqrt(_dots(self.uppers - self.lowers, self.uppers - self.lowers)) / 2.0
+
+    def copy(self) -> MeasureArrays:
+        return MeasureArrays(
+            self.ok.copy(), list(self.status), self.centres.copy(), self.radii.copy(), self.lowers.copy(),
+            self.uppers.copy(), self.extremes.copy(),
+        )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -72,33 +154,8 @@ class Intersections:
     cuts: np.ndarray
 
 
-def intersection_rows(
-    faces: Sequence[Faces], joint: Joint, use_extent: bool
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The rows of every block's Eq. 7 / Eq. 16 LP stacked: ``(normals, offsets, starts)`` with
-    block ``k``'s rows from ``starts[k]`` to ``starts[k + 1]``. Block ``k``'s rows are exactly
-    those of ``lp.intersection_lp`` (``subdivision.joint_lp``): its faces, then the polygon's edges."""
-    parts_n: list[np.ndarray] = []
-    parts_d: list[np.ndarray] = []
-    edges = 0
-    for block in faces:
-        parts_n.append(block.normals)
-        parts_d.append(block.offsets)
-        if use_extent:
-            parts_n.append(joint.extent.edge_normals)
-            parts_d.append(joint.extent.edge_offsets)
-    if use_extent:
-        edges = len(joint.extent.edge_offsets)
-    counts = np.array([len(block) + edges for block in faces], dtype=np.int64)
-    starts = np.concatenate([[0], np.cumsum(counts)])
-    dim = joint.dimension
-    if not faces:
-        return np.zeros((0, dim)), np.zeros(0), starts
-    return np.concatenate(parts_n), np.concatenate(parts_d), starts
-
-
 class _Batch:
-    """The argument arrays of ``lpkernel.solve_batch`` for ``count`` LPs in ``width`` variables."""
+    """The argument arrays of ``lpkernel.solve_batch`` for ``count`` LPs."""
 
     def __init__(self, count: int, dim: int) -> None:
         width = dim + 1
@@ -116,14 +173,15 @@ class _Batch:
         self.violation = np.zeros(count)
         self.multiplier = np.zeros(count)
 
-    def solve(self, normals: np.ndarray, offsets: np.ndarray, monitor: SliceMonitor, per_check: int) -> None:
+    def solve(self, normals: np.ndarray, offsets: np.ndarray, monitor: SliceMonitor) -> None:
+        """Solve the batch, ``CHECK_EVERY`` LPs a call, looking at the cancel flag between calls."""
         off = np.zeros(len(offsets), dtype=bool)
         count = len(self.lo)
-        for first in range(0, count, per_check):
+        for first in range(0, count, CHECK_EVERY):
             monitor.check()
             lpkernel.solve_batch(
                 normals, offsets, off, self.lo, self.hi, self.slack, self.has_plane, self.planes,
-                self.plane_offsets, self.costs, self.starts, first, min(count, first + per_check),
+                self.plane_offsets, self.costs, self.starts, first, min(count, first + CHECK_EVERY),
                 self.points, self.status, self.condition, self.violation, self.multiplier,
             )  # fmt: skip
 
@@ -140,8 +198,6 @@ class BatchSolver:
     """The method's LPs for the blocks of one domain, in batches, with the backend's checks."""
 
     def __init__(self, tolerances: Tolerances, settings: SliceSettings) -> None:
-        if settings.lp_backend not in LP_BACKENDS:
-            raise ValueError(f"unknown LP backend {settings.lp_backend!r}; expected one of {LP_BACKENDS}")
         self.tolerances = tolerances
         self.settings = settings
         self.reference: LPSolver = (
@@ -161,7 +217,7 @@ class BatchSolver:
         return self._origin + self._scale * points
 
     def _confirm(self, solve):
-        """Run a reference solve, counting it as a confirmation, not as another LP of the method."""
+        """Run a reference solve, counted as a confirmation, not as another LP of the method."""
         before = self.reference.solves
         try:
             return solve()
@@ -170,13 +226,13 @@ class BatchSolver:
 
     # ---- Eq. 7 / Eq. 16 --------------------------------------------------------------------
     def intersections(
-        self, faces: Sequence[Faces], joint: Joint, use_extent: bool, monitor: SliceMonitor = UNWATCHED
+        self, rows: Rows, joint: Joint, use_extent: bool, monitor: SliceMonitor = UNWATCHED
     ) -> Intersections:
-        """Eq. 7 (or Eq. 16 with the polygon's edges) between ``joint`` and every block of ``faces``."""
-        count, dim = len(faces), joint.dimension
-        normals, offsets, starts = intersection_rows(faces, joint, use_extent)
+        """Eq. 7 (or Eq. 16 with the polygon's edges) between ``joint`` and every block of ``rows``."""
+        count, dim = len(rows), joint.dimension
+        lp_rows = intersection_rows(rows, joint, use_extent)
         batch = _Batch(count, dim)
-        batch.lo, batch.hi = starts[:-1], starts[1:]
+        batch.lo, batch.hi = lp_rows.starts[:-1], lp_rows.starts[1:]
         batch.slack[:] = True
         batch.has_plane[:] = True
         batch.planes[:] = joint.normal
@@ -184,9 +240,8 @@ class BatchSolver:
             joint.normal, np.float64(joint.offset), self._origin, self._scale
         )
         batch.costs[:, dim] = 1.0
-        batch.solve(
-            normals, scaled_offsets(normals, offsets, self._origin, self._scale), monitor, CHECK_EVERY
-        )
+        offsets = scaled_offsets(lp_rows.normals, lp_rows.offsets, self._origin, self._scale)
+        batch.solve(lp_rows.normals, offsets, monitor)
         self.solves += count
         cut = self.tolerances.relative_cut
         s = batch.points[:, dim]
@@ -196,16 +251,11 @@ class BatchSolver:
         s_global = s * self._scale
         points = self._global(batch.points[:, :dim])
         cuts = trusted & (s < -cut)
+        edges = (joint.extent.edge_normals, joint.extent.edge_offsets) if use_extent else (None, None)
         for n, k in enumerate(np.flatnonzero(doubtful)):
             if n % CHECK_EVERY == 0:
                 monitor.check()
-            model = intersection_lp(
-                faces[k],
-                joint.normal,
-                joint.offset,
-                joint.extent.edge_normals if use_extent else None,
-                joint.extent.edge_offsets if use_extent else None,
-            )
+            model = intersection_lp(rows.faces(k), joint.normal, joint.offset, *edges)
             answer: LPResult = self._confirm(lambda model=model: self.reference.solve_intersection(model))
             cuts[k] = answer.optimal and answer.objective < -self.tolerances.cut
             if (
@@ -216,193 +266,184 @@ class BatchSolver:
                 continue
             self.disagreements += int(trusted[k])
             status[k], s_global[k], points[k] = answer.status, answer.objective, answer.point
-        s_global[[st != "optimal" for st in status]] = np.nan
+        failed = np.array([st != "optimal" for st in status], dtype=bool)
+        s_global[failed] = np.nan
         return Intersections(status, s_global, points, cuts)
 
     # ---- Eq. 18 and Eq. 17 -----------------------------------------------------------------
     def measures(
-        self,
-        faces: Sequence[Faces],
-        parents: Sequence[BlockMeasures | None],
-        monitor: SliceMonitor = UNWATCHED,
-    ) -> tuple[list[BlockMeasures], list[BlockMeasures], np.ndarray]:
-        """Eq. 18 then Eq. 17 for every block of ``faces``, each the child of ``parents[k]`` (or
-        ``None``) and keeping the parent's optima its new face leaves feasible (``inherited_optima``).
+        self, rows: Rows, parents: MeasureArrays | None, monitor: SliceMonitor = UNWATCHED
+    ) -> tuple[MeasureArrays, MeasureArrays, np.ndarray]:
+        """Eq. 18 then Eq. 17 for every block of ``rows``; block ``k`` is a child of the block
+        ``parents`` row ``k`` measures (its rows are the parent's and one more), or ``parents`` is
+        ``None``. A child keeps the parent's optima its new face leaves feasible
+        (``lp.inherited_optima``, here for the whole batch at once).
 
-        Returns the measures to record, the measures to decide by (the reference's where it was
-        asked: min size, aspect, a failed LP) and the LPs each block cost.
+        Returns the measures to record, those to decide by (the reference's where it was asked:
+        min size or aspect near their thresholds, a failed LP, or every LP but for ``batched``)
+        and the LPs each block cost.
         """
-        count = len(faces)
-        if not count:
-            return [], [], np.zeros(0, dtype=np.int64)
-        dim = faces[0].dimension
+        count, dim = len(rows), rows.normals.shape[1]
         sides = 2 * dim
         centre_kept = np.zeros(count, dtype=bool)
         extent_kept = np.zeros((count, sides), dtype=bool)
-        for k, parent in enumerate(parents):
-            if parent is not None and parent.optimal:
-                centre_kept[k], extent_kept[k] = inherited_optima(faces[k], parent)
-        normals = np.concatenate([f.normals for f in faces])
-        offsets = np.concatenate([f.offsets for f in faces])
-        offsets = scaled_offsets(normals, offsets, self._origin, self._scale)
-        starts = np.concatenate([[0], np.cumsum([len(f) for f in faces])]).astype(np.int64)
-        # Eq. 18: minimise t subject to a_i . x - t <= d_i
-        centres = np.zeros((count, dim))
-        radii = np.zeros(count)
-        ok = np.ones(count, dtype=bool)
+        if parents is not None and count:
+            last = rows.starts[1:] - 1
+            normal, offset = rows.normals[last], rows.offsets[last]
+            centre_kept = parents.ok & (offset - _dots(normal, parents.centres) >= parents.radii)
+            extent_kept = parents.ok[:, None] & (
+                _dots(parents.extremes, normal[:, None, :]) <= offset[:, None]
+            )
+        offsets = scaled_offsets(rows.normals, rows.offsets, self._origin, self._scale)
+        recorded = MeasureArrays(
+            np.ones(count, dtype=bool), ["optimal"] * count, np.zeros((count, dim)), np.zeros(count),
+            np.zeros((count, dim)), np.zeros((count, dim)), np.full((count, sides, dim), np.nan),
+        )  # fmt: skip
+        # Eq. 18: minimise t subject to a_i . x - t <= d_i, from the parent's centre
         solve = np.flatnonzero(~centre_kept)
         cheb = _Batch(len(solve), dim)
-        cheb.lo, cheb.hi = starts[solve], starts[solve + 1]
+        cheb.lo, cheb.hi = rows.starts[solve], rows.starts[solve + 1]
         cheb.slack[:] = True
         cheb.costs[:, dim] = 1.0
-        for n, k in enumerate(solve):
-            parent = parents[k]
-            if parent is not None and parent.optimal:
-                cheb.starts[n, :dim] = self._scaled(parent.chebyshev_centre)
-        cheb.solve(normals, offsets, monitor, CHECK_EVERY)
+        if parents is not None:
+            with_parent = parents.ok[solve]
+            cheb.starts[with_parent, :dim] = self._scaled(parents.centres[solve[with_parent]])
+        cheb.solve(rows.normals, offsets, monitor)
         scaled_centres = np.zeros((count, dim))
         scaled_centres[solve] = cheb.points[:, :dim]
-        centres[solve] = self._global(cheb.points[:, :dim])
-        radii[solve] = -cheb.points[:, dim] * self._scale
-        ok[solve] = cheb.trusted
-        for k in np.flatnonzero(centre_kept):  # kept exactly, as the reference keeps them
-            centres[k], radii[k] = parents[k].chebyshev_centre, parents[k].inscribed_radius
-            scaled_centres[k] = self._scaled(centres[k])
+        recorded.centres[solve] = self._global(cheb.points[:, :dim])
+        recorded.radii[solve] = -cheb.points[:, dim] * self._scale
+        recorded.ok[solve] = cheb.trusted
+        if parents is not None:  # the centres kept exactly, as the reference keeps them
+            kept = np.flatnonzero(centre_kept)
+            recorded.centres[kept], recorded.radii[kept] = parents.centres[kept], parents.radii[kept]
+            scaled_centres[kept] = self._scaled(recorded.centres[kept])
         # Eq. 17: minimise +/- x_k subject to a_i . x <= d_i, from the Chebyshev centre
-        blocks, which = np.nonzero(~extent_kept & ok[:, None])
+        blocks, which = np.nonzero(~extent_kept & recorded.ok[:, None])
         ext = _Batch(len(blocks), dim)
-        ext.lo, ext.hi = starts[blocks], starts[blocks + 1]
+        ext.lo, ext.hi = rows.starts[blocks], rows.starts[blocks + 1]
         ext.costs[np.arange(len(blocks)), which // 2] = np.where(which % 2 == 0, 1.0, -1.0)
         ext.starts[:, :dim] = scaled_centres[blocks]
-        ext.solve(normals, offsets, monitor, CHECK_EVERY)
-        extremes = np.full((count, sides, dim), np.nan)
-        for k in np.flatnonzero(extent_kept.any(axis=1)):
-            extremes[k, extent_kept[k]] = parents[k].extreme_points[extent_kept[k]]
-        extremes[blocks, which] = self._global(ext.points[:, :dim])
-        np.logical_and.at(ok, blocks, ext.trusted)
+        ext.solve(rows.normals, offsets, monitor)
+        if parents is not None:
+            recorded.extremes[extent_kept] = parents.extremes[extent_kept]
+        recorded.extremes[blocks, which] = self._global(ext.points[:, :dim])
+        np.logical_and.at(recorded.ok, blocks, ext.trusted)
+        axes = np.arange(dim)
+        recorded.lowers[:] = recorded.extremes[:, 2 * axes, axes]
+        recorded.uppers[:] = recorded.extremes[:, 2 * axes + 1, axes]
         lps = (~centre_kept).astype(np.int64) + (~extent_kept).sum(axis=1)
         self.solves += int(lps.sum())
-        recorded: list[BlockMeasures] = []
-        deciding: list[BlockMeasures] = []
-        for k in range(count):
-            measures = self._measures_from(centres[k], radii[k], extremes[k]) if ok[k] else None
-            if measures is not None and not self._every and not self._near_threshold(measures):
-                recorded.append(measures)
-                deciding.append(measures)
-                continue
-            if k % CHECK_EVERY == 0:
+        deciding = recorded.copy()
+        doubtful = ~recorded.ok | self._near_threshold(recorded) | self._every
+        for n, k in enumerate(np.flatnonzero(doubtful)):
+            if n % CHECK_EVERY == 0:
                 monitor.check()
-            answer, _ = self._confirm(lambda k=k: self.reference.analyse(faces[k], False, parent=parents[k]))
-            deciding.append(answer)
-            agrees = measures is not None and answer.optimal and _agree(measures, answer, self._scale)
-            self.disagreements += int(measures is not None and not agrees)
-            recorded.append(measures if agrees else answer)
+            parent = parents.one(k) if parents is not None and parents.ok[k] else None
+            answer, _ = self._confirm(
+                lambda k=k, parent=parent: self.reference.analyse(rows.faces(k), False, parent)
+            )
+            deciding.set_one(k, answer)
+            trusted = bool(recorded.ok[k])
+            if not (trusted and answer.optimal and _agree(recorded, k, answer, self._scale)):
+                self.disagreements += int(trusted)
+                recorded.set_one(k, answer)
         return recorded, deciding, lps
 
-    @staticmethod
-    def _measures_from(centre: np.ndarray, radius: float, extremes: np.ndarray) -> BlockMeasures:
-        """Measures from global optima: the extents are the extreme points' own coordinates."""
-        axes = np.arange(centre.shape[0])
-        lower, upper = extremes[2 * axes, axes], extremes[2 * axes + 1, axes]
-        return BlockMeasures("optimal", centre, float(radius), lower, upper, extremes)
-
-    def _near_threshold(self, measures: BlockMeasures) -> bool:
-        """Whether a min-size or aspect decision on these measures is within the margin."""
+    def _near_threshold(self, measures: MeasureArrays) -> np.ndarray:
+        """Where a min-size or aspect decision on these measures is within the margin."""
         settings, margin = self.settings, CONFIRM_MARGIN * self._scale
-        radius = measures.inscribed_radius
-        if settings.checks_min_size and abs(2.0 * radius - settings.min_size) <= margin:
-            return True
+        near = np.zeros(len(measures.ok), dtype=bool)
+        if settings.checks_min_size:
+            near |= np.abs(2.0 * measures.radii - settings.min_size) <= margin
         if settings.max_aspect is not None:
-            return abs(measures.sphere_radius - settings.max_aspect * radius) <= margin * (
-                1 + settings.max_aspect
-            )
-        return False
+            gap = np.abs(measures.sphere_radii - settings.max_aspect * measures.radii)
+            near |= gap <= margin * (1 + settings.max_aspect)
+        return near
 
     # ---- Eq. 8 -------------------------------------------------------------------------------
     def redundant_faces(
-        self, faces: Sequence[Faces], measures: Sequence[BlockMeasures], monitor: SliceMonitor = UNWATCHED
-    ) -> tuple[list[np.ndarray], np.ndarray]:
-        """Eq. 8 for every face of every block (``LPSolver.redundant_faces``, same decisions):
-        the redundant-face masks and the LPs each block cost."""
-        count = len(faces)
+        self, rows: Rows, measures: MeasureArrays, monitor: SliceMonitor = UNWATCHED
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Eq. 8 for every face of every block (the decisions of ``LPSolver.redundant_faces``):
+        the redundant-face mask over all rows and the LPs each block cost."""
+        count = len(rows)
         lps = np.zeros(count, dtype=np.int64)
-        masks: list[np.ndarray | None] = [None] * count
-        batched = [k for k in range(count) if not self._every and measures[k].optimal]
-        for n, k in enumerate(sorted(set(range(count)) - set(batched))):
+        redundant = np.zeros(len(rows.offsets), dtype=bool)
+        by_reference = ~measures.ok | self._every
+        for n, k in enumerate(np.flatnonzero(by_reference)):
             if n % CHECK_EVERY == 0:
                 monitor.check()
             before = self.reference.solves
-            masks[k] = self.reference.redundant_faces(faces[k], measures[k])
+            found = self.reference.redundant_faces(rows.faces(k), measures.one(k) if measures.ok[k] else None)
+            redundant[rows.starts[k] : rows.starts[k + 1]] = found
             lps[k] = self.reference.solves - before
-        if batched:
-            found = self._redundant_batched(
-                [faces[k] for k in batched], [measures[k] for k in batched], monitor
-            )
-            for k, (mask, count_k) in zip(batched, found, strict=True):
-                masks[k], lps[k] = mask, count_k
+        batched = np.flatnonzero(~by_reference)
+        if len(batched):
+            self._redundant_batched(rows, measures, batched, redundant, lps, monitor)
         self.solves += int(lps.sum())
-        return masks, lps
+        return redundant, lps
 
     def _redundant_batched(
-        self, faces: Sequence[Faces], measures: Sequence[BlockMeasures], monitor: SliceMonitor
-    ) -> list[tuple[np.ndarray, int]]:
-        count = len(faces)
-        normals = np.concatenate([f.normals for f in faces])
-        offsets = scaled_offsets(
-            normals, np.concatenate([f.offsets for f in faces]), self._origin, self._scale
-        )
-        starts = np.concatenate([[0], np.cumsum([len(f) for f in faces])]).astype(np.int64)
-        lo, hi = starts[:-1], starts[1:]
-        centres = self._scaled(np.array([m.chebyshev_centre for m in measures]))
-        lowers = self._scaled(np.array([m.lower for m in measures]))
-        uppers = self._scaled(np.array([m.upper for m in measures]))
+        self,
+        rows: Rows,
+        measures: MeasureArrays,
+        blocks: np.ndarray,
+        redundant: np.ndarray,
+        lps: np.ndarray,
+        monitor: SliceMonitor,
+    ) -> None:
+        normals = rows.normals
+        offsets = scaled_offsets(normals, rows.offsets, self._origin, self._scale)
+        lo, hi = rows.starts[blocks], rows.starts[blocks + 1]
+        centres = self._scaled(measures.centres[blocks])
         threshold = self.tolerances.relative_redundancy
         settled = np.zeros(len(offsets), dtype=np.int8)
         lpkernel.settle_by_measures(
-            normals, offsets, lo, hi, centres, lowers, uppers, threshold, _RAY_MARGIN * threshold, settled
-        )
+            normals, offsets, lo, hi, centres, self._scaled(measures.lowers[blocks]),
+            self._scaled(measures.uppers[blocks]), threshold, _RAY_MARGIN * threshold, settled,
+        )  # fmt: skip
         resume = lo.copy()
         off = np.zeros(len(offsets), dtype=bool)
-        redundant = np.zeros(len(offsets), dtype=bool)
-        pending = np.full(count, -1, dtype=np.int64)
-        lps = np.zeros(count, dtype=np.int64)
-        remaining = np.arange(count)
+        pending = np.full(len(blocks), -1, dtype=np.int64)
+        counted = np.zeros(len(blocks), dtype=np.int64)
+        remaining = np.arange(len(blocks))
         while len(remaining):
             for first in range(0, len(remaining), CHECK_EVERY):
                 monitor.check()
                 part = remaining[first : first + CHECK_EVERY]
-                sub_pending = np.full(len(part), -1, dtype=np.int64)
-                sub_lps = np.zeros(len(part), dtype=np.int64)
-                sub_resume = resume[part]
+                sub_pending, sub_lps, sub_resume = (
+                    pending[part],
+                    np.zeros(len(part), dtype=np.int64),
+                    resume[part],
+                )
                 lpkernel.redundancy_batch(
                     normals, offsets, lo[part], hi[part], centres[part], settled, threshold, CONFIRM_MARGIN,
                     TRUSTED_CONDITION, TRUSTED_VIOLATION, sub_resume, off, redundant, sub_pending, sub_lps,
                 )  # fmt: skip
                 resume[part], pending[part] = sub_resume, sub_pending
-                lps[part] += sub_lps
+                counted[part] += sub_lps
             waiting = np.flatnonzero(pending >= 0)
-            for k in waiting:
-                row = pending[k]
-                face = int(row - lo[k])
-                without = off[lo[k] : hi[k]].copy()
+            for j in waiting:
+                row, k = pending[j], blocks[j]
+                face, without = int(row - lo[j]), off[lo[j] : hi[j]].copy()
                 found = self._confirm(
                     lambda k=k, face=face, without=without: self.reference.redundant_without(
-                        faces[k], face, without
+                        rows.faces(k), face, without
                     )
                 )
                 redundant[row] = off[row] = found
-                lps[k] += 1
-                resume[k] = row + 1
-                pending[k] = -1
+                counted[j] += 1
+                resume[j], pending[j] = row + 1, -1
             remaining = waiting
-        return [(redundant[lo[k] : hi[k]].copy(), int(lps[k])) for k in range(count)]
+        lps[blocks] = counted
 
 
-def _agree(kernel: BlockMeasures, reference: BlockMeasures, scale: float) -> bool:
-    """Whether a reference's measures are the kernel's, within ``AGREEMENT``."""
+def _agree(kernel: MeasureArrays, k: int, reference: BlockMeasures, scale: float) -> bool:
+    """Whether a reference's measures are block ``k``'s of the kernel, within ``AGREEMENT``."""
     limit = AGREEMENT * scale
     return bool(
-        abs(kernel.inscribed_radius - reference.inscribed_radius) <= limit
-        and np.all(np.abs(kernel.lower - reference.lower) <= limit)
-        and np.all(np.abs(kernel.upper - reference.upper) <= limit)
+        abs(kernel.radii[k] - reference.inscribed_radius) <= limit
+        and np.all(np.abs(kernel.lowers[k] - reference.lower) <= limit)
+        and np.all(np.abs(kernel.uppers[k] - reference.upper) <= limit)
     )

@@ -7,7 +7,7 @@ No vertex or edge is stored; they are computed for display only (``geometry``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -122,9 +122,11 @@ class BlockMeasures:
         return float(np.linalg.norm(self.upper - self.lower) / 2.0)
 
 
-@dataclass(eq=False)
 class Block:
     """A convex block: its faces, where it sits in the subdivision, and its LP measures.
+
+    A view of one row of its run's ``store.BlockStore`` (the blocks live there as columns), so
+    reading and setting an attribute reads and sets the store.
 
     ``born`` is the step that created the block (0 for the domain) and ``died`` the step that
     cut or removed it (``None`` while it is alive), so the blocks alive after step k are those
@@ -140,51 +142,122 @@ class Block:
     redundancy was not checked).
     """
 
-    id: int
-    faces: Faces
-    born: int = 0
-    parent: int | None = None
-    side: int = 0
-    boundary: bool = False
-    died: int | None = None
-    removed: bool = False
-    cluster: int | None = None
-    measures: BlockMeasures | None = field(default=None, repr=False)
-    redundant: np.ndarray | None = field(default=None, repr=False)
+    __slots__ = ("_store", "id")
+
+    def __init__(self, store, id: int) -> None:
+        self._store = store
+        self.id = id
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Block) and other._store is self._store and other.id == self.id
+
+    def __hash__(self) -> int:
+        return hash((id(self._store), self.id))
+
+    def __repr__(self) -> str:
+        return f"Block(id={self.id}, born={self.born}, died={self.died}, faces={len(self.faces)})"
+
+    @property
+    def faces(self) -> Faces:
+        return self._store.faces(self.id)
+
+    @property
+    def born(self) -> int:
+        return int(self._store.born[self.id])
+
+    @property
+    def parent(self) -> int | None:
+        parent = int(self._store.parent[self.id])
+        return None if parent < 0 else parent
+
+    @property
+    def side(self) -> int:
+        return int(self._store.side[self.id])
+
+    @property
+    def boundary(self) -> bool:
+        return bool(self._store.boundary[self.id])
+
+    @property
+    def died(self) -> int | None:
+        died = int(self._store.died[self.id])
+        return None if died < 0 else died
+
+    @died.setter
+    def died(self, step: int | None) -> None:
+        self._store.died[self.id] = -1 if step is None else step
+
+    @property
+    def removed(self) -> bool:
+        return bool(self._store.removed[self.id])
+
+    @removed.setter
+    def removed(self, value: bool) -> None:
+        self._store.removed[self.id] = value
+
+    @property
+    def cluster(self) -> int | None:
+        cluster = int(self._store.cluster[self.id])
+        return None if cluster < 0 else cluster
+
+    @cluster.setter
+    def cluster(self, value: int | None) -> None:
+        self._store.cluster[self.id] = -1 if value is None else value
+
+    @property
+    def measures(self) -> BlockMeasures | None:
+        return self._store.measures(self.id)
+
+    @measures.setter
+    def measures(self, value: BlockMeasures | None) -> None:
+        self._store.set_one_measures(self.id, value)
+
+    @property
+    def redundant(self) -> np.ndarray | None:
+        return self._store.redundant(self.id)
+
+    @redundant.setter
+    def redundant(self, mask: np.ndarray | None) -> None:
+        self._store.set_redundant(self.id, mask)
 
     @property
     def dimension(self) -> int:
-        return self.faces.dimension
+        return self._store.dimension
 
     def alive_after(self, step: int) -> bool:
         """Whether the block exists once step ``step`` is done."""
-        return self.born <= step and (self.died is None or self.died > step)
+        died = self.died
+        return self.born <= step and (died is None or died > step)
+
+    def _measure(self, name: str):
+        measures = self.measures
+        return None if measures is None else getattr(measures, name)
 
     @property
     def chebyshev_centre(self) -> np.ndarray | None:
-        return None if self.measures is None else self.measures.chebyshev_centre
+        return self._measure("chebyshev_centre")
 
     @property
     def inscribed_radius(self) -> float | None:
-        return None if self.measures is None else self.measures.inscribed_radius
+        return self._measure("inscribed_radius")
 
     @property
     def lower(self) -> np.ndarray | None:
-        return None if self.measures is None else self.measures.lower
+        return self._measure("lower")
 
     @property
     def upper(self) -> np.ndarray | None:
-        return None if self.measures is None else self.measures.upper
+        return self._measure("upper")
 
     @property
     def sphere_centre(self) -> np.ndarray | None:
         """Centre of the bounding sphere: the middle of the extents (section 2.6)."""
-        return None if self.measures is None else self.measures.sphere_centre
+        return self._measure("sphere_centre")
 
     @property
     def sphere_radius(self) -> float | None:
         """Radius of the bounding sphere: half the diagonal of the extents, ``0.5 |x_p - x_n|``."""
-        return None if self.measures is None else self.measures.sphere_radius
+        return self._measure("sphere_radius")
 
     @property
     def aspect_ratio(self) -> float | None:
@@ -195,10 +268,7 @@ class Block:
 
     def essential_faces(self) -> Faces:
         """The faces that are not geometrically redundant (all of them if redundancy is unknown)."""
-        if self.redundant is None:
+        redundant = self.redundant
+        if redundant is None:
             return self.faces
-        return self.faces.subset(~self.redundant)
-
-    def revived(self) -> Block:
-        """A copy that is alive again (for resuming a slice from an earlier step)."""
-        return replace(self, died=None, removed=False, cluster=None, redundant=None)
+        return self.faces.subset(~redundant)

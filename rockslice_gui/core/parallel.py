@@ -1,4 +1,4 @@
-"""Slicing independent block lineages in parallel processes (DESIGN.md section 5).
+"""Slicing independent block lineages in parallel processes, or on a Dask cluster (DESIGN.md section 5).
 
 Whether joint j cuts block b depends only on b and j, so once the first joints have made a few
 dozen blocks, each block's descendants can be sliced by the rest of the sequence on their own,
@@ -7,30 +7,38 @@ and step records are then merged and the new blocks renumbered in the order a se
 would have made them (step by step, and within a step by parent id), so the result is the
 same, block for block and record for record, whatever the number of workers.
 
-The one thing a group cannot know is how many blocks the others have made, so the groups share
-one counter of blocks alive and all stop once it reaches ``settings.max_blocks``. The merge then
-keeps every step that all groups finished before the one at which a sequential run would reach
-the limit, and slices sequentially from there: only a sequential run knows exactly where to stop.
+A group travels as a ``store.BlockStore`` of its blocks (a few numpy arrays, quick to pickle)
+and comes back as one, with its step records in its own ids. ``Executor`` is anything with
+``concurrent.futures``' ``map``: a pool of spawned processes (``--workers N``) or a Dask
+``Client``'s executor (``--scheduler``, ``cluster``).
+
+The one thing a group cannot know is how many blocks the others have made, so processes of
+one pool share a counter of blocks alive and all stop once it reaches ``settings.max_blocks``
+(on a cluster, where no memory is shared, a group stops at the limit on its own). The merge
+then keeps every step that all groups finished before the one at which a sequential run would
+reach the limit, and slices sequentially from there: only a sequential run knows exactly where
+to stop.
 """
 
 from __future__ import annotations
 
 import multiprocessing
-from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, replace
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Executor, ProcessPoolExecutor
+from contextlib import contextmanager
+from dataclasses import dataclass
 from multiprocessing.sharedctypes import Synchronized
 
 import numpy as np
 
-from .block import Block
 from .joint import Joint
 from .settings import SliceSettings
-from .steplog import JointStep
-from .subdivision import AliveBlocks, Slicer, slice_sequentially
+from .steplog import Cuts, JointStep, LPSolves
+from .store import UNKNOWN, BlockStore
+from .subdivision import Slicer, slice_sequentially
 from .tolerance import Tolerances
 
-__all__ = ["slice_in_parallel"]
+__all__ = ["BLOCKS_PER_WORKER", "process_pool", "slice_in_parallel"]
 
 _SPAWN = multiprocessing.get_context("spawn")  # safe beside Qt's threads, unlike fork
 
@@ -42,23 +50,22 @@ BLOCKS_PER_WORKER = 16
 class _Group:
     settings: SliceSettings
     tolerances: Tolerances
-    blocks: list[Block]
+    store: BlockStore
     joints: Sequence[Joint]
     first_step: int
     total: int
-    next_id: int
     final: bool
 
 
 @dataclass(frozen=True)
 class _GroupResult:
-    blocks: list[Block]
+    store: BlockStore
     steps: list[JointStep]
     measure_lps: int
 
 
 _alive_count: Synchronized | None = None
-"""In a worker: the number of blocks alive in all groups together."""
+"""In a worker of a process pool: the number of blocks alive in all groups together."""
 
 
 def _share_count(counter: Synchronized) -> None:
@@ -66,8 +73,16 @@ def _share_count(counter: Synchronized) -> None:
     _alive_count = counter
 
 
-def _count_reaches(added: int, limit: int) -> bool:
-    """Add this group's new blocks to the shared count; whether the whole has reached ``limit``."""
+def _warm() -> None:
+    """Nothing: submitted as a pool starts, so its processes import the engine (and load its
+    compiled kernels) while the first joints are sliced sequentially."""
+
+
+def _count_reaches(added: int, alive: int, limit: int) -> bool:
+    """Add this group's new blocks to the shared count; whether the whole has reached ``limit``
+    (``alive``, the group's own count, where no count is shared)."""
+    if _alive_count is None:
+        return alive >= limit
     with _alive_count.get_lock():
         _alive_count.value += added
         return _alive_count.value >= limit
@@ -75,68 +90,101 @@ def _count_reaches(added: int, limit: int) -> bool:
 
 def _slice_group(group: _Group) -> _GroupResult:
     """Run in a worker: slice one group of lineages by the rest of the sequence."""
-    slicer = Slicer(group.settings, group.tolerances, list(group.blocks), [], group.next_id)
+    slicer = Slicer(group.settings, group.tolerances, group.store, [])
     limited = False
     for offset, joint in enumerate(group.joints):
         slicer.introduce(joint, group.first_step + offset, group.total)
-        if _count_reaches(len(slicer.steps[-1].cuts), group.settings.max_blocks):
+        if _count_reaches(len(slicer.steps[-1].cuts), len(slicer.alive), group.settings.max_blocks):
             limited = True  # the merge keeps the steps before the limit; the rest is sequential
             break
     before = slicer.lp.solves
     if group.final and not limited:
         slicer.measure_final()
-    return _GroupResult(slicer.blocks, slicer.steps, slicer.lp.solves - before)
+    return _GroupResult(slicer.store, slicer.steps, slicer.lp.solves - before)
+
+
+def _measure_group(group: _Group) -> _GroupResult:
+    """Run in a worker: the final measures and redundant faces of one group's blocks."""
+    slicer = Slicer(group.settings, group.tolerances, group.store, [])
+    slicer.measure_final()
+    return _GroupResult(slicer.store, [], slicer.lp.solves)
+
+
+@contextmanager
+def process_pool(workers: int, counter: Synchronized):
+    """``workers`` spawned processes sharing ``counter``, started at once (see ``_warm``)."""
+    with ProcessPoolExecutor(
+        workers, mp_context=_SPAWN, initializer=_share_count, initargs=(counter,)
+    ) as pool:
+        for _ in range(workers):
+            pool.submit(_warm)
+        yield pool
 
 
 def slice_in_parallel(
-    slicer: Slicer, joints: Sequence[Joint], first_step: int, last_step: int, workers: int, final: bool
+    slicer: Slicer,
+    joints: Sequence[Joint],
+    first_step: int,
+    last_step: int,
+    workers: int,
+    final: bool,
+    executor: Executor | None = None,
 ) -> int:
-    """Introduce steps ``first_step..last_step`` using ``workers`` processes; measure the final
-    blocks if ``final``. Returns the LPs spent measuring the final blocks."""
+    """Introduce steps ``first_step..last_step`` in ``workers`` groups, on ``executor`` or else on
+    a pool of spawned processes; measure the final blocks if ``final``. Returns the LPs spent
+    measuring the final blocks."""
+    counter = _SPAWN.Value("q", 0)
+    if executor is None:
+        with process_pool(workers, counter) as pool:
+            return _slice_on(slicer, joints, first_step, last_step, workers, final, pool.map, counter)
+    return _slice_on(slicer, joints, first_step, last_step, workers, final, executor.map, None)
+
+
+def _slice_on(
+    slicer: Slicer,
+    joints: Sequence[Joint],
+    first_step: int,
+    last_step: int,
+    workers: int,
+    final: bool,
+    run: Callable[[Callable, Iterable], Iterable],
+    counter: Synchronized | None,
+) -> int:
     step = first_step
-    while step <= last_step and len(slicer.alive.blocks) < workers * BLOCKS_PER_WORKER and not slicer.stopped:
+    while step <= last_step and len(slicer.alive) < workers * BLOCKS_PER_WORKER and not slicer.stopped:
         slicer.introduce(joints[step - 1], step, len(joints))
         step += 1
     if step <= last_step and not slicer.stopped:
-        outputs = _slice_groups(slicer, joints, step, last_step, workers, final)
+        shares = _balanced(slicer.store, slicer.alive, workers)
+        if counter is not None:
+            counter.value = len(slicer.alive)
+        groups = [
+            _Group(
+                slicer.settings,
+                slicer.tol,
+                slicer.store.subset(ids),
+                joints[step - 1 : last_step],
+                step,
+                len(joints),
+                final,
+            )
+            for ids in shares
+        ]
+        outputs = list(run(_slice_group, groups))
         wanted = last_step - step + 1
-        kept = _merge(slicer, outputs, len(slicer.alive.blocks), wanted)
+        kept = _merge(slicer, shares, outputs, len(slicer.alive), wanted)
         if kept == wanted:
             return sum(output.measure_lps for output in outputs)
         slice_sequentially(slicer, joints, step + kept, last_step)
         if final:
-            return _measure_in_parallel(slicer, workers)
+            return _measure_on(slicer, workers, run)
     before = slicer.lp.solves
     if final:
         slicer.measure_final()
     return slicer.lp.solves - before
 
 
-def _slice_groups(
-    slicer: Slicer, joints: Sequence[Joint], step: int, last_step: int, workers: int, final: bool
-) -> list[_GroupResult]:
-    alive = slicer.alive.blocks
-    groups = [
-        _Group(
-            slicer.settings,
-            slicer.tol,
-            blocks,
-            joints[step - 1 : last_step],
-            step,
-            len(joints),
-            slicer.next_id,
-            final,
-        )
-        for blocks in _balanced(alive, workers)
-    ]
-    counter = _SPAWN.Value("q", len(alive))
-    with ProcessPoolExecutor(
-        workers, mp_context=_SPAWN, initializer=_share_count, initargs=(counter,)
-    ) as pool:
-        return list(pool.map(_slice_group, groups))
-
-
-def _balanced(blocks: list[Block], workers: int) -> list[list[Block]]:
+def _balanced(store: BlockStore, alive: np.ndarray, workers: int) -> list[np.ndarray]:
     """Share the blocks out so that each group holds about the same volume of rock.
 
     In a rock mass of even joint density a block's descendants are about proportional to its
@@ -144,38 +192,25 @@ def _balanced(blocks: list[Block], workers: int) -> list[list[Block]]:
     the group with the least so far. Without measured extents the blocks are dealt in turn.
     Each group keeps id order.
     """
-    if any(block.lower is None for block in blocks):
-        return [blocks[w::workers] for w in range(workers)]
-    sizes = [float(np.prod(block.upper - block.lower)) for block in blocks]
-    groups: list[list[Block]] = [[] for _ in range(workers)]
+    if np.any(store.status[alive] == UNKNOWN):
+        return [alive[w::workers] for w in range(workers)]
+    sizes = np.prod(store.upper[alive] - store.lower[alive], axis=1)
+    groups: list[list[int]] = [[] for _ in range(workers)]
     totals = [0.0] * workers
-    for index in sorted(range(len(blocks)), key=lambda i: -sizes[i]):
+    for index in sorted(range(len(alive)), key=lambda i: -sizes[i]):
         lightest = totals.index(min(totals))
-        groups[lightest].append(blocks[index])
-        totals[lightest] += sizes[index]
-    return [sorted(group, key=lambda block: block.id) for group in groups]
+        groups[lightest].append(int(alive[index]))
+        totals[lightest] += float(sizes[index])
+    return [np.array(sorted(group), dtype=np.int64) for group in groups]
 
 
-def _measure_group(group: _Group) -> _GroupResult:
-    """Run in a worker: the final measures and redundant faces of one group's blocks."""
-    slicer = Slicer(group.settings, group.tolerances, list(group.blocks), [], group.next_id)
-    slicer.measure_final()
-    return _GroupResult(slicer.blocks, [], slicer.lp.solves)
-
-
-def _measure_in_parallel(slicer: Slicer, workers: int) -> int:
-    """``Slicer.measure_final`` shared out among ``workers`` processes; returns its LP count."""
-    alive = slicer.alive.blocks
-    groups = [
-        _Group(slicer.settings, slicer.tol, alive[w::workers], (), 0, 0, slicer.next_id, True)
-        for w in range(workers)
-    ]
-    with ProcessPoolExecutor(workers, mp_context=_SPAWN) as pool:
-        outputs = list(pool.map(_measure_group, groups))
-    for output in outputs:
-        for block in output.blocks:
-            slicer.blocks[block.id] = block
-    slicer.alive = AliveBlocks([b for b in slicer.blocks if b.died is None])
+def _measure_on(slicer: Slicer, workers: int, run: Callable[[Callable, Iterable], Iterable]) -> int:
+    """``Slicer.measure_final`` shared out among ``workers`` groups; returns its LP count."""
+    shares = [slicer.alive[w::workers] for w in range(workers)]
+    groups = [_Group(slicer.settings, slicer.tol, slicer.store.subset(ids), (), 0, 0, True) for ids in shares]
+    outputs = list(run(_measure_group, groups))
+    for ids, output in zip(shares, outputs, strict=True):
+        slicer.store.update(ids, output.store, np.arange(len(ids)))
     return sum(output.measure_lps for output in outputs)
 
 
@@ -188,38 +223,45 @@ def _steps_below_limit(outputs: list[_GroupResult], alive: int, limit: int) -> i
     return min(len(output.steps) for output in outputs)
 
 
-def _renumber(outputs: list[_GroupResult], next_id: int, kept: int) -> list[dict[int, int]]:
-    """Canonical ids for the groups' new blocks of the first ``kept`` steps: by step, then by
-    (canonical) parent id."""
-    ids = [{b.id: b.id for b in output.blocks if b.id < next_id} for output in outputs]
+def _renumber(
+    shares: list[np.ndarray], outputs: list[_GroupResult], next_id: int, kept: int
+) -> list[np.ndarray]:
+    """Each group's ids in the whole: its given blocks keep theirs, the blocks of its first
+    ``kept`` steps get the ids a sequential run gives them (by step, then by parent id)."""
+    ids = []
+    for share, output in zip(shares, outputs, strict=True):
+        mapping = np.full(output.store.size, -1, dtype=np.int64)
+        mapping[: len(share)] = share
+        ids.append(mapping)
     for records in list(zip(*(output.steps for output in outputs), strict=False))[:kept]:
-        cuts = sorted((ids[w][cut.parent], w, cut) for w, record in enumerate(records) for cut in record.cuts)
-        for _, w, cut in cuts:
-            ids[w][cut.children[0]] = next_id
-            ids[w][cut.children[1]] = next_id + 1
-            next_id += 2
+        parents = np.concatenate([ids[w][record.cuts.parents] for w, record in enumerate(records)])
+        owner = np.concatenate([np.full(len(record.cuts), w) for w, record in enumerate(records)])
+        local = np.concatenate([record.cuts.children for record in records]).reshape(-1, 2)
+        for rank, k in enumerate(np.argsort(parents, kind="stable")):
+            ids[owner[k]][local[k]] = next_id + 2 * rank + np.arange(2)
+        next_id += 2 * len(parents)
     return ids
 
 
-def _merged_step(records: Sequence[JointStep], ids: list[dict[int, int]]) -> JointStep:
+def _merged_step(records: Sequence[JointStep], ids: list[np.ndarray]) -> JointStep:
     first = records[0]
-    solves = sorted(
-        (replace(solve, block=ids[w][solve.block]) for w, r in enumerate(records) for solve in r.solves),
-        key=lambda solve: solve.block,
+    blocks = np.concatenate([ids[w][r.solves.blocks] for w, r in enumerate(records)])
+    order = np.argsort(blocks, kind="stable")
+    status = [s for r in records for s in r.solves.status]
+    solves = LPSolves(
+        blocks[order],
+        np.concatenate([r.solves.s for r in records])[order],
+        np.concatenate([r.solves.points for r in records])[order],
+        [status[k] for k in order],
+        first.solves.edges,
     )
-    cuts = sorted(
-        (
-            replace(
-                cut, parent=ids[w][cut.parent], children=(ids[w][cut.children[0]], ids[w][cut.children[1]])
-            )
-            for w, r in enumerate(records)
-            for cut in r.cuts
-        ),
-        key=lambda cut: cut.parent,
-    )
+    parents = np.concatenate([ids[w][r.cuts.parents] for w, r in enumerate(records)])
+    children = np.concatenate([ids[w][r.cuts.children] for w, r in enumerate(records)]).reshape(-1, 2)
+    dropped = np.concatenate([r.cuts.dropped for r in records]).reshape(-1, 2)
+    order = np.argsort(parents, kind="stable")
     refusals = sorted(
         (
-            replace(refusal, block=ids[w][refusal.block])
+            type(refusal)(int(ids[w][refusal.block]), refusal.reason, refusal.detail)
             for w, r in enumerate(records)
             for refusal in r.refusals
         ),
@@ -230,44 +272,45 @@ def _merged_step(records: Sequence[JointStep], ids: list[dict[int, int]]) -> Joi
         joint=first.joint,
         candidates=sum(r.candidates for r in records),
         culled=sum(r.culled for r in records),
-        solves=tuple(solves),
-        cuts=tuple(cuts),
+        solves=solves,
+        cuts=Cuts(parents[order], children[order], dropped[order]),
         refusals=tuple(refusals),
         lp_solves=sum(r.lp_solves for r in records),
     )
 
 
-def _as_born(block: Block, settings: SliceSettings) -> Block:
-    """The block without what a group's final pass measured: the sequential run goes on from here."""
-    if settings.needs_child_measures:
-        return replace(block, redundant=None)
-    return replace(block, redundant=None, measures=None)
-
-
-def _merge(slicer: Slicer, outputs: list[_GroupResult], alive: int, wanted: int) -> int:
+def _merge(
+    slicer: Slicer, shares: list[np.ndarray], outputs: list[_GroupResult], alive: int, wanted: int
+) -> int:
     """Fold the groups' blocks and steps into ``slicer``, up to the step at which the whole
     would reach the block limit; returns how many of the ``wanted`` steps were kept."""
+    store = slicer.store
     kept = _steps_below_limit(outputs, alive, slicer.max_blocks)
     truncated = kept < wanted
     last_kept = slicer.steps[-1].step + kept if slicer.steps else kept
-    ids = _renumber(outputs, slicer.next_id, kept)
-    new_blocks = []
-    for output, group_ids in zip(outputs, ids, strict=True):
-        for block in output.blocks:
-            if block.born > last_kept:
-                continue
-            if block.died is not None and block.died > last_kept:
-                block = replace(block, died=None)
-            if truncated:
-                block = _as_born(block, slicer.settings)
-            if block.id < slicer.next_id:
-                slicer.blocks[block.id] = block  # the worker's copy knows when it died
-            else:
-                new_blocks.append(replace(block, id=group_ids[block.id], parent=group_ids[block.parent]))
-    new_blocks.sort(key=lambda block: block.id)
-    slicer.blocks.extend(new_blocks)
-    slicer.next_id += len(new_blocks)
+    ids = _renumber(shares, outputs, store.size, kept)
+    parts, order = [], []
+    for share, output, mapping in zip(shares, outputs, ids, strict=True):
+        group = output.store
+        group.died[: group.size][group.died[: group.size] > last_kept] = -1
+        if truncated:  # the sequential run goes on from here: forget what a final pass measured
+            group.has_redundant[: group.size] = False
+            if not slicer.settings.needs_child_measures:
+                group.status[: group.size] = UNKNOWN
+                group.lower[: group.size], group.upper[: group.size] = -np.inf, np.inf
+        store.update(share, group, np.arange(len(share)))
+        new = np.arange(len(share), group.size)
+        new = new[group.born[new] <= last_kept]
+        part = group.subset(new)
+        part.parent[: part.size] = mapping[part.parent[: part.size]]
+        parts.append(part)
+        order.append(mapping[new])
+    if parts:
+        merged = parts[0]
+        for part in parts[1:]:
+            merged.extend(part)
+        store.extend(merged.subset(np.argsort(np.concatenate(order), kind="stable")))
     for records in list(zip(*(output.steps for output in outputs), strict=False))[:kept]:
         slicer.steps.append(_merged_step(records, ids))
-    slicer.alive = AliveBlocks([b for b in slicer.blocks if b.died is None])
+    slicer.alive = store.alive_ids()
     return kept

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from .block import Block
 from .joint import Joint
 from .settings import SliceSettings
 from .steplog import ClusterStep, ExcavationStep, JointStep, Step
+from .store import BlockList
 from .tolerance import Tolerances
 
 __all__ = ["SliceResult"]
@@ -16,6 +19,8 @@ __all__ = ["SliceResult"]
 @dataclass
 class SliceResult:
     """The blocks (``blocks[i].id == i``, the domain is block 0) and the steps that made them.
+
+    ``blocks`` is a sequence of ``Block`` views of the run's ``store.BlockStore``.
 
     ``joints`` are in slicing order: step k introduced ``joints[k - 1]``. ``steps[k - 1]`` is the
     record of step k. Because every block knows the step it was born and the step it died,
@@ -26,7 +31,7 @@ class SliceResult:
     settings: SliceSettings
     tolerances: Tolerances
     joints: tuple[Joint, ...]
-    blocks: list[Block]
+    blocks: BlockList
     steps: list[Step]
     lp_solves: int
     seconds: float
@@ -42,15 +47,17 @@ class SliceResult:
         return len(self.steps)
 
     def alive_after(self, step: int) -> list[Block]:
-        """The blocks that exist once step ``step`` is done, in id order."""
-        return [block for block in self.blocks if block.alive_after(step)]
+        """The blocks that exist once step ``step`` is done, in id order (a filter of two columns)."""
+        store = self.blocks.store
+        return [store.view(b) for b in store.alive_after(step)]
 
     def final_blocks(self) -> list[Block]:
         """The blocks of the finished rock mass: alive after the last step, excavated ones gone."""
         return self.alive_after(self.last_step)
 
     def removed_blocks(self) -> list[Block]:
-        return [block for block in self.blocks if block.removed]
+        store = self.blocks.store
+        return [store.view(b) for b in np.flatnonzero(store.removed[: store.size])]
 
     def candidates(self, step: int) -> list[Block]:
         """The blocks a joint step looked at: those alive before it."""

@@ -14,13 +14,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .block import Block, Faces
+from .block import Faces
 from .joint import Joint, same_joint
 from .lp import LPSolver
 from .parallel import slice_in_parallel
 from .progress import UNWATCHED, Progress, SliceMonitor
 from .result import SliceResult
 from .settings import SliceSettings
+from .store import BlockStore
 from .subdivision import Slicer, slice_sequentially
 from .tolerance import Tolerances
 
@@ -47,7 +48,7 @@ def _complete(
         if stop_after is None:
             done = slicer.steps[-1].step if slicer.steps else 0
             slicer.monitor.step_done(
-                Progress(done, len(joints), len(slicer.alive.blocks), slicer.lp.solves, phase="final")
+                Progress(done, len(joints), len(slicer.alive), slicer.lp.solves, phase="final")
             )
             slicer.measure_final()
         measured_lps = slicer.lp.solves - before
@@ -91,7 +92,10 @@ def slice_blocks(
     if tolerances is None:
         lower, upper = _box_of(domain)
         tolerances = Tolerances.for_domain(lower, upper)
-    slicer = Slicer(settings, tolerances, [Block(id=0, faces=domain)], [], next_id=1, monitor=monitor)
+    store = BlockStore(domain, joints)
+    count = len(domain)
+    store.add_blocks(np.arange(count, dtype=np.int32), np.array([count]), 0, -1, 0, False)  # block 0
+    slicer = Slicer(settings, tolerances, store, [], monitor=monitor)
     if settings.needs_child_measures:
         slicer.measure_domain()
     return _complete(slicer, joints, 1, excavations, stop_after, started, workers, slicer.lp.solves)
@@ -117,14 +121,14 @@ def resume_slice(
         raise ValueError(
             f"cannot resume from step {step}: the previous run introduced {previous.joint_steps}"
         )
-    kept = [b.revived() if b.alive_after(step) else b for b in previous.blocks if b.born <= step]
+    old = previous.blocks.store
+    store = old.copy(int(np.count_nonzero(old.born[: old.size] <= step)))  # ids are in birth order
+    store.set_joints(joints)
+    revived = store.alive_after(step)
+    store.died[revived], store.removed[revived], store.cluster[revived] = -1, False, -1
+    store.has_redundant[revived] = False
     slicer = Slicer(
-        previous.settings,
-        previous.tolerances,
-        kept,
-        list(previous.steps[:step]),
-        next_id=len(kept),
-        monitor=monitor,
+        previous.settings, previous.tolerances, store, list(previous.steps[:step]), monitor=monitor
     )
     domain_lps = 2 * previous.dimension + 1 if previous.settings.needs_child_measures else 0  # Eq. 18, Eq. 17
     return _complete(slicer, joints, step + 1, excavations, stop_after, started, 1, domain_lps)

@@ -9,15 +9,20 @@ inspector and the tests all read these records; nothing re-runs the slicer to ex
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 __all__ = [
     "REFUSAL_REASONS",
     "ClusterStep",
     "Cut",
+    "Cuts",
     "ExcavationStep",
     "JointStep",
     "LPSolve",
+    "LPSolves",
     "RedundancyStep",
     "Refusal",
     "Step",
@@ -58,6 +63,90 @@ class Cut:
     dropped: tuple[int, int] = (0, 0)
 
 
+class _Columns(Sequence):
+    """Records kept as columns of arrays (a step of 20,000 LPs holds a handful of arrays, not
+    20,000 objects); indexing and iterating give the records themselves."""
+
+    _fields: tuple[str, ...] = ()
+
+    def __len__(self) -> int:
+        return len(getattr(self, self._fields[0]))
+
+    def __getitem__(self, index):  # type: ignore[override]
+        if isinstance(index, slice):
+            return [self._record(i) for i in range(*index.indices(len(self)))]
+        if index < 0:
+            index += len(self)
+        if not 0 <= index < len(self):
+            raise IndexError(index)
+        return self._record(index)
+
+    def __iter__(self) -> Iterator:
+        return (self._record(i) for i in range(len(self)))
+
+    def _record(self, i: int):
+        raise NotImplementedError
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is type(self):
+            return all(_same(getattr(self, f), getattr(other, f)) for f in self._fields)
+        if isinstance(other, Sequence):
+            return list(self) == list(other)
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(tuple(np.asarray(getattr(self, f)).tobytes() for f in self._fields))
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({list(self)!r})"
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, np.ndarray):
+        return a.shape == b.shape and bool(np.array_equal(a, b, equal_nan=a.dtype.kind == "f"))
+    return a == b
+
+
+class LPSolves(_Columns):
+    """A joint step's intersection LPs (``LPSolve`` records) as columns: ``blocks``, ``s``,
+    ``points`` (one row each), ``status`` (strings) and the step's polygon ``edges``."""
+
+    _fields = ("blocks", "s", "points", "status", "edges")
+
+    def __init__(
+        self, blocks: np.ndarray, s: np.ndarray, points: np.ndarray, status: Sequence[str], edges: int
+    ) -> None:
+        self.blocks = np.asarray(blocks, dtype=np.int64)
+        self.s = np.asarray(s, dtype=float)
+        self.points = np.asarray(points, dtype=float)
+        self.status = tuple(status)
+        self.edges = int(edges)
+
+    def __len__(self) -> int:
+        return len(self.blocks)
+
+    def _record(self, i: int) -> LPSolve:
+        return LPSolve(
+            int(self.blocks[i]), float(self.s[i]), tuple(self.points[i].tolist()), self.status[i], self.edges
+        )
+
+
+class Cuts(_Columns):
+    """A joint step's cuts (``Cut`` records) as columns: ``parents``, ``children`` and
+    ``dropped`` (two per cut)."""
+
+    _fields = ("parents", "children", "dropped")
+
+    def __init__(self, parents: np.ndarray, children: np.ndarray, dropped: np.ndarray) -> None:
+        self.parents = np.asarray(parents, dtype=np.int64)
+        self.children = np.asarray(children, dtype=np.int64).reshape(len(self.parents), 2)
+        self.dropped = np.asarray(dropped, dtype=np.int64).reshape(len(self.parents), 2)
+
+    def _record(self, i: int) -> Cut:
+        child, dropped = self.children[i], self.dropped[i]
+        return Cut(int(self.parents[i]), (int(child[0]), int(child[1])), (int(dropped[0]), int(dropped[1])))
+
+
 @dataclass(frozen=True)
 class Refusal:
     """A block the joint reached but did not cut, with the reason (one of ``REFUSAL_REASONS``)."""
@@ -76,16 +165,18 @@ class JointStep:
     no LP (``SliceResult.culled`` lists them). ``solves`` are the LPs run, in block order, and
     ``cuts`` and ``refusals`` what came of them, in block order too. Only counts are stored for
     candidates and culled blocks: with 20,000 blocks and 20,000 joints the lists themselves
-    would not fit in memory. ``lp_solves`` counts every LP of the step, the children's measures
-    included. ``stopped`` is the message of a run that reached ``max_blocks`` during this step.
+    would not fit in memory; ``solves`` and ``cuts`` are kept as columns (``LPSolves``, ``Cuts``)
+    that read as sequences of ``LPSolve`` and ``Cut``. ``lp_solves`` counts every LP of the
+    step, the children's measures included. ``stopped`` is the message of a run that reached
+    ``max_blocks`` during this step.
     """
 
     step: int
     joint: int
     candidates: int
     culled: int
-    solves: tuple[LPSolve, ...]
-    cuts: tuple[Cut, ...]
+    solves: Sequence[LPSolve]
+    cuts: Sequence[Cut]
     refusals: tuple[Refusal, ...]
     lp_solves: int
     stopped: str | None = None

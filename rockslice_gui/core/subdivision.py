@@ -27,22 +27,24 @@ descendants can be sliced apart from the rest (``parallel``) and still get the s
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from .batch import BatchSolver
-from .block import Block, BlockMeasures, Faces
+from . import culling
+from .batch import BatchSolver, MeasureArrays, Rows
+from .block import Faces
 from .clustering import cluster_construction_faces
 from .excavation import excavate
 from .joint import FaceKind, Joint
 from .lp import IntersectionLP, intersection_lp
 from .progress import UNWATCHED, Progress, SliceMonitor
 from .settings import SliceSettings
-from .steplog import Cut, JointStep, LPSolve, RedundancyStep, Refusal, Step
+from .steplog import Cuts, JointStep, LPSolves, RedundancyStep, Refusal, Step
+from .store import FAILED, OPTIMAL, UNKNOWN, BlockList, BlockStore, flat_ranges
 from .tolerance import Tolerances
 
-__all__ = ["AliveBlocks", "Slicer", "joint_lp", "slice_sequentially", "uses_extent"]
+__all__ = ["Slicer", "joint_lp", "measures_of", "slice_sequentially", "store_measures", "uses_extent"]
 
 
 def uses_extent(settings: SliceSettings, joint: Joint) -> bool:
@@ -63,82 +65,40 @@ def joint_lp(faces: Faces, joint: Joint, settings: SliceSettings) -> Intersectio
     return intersection_lp(faces, joint.normal, joint.offset)
 
 
-@dataclass(frozen=True)
-class _Children:
-    """The two would-be children of one cut: faces, measures to record and to decide by, the
-    faces each lost to Eq. 8 (``each-step``), and the LPs they cost."""
+def measures_of(store: BlockStore, ids: np.ndarray) -> MeasureArrays:
+    """The stored measures of blocks ``ids`` as a batch's arrays (``ok`` where all optimal)."""
+    status = store.status[ids]
+    names = ["optimal"] * len(ids)
+    for k in np.flatnonzero(status != OPTIMAL):
+        names[k] = store.failed.get(int(ids[k]), "unknown")
+    return MeasureArrays(
+        status == OPTIMAL, names, store.centre[ids], store.radius[ids], store.lower[ids], store.upper[ids],
+        store.extremes[ids],
+    )  # fmt: skip
 
-    faces: tuple[Faces, Faces]
-    recorded: tuple[BlockMeasures | None, BlockMeasures | None]
-    deciding: tuple[BlockMeasures | None, BlockMeasures | None]
-    dropped: tuple[int, int]
-    lps: int
 
-
-@dataclass
-class AliveBlocks:
-    """The alive blocks in id order, with their bounding boxes and spheres as arrays, so that a
-    joint is tested against all of them at once (vectorised culling)."""
-
-    blocks: list[Block]
-    lower: np.ndarray = field(init=False)
-    upper: np.ndarray = field(init=False)
-
-    def __post_init__(self) -> None:
-        self.lower, self.upper = self._boxes(self.blocks)
-
-    def _boxes(self, blocks: list[Block]) -> tuple[np.ndarray, np.ndarray]:
-        """The blocks' extents as arrays; a block not yet measured gets an infinite box, never culled."""
-        dim = self.blocks[0].dimension if self.blocks else 0  # a group may be handed no blocks
-        unknown = np.full(dim, np.inf)
-        rows = (len(blocks), dim)
-        lower = np.array([-unknown if b.lower is None else b.lower for b in blocks]).reshape(rows)
-        upper = np.array([unknown if b.upper is None else b.upper for b in blocks]).reshape(rows)
-        return lower, upper
-
-    def replace(self, cut_ids: set[int], children: list[Block]) -> None:
-        """Drop the blocks that were cut and append their children (whose ids are all larger)."""
-        if not cut_ids:
-            return
-        keep = np.array([b.id not in cut_ids for b in self.blocks], dtype=bool)
-        lower, upper = self._boxes(children)
-        self.lower = np.vstack([self.lower[keep], lower])
-        self.upper = np.vstack([self.upper[keep], upper])
-        self.blocks = [b for b, k in zip(self.blocks, keep, strict=True) if k] + children
-
-    def reachable(self, joint: Joint, use_extent: bool, slack: float) -> np.ndarray:
-        """Mask of the alive blocks whose bounding volumes may reach the joint.
-
-        The paper's tests (Fig. 18): the plane within a bounding sphere's radius of its centre
-        (18b) and, for a non-persistent joint, the joint's sphere overlapping the block's (18a).
-        Each sphere is built from the block's extents (Eq. 17), so the box of those extents is
-        also tested: the plane must pass between the box's extreme corners, and a joint's polygon
-        must overlap the box (the prismatic bounding boxes of Yu et al. 2009, section 2.6). Both
-        are necessary for an intersection, so culling never changes which blocks are cut.
-        """
-        with np.errstate(invalid="ignore"):  # infinite boxes give nan where a normal component is 0
-            centres = (self.lower + self.upper) / 2.0
-            radii = np.linalg.norm(self.upper - self.lower, axis=1) / 2.0
-            reach = np.abs(centres @ joint.normal - joint.offset) <= radii + slack
-            low = np.minimum(self.lower * joint.normal, self.upper * joint.normal).sum(axis=1)
-            high = np.maximum(self.lower * joint.normal, self.upper * joint.normal).sum(axis=1)
-            reach &= (low <= joint.offset + slack) & (high >= joint.offset - slack)
-            if use_extent:
-                extent = joint.extent
-                reach &= np.linalg.norm(centres - joint.centre, axis=1) <= radii + extent.radius + slack
-                corners_low, corners_high = extent.corners.min(axis=0), extent.corners.max(axis=0)
-                reach &= np.all(
-                    (self.lower <= corners_high + slack) & (self.upper >= corners_low - slack), axis=1
-                )
-        return reach | ~np.isfinite(radii)
+def store_measures(store: BlockStore, ids: np.ndarray, measures: MeasureArrays) -> None:
+    """Record a batch's measures for blocks ``ids`` (extents of a failed one are never used to cull)."""
+    ok = measures.ok
+    store.status[ids] = np.where(ok, OPTIMAL, FAILED)
+    store.centre[ids], store.radius[ids], store.extremes[ids] = (
+        measures.centres,
+        measures.radii,
+        measures.extremes,
+    )
+    store.lower[ids] = np.where(ok[:, None], measures.lowers, -np.inf)
+    store.upper[ids] = np.where(ok[:, None], measures.uppers, np.inf)
+    for block, good, name in zip(ids, ok, measures.status, strict=True):
+        if not good:
+            store.failed[int(block)] = name
 
 
 class Slicer:
     """One slicing run's state: the solver, the blocks made so far and the steps so far.
 
-    ``blocks`` holds every block this slicer made or was given, ``alive`` those not yet cut;
-    new blocks get ids from ``next_id`` on. ``max_blocks`` is the settings' limit unless a
-    caller slicing part of the rock mass sets it otherwise. ``monitor`` hears of every step and
+    ``store`` holds every block this slicer made or was given, ``alive`` the ids of those not yet
+    cut (in id order); new blocks get the next ids. ``max_blocks`` is the settings' limit unless
+    a caller slicing part of the rock mass sets it otherwise. ``monitor`` hears of every step and
     may cancel the run (``progress``).
     """
 
@@ -146,26 +106,37 @@ class Slicer:
         self,
         settings: SliceSettings,
         tolerances: Tolerances,
-        blocks: list[Block],
+        store: BlockStore,
         steps: list[Step],
-        next_id: int,
         monitor: SliceMonitor = UNWATCHED,
     ) -> None:
         self.settings = settings
         self.tol = tolerances
         self.lp = BatchSolver(tolerances, settings)
-        self.blocks = blocks
+        self.store = store
         self.steps = steps
-        self.next_id = next_id
         self.max_blocks = settings.max_blocks
         self.stopped: str | None = None
         self.monitor = monitor
-        self.alive = AliveBlocks([b for b in blocks if b.died is None])
+        self.alive = store.alive_ids()
+
+    @property
+    def blocks(self) -> BlockList:
+        return BlockList(self.store)
+
+    def _rows(self, ids: np.ndarray) -> tuple[Rows, np.ndarray, np.ndarray]:
+        codes, counts = self.store.codes_of(ids)
+        return self._rows_of(codes, counts), codes, counts
+
+    def _rows_of(self, codes: np.ndarray, counts: np.ndarray) -> Rows:
+        normals, offsets = self.store.rows(codes)
+        return Rows(normals, offsets, np.concatenate([[0], np.cumsum(counts)]).astype(np.int64))
 
     def measure_domain(self) -> None:
         """Bounding sphere and inscribed sphere of the domain block, before the first joint."""
-        (self.blocks[0].measures,), _, _ = self.lp.measures([self.blocks[0].faces], [None], self.monitor)
-        self.alive = AliveBlocks([self.blocks[0]])
+        root = np.array([0])
+        measures, _, _ = self.lp.measures(self._rows(root)[0], None, self.monitor)
+        store_measures(self.store, root, measures)
 
     # ---- one joint ----------------------------------------------------------------------
     def introduce(self, joint: Joint, step: int, total: int) -> None:
@@ -173,186 +144,213 @@ class Slicer:
 
         The tested blocks' LPs (Eq. 7 / 16) are solved as one batch, then the would-be
         children's measures (Eq. 18, 17) and, at ``each-step``, their redundant faces (Eq. 8) as
-        another; the decisions are then taken block by block in id order, as a sequential run
-        takes them, and a run that reaches ``max_blocks`` keeps nothing after the block that
-        reached it (its LPs included).
+        another; the decisions are then those of a run that takes the blocks one by one in id
+        order, which stops after the block that reaches ``max_blocks`` and solves nothing after it.
         """
-        settings = self.settings
-        solves_before = self.lp.solves
+        settings, store = self.settings, self.store
         use_extent = uses_extent(settings, joint)
-        candidates = self.alive.blocks
+        candidates = self.alive
+        tested = candidates
         if settings.bounding_spheres:
-            tested = [
-                candidates[i] for i in np.flatnonzero(self.alive.reachable(joint, use_extent, self.tol.cut))
-            ]
-        else:
-            tested = list(candidates)
-        found = self.lp.intersections([b.faces for b in tested], joint, use_extent, self.monitor)
-        cutting = [k for k in range(len(tested)) if found.cuts[k] and not tested[k].boundary]
-        children = self._children([tested[k] for k in cutting], joint)
-        solves: list[LPSolve] = []
-        cuts: list[Cut] = []
-        refusals: list[Refusal] = []
-        born: list[Block] = []
-        cut_ids: set[int] = set()
-        lps = 0
-        edges = len(joint.extent.edge_offsets) if use_extent else 0
-        pairs = iter(children)
-        for k, block in enumerate(tested):
-            lps += 1
-            status = found.status[k]
-            solves.append(
-                LPSolve(block.id, float(found.s[k]), tuple(found.points[k].tolist()), status, edges)
+            tested = candidates[self._reachable(joint, use_extent)]
+        rows, codes, counts = self._rows(tested)
+        found = self.lp.intersections(rows, joint, use_extent, self.monitor)
+        optimal = np.array([status == "optimal" for status in found.status], dtype=bool)
+        boundary = store.boundary[tested]
+        cutting = np.flatnonzero(found.cuts & ~boundary)
+        children = self._children(tested[cutting], codes, counts, rows.starts, cutting, joint, step)
+        refused, reasons = self._refusals(tested[cutting], children, joint)
+        made = np.zeros(len(tested), dtype=bool)
+        made[cutting[~refused]] = True
+        lps = np.ones(len(tested), dtype=np.int64)
+        lps[cutting] += children.lps
+        last = len(tested)
+        reach = np.flatnonzero(made & (len(candidates) + np.cumsum(made) >= self.max_blocks))
+        if len(reach):
+            last = int(reach[0]) + 1
+            self.stopped = (
+                f"stopped at {self.max_blocks} blocks (settings.max_blocks) during joint step "
+                f"{step} of {total}; raise settings.max_blocks to slice further"
             )
-            if status != "optimal":
-                refusals.append(Refusal(block.id, "lp-not-optimal", f"Eq. 7/16 ended {status!r}"))
-                continue
-            if not found.cuts[k]:
-                continue
-            if block.boundary:
-                refusals.append(Refusal(block.id, "boundary-block", "boundary blocks are never cut again"))
-                continue
-            child = next(pairs)
-            lps += child.lps
-            pair = self._cut(block, joint, step, child, refusals)
-            if pair is None:
-                continue
-            cuts.append(pair[0])
-            born.extend(pair[1])
-            cut_ids.add(block.id)
-            block.died = step
-            if len(self.alive.blocks) - len(cut_ids) + len(born) >= self.max_blocks:
-                self.stopped = (
-                    f"stopped at {self.max_blocks} blocks (settings.max_blocks) during joint step "
-                    f"{step} of {total}; raise settings.max_blocks to slice further"
-                )
-                break
-        self.lp.solves = solves_before + lps  # LPs after a stop were never the method's
-        self.alive.replace(cut_ids, born)
+        self.lp.solves -= int(lps[last:].sum())  # the LPs after a stop were never the method's
+        kept = cutting < last
+        accepted = ~refused & kept
+        refusals: list[tuple[int, Refusal]] = []
+        for k in np.flatnonzero(~optimal[:last]):
+            refusals.append(
+                (k, Refusal(int(tested[k]), "lp-not-optimal", f"Eq. 7/16 ended {found.status[k]!r}"))
+            )
+        for k in np.flatnonzero(found.cuts[:last] & boundary[:last]):
+            refusals.append(
+                (k, Refusal(int(tested[k]), "boundary-block", "boundary blocks are never cut again"))
+            )
+        for n in np.flatnonzero(refused & kept):
+            refusals.append((cutting[n], Refusal(int(tested[cutting[n]]), *reasons[n])))
+        refusals.sort(key=lambda pair: pair[0])
+        parents = tested[cutting[accepted]]
+        ids = self._add_children(parents, children, np.repeat(accepted, 2), joint, step)
+        store.died[parents] = step
+        self.alive = np.concatenate([candidates[~np.isin(candidates, parents)], ids])
+        edges = len(joint.extent.edge_offsets) if use_extent else 0
         self.steps.append(
             JointStep(
                 step=step,
                 joint=joint.index,
                 candidates=len(candidates),
                 culled=len(candidates) - len(tested),
-                solves=tuple(solves),
-                cuts=tuple(cuts),
-                refusals=tuple(refusals),
-                lp_solves=lps,
+                solves=LPSolves(
+                    tested[:last], found.s[:last], found.points[:last], found.status[:last], edges
+                ),
+                cuts=Cuts(parents, ids.reshape(-1, 2), children.dropped.reshape(-1, 2)[accepted]),
+                refusals=tuple(refusal for _, refusal in refusals),
+                lp_solves=int(lps[:last].sum()),
                 stopped=self.stopped,
             )
         )
 
-    def _children(self, parents: list[Block], joint: Joint) -> list[_Children]:
-        """The two children of each parent the joint would cut, measured when the settings
-        need it (Eq. 18, 17; one batch) and at ``each-step`` rid of their redundant faces (Eq. 8)."""
-        settings = self.settings
-        faces = [parent.faces.with_joint_face(joint, sign) for parent in parents for sign in (1.0, -1.0)]
-        count = len(faces)
-        recorded: list[BlockMeasures | None] = [None] * count
-        deciding: list[BlockMeasures | None] = [None] * count
+    def _reachable(self, joint: Joint, use_extent: bool) -> np.ndarray:
+        """Mask of the alive blocks whose bounding volumes may reach the joint (``culling``)."""
+        extent = joint.extent if use_extent else None
+        dim = joint.dimension
+        return culling.reachable(
+            self.store.lower, self.store.upper, self.alive, joint.normal, joint.offset, self.tol.cut,
+            use_extent, joint.centre if extent else np.zeros(dim), extent.radius if extent else 0.0,
+            extent.corners.min(axis=0) if extent else np.zeros(dim),
+            extent.corners.max(axis=0) if extent else np.zeros(dim),
+        )  # fmt: skip
+
+    def _children(
+        self,
+        parents: np.ndarray,
+        codes: np.ndarray,
+        counts: np.ndarray,
+        starts: np.ndarray,
+        which: np.ndarray,
+        joint: Joint,
+        step: int,
+    ) -> _Children:
+        """The two children of each parent the joint would cut (rows ``which`` of the tested
+        blocks' ``codes``): their faces (the parent's and ``+n . x <= d``, then ``-n . x <= -d``),
+        measured when the settings need it (Eq. 18, 17; one batch) and at ``each-step`` rid of
+        their redundant faces (Eq. 8)."""
+        settings, store = self.settings, self.store
+        plus, minus = store.joint_code(step, 1.0), store.joint_code(step, -1.0)
+        parent_counts = np.repeat(counts[which], 2)
+        child_counts = parent_counts + 1
+        child_starts = np.concatenate([[0], np.cumsum(child_counts)]).astype(np.int64)
+        child_codes = np.empty(int(child_starts[-1]), dtype=np.int32)
+        inherited = flat_ranges(child_starts[:-1], parent_counts)
+        child_codes[inherited] = codes[flat_ranges(np.repeat(starts[which], 2), parent_counts)]
+        child_codes[child_starts[1:] - 1] = np.tile([plus, minus], len(which))
+        count = 2 * len(which)
         lps = np.zeros(count, dtype=np.int64)
         dropped = np.zeros(count, dtype=np.int64)
-        if count and (settings.needs_child_measures or settings.redundancy == "each-step"):
-            recorded, deciding, lps = self.lp.measures(
-                faces, [parent.measures for parent in parents for _ in (0, 1)], self.monitor
-            )
+        recorded = deciding = None
+        measured = settings.needs_child_measures or settings.redundancy == "each-step"
+        if count and measured:
+            rows = self._rows_of(child_codes, child_counts)
+            parent_measures = measures_of(store, np.repeat(parents, 2))
+            recorded, deciding, lps = self.lp.measures(rows, parent_measures, self.monitor)
             if settings.redundancy == "each-step":
-                masks, eq8 = self.lp.redundant_faces(faces, recorded, self.monitor)
+                redundant, eq8 = self.lp.redundant_faces(rows, recorded, self.monitor)
                 lps = lps + eq8
-                for i, mask in enumerate(masks):
-                    dropped[i] = int(mask.sum())
-                    faces[i] = faces[i].subset(~mask)
-        return [
-            _Children(
-                (faces[i], faces[i + 1]),
-                (recorded[i], recorded[i + 1]),
-                (deciding[i], deciding[i + 1]),
-                (int(dropped[i]), int(dropped[i + 1])),
-                int(lps[i] + lps[i + 1]),
-            )
-            for i in range(0, count, 2)
-        ]
+                dropped = np.add.reduceat(redundant.astype(np.int64), child_starts[:-1])
+                child_codes = child_codes[~redundant]
+                child_counts = child_counts - dropped
+        return _Children(child_codes, child_counts, recorded, deciding, dropped, lps[0::2] + lps[1::2])
 
-    def _cut(
-        self, parent: Block, joint: Joint, step: int, child: _Children, refusals: list[Refusal]
-    ) -> tuple[Cut, list[Block]] | None:
-        """Make the two children, or refuse the cut (returning None) for size or aspect."""
+    def _refusals(
+        self, parents: np.ndarray, children: _Children, joint: Joint
+    ) -> tuple[np.ndarray, list[tuple[str, str]]]:
+        """Which cuts are refused (section 2.6), and why: a child's LPs failed, or min size or
+        aspect (never for a construction joint, which must build its free surface)."""
         settings = self.settings
-        if settings.needs_child_measures or settings.redundancy == "each-step":
-            failed = [m for m in child.deciding if not m.optimal]
-            if failed:
-                refusals.append(Refusal(parent.id, "lp-not-optimal", f"Eq. 17/18 ended {failed[0].status!r}"))
-                return None
-            conditioned = joint.kind != FaceKind.CONSTRUCTION
-            if conditioned and self._refuse_for_size(parent, list(child.deciding), refusals):
-                return None
+        refused = np.zeros(len(parents), dtype=bool)
+        reasons: list[tuple[str, str]] = [("", "")] * len(parents)
+        deciding = children.deciding
+        if deciding is None:
+            return refused, reasons
+        ok = deciding.ok.reshape(-1, 2)
+        diameters = 2.0 * deciding.radii.reshape(-1, 2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratios = np.where(deciding.radii > 0, deciding.sphere_radii / deciding.radii, np.inf).reshape(
+                -1, 2
+            )
+        conditioned = joint.kind != FaceKind.CONSTRUCTION
+        small = np.zeros(len(parents), dtype=bool)
+        if conditioned and settings.checks_min_size:
+            small = diameters.min(axis=1) < settings.min_size
+        elongated = np.zeros(len(parents), dtype=bool)
+        if conditioned and settings.max_aspect is not None:
+            elongated = ratios.max(axis=1) > settings.max_aspect
+        for n in np.flatnonzero(~ok.all(axis=1) | small | elongated):
+            refused[n] = True
+            if not ok[n].all():
+                status = deciding.status[2 * n + int(ok[n, 0])]
+                reasons[n] = ("lp-not-optimal", f"Eq. 17/18 ended {status!r}")
+            elif small[n]:
+                reasons[n] = (
+                    "min-size",
+                    f"child inscribed diameters {diameters[n, 0]:.4g} and {diameters[n, 1]:.4g}; "
+                    f"min_size is {settings.min_size:g}",
+                )
+            else:
+                reasons[n] = (
+                    "aspect",
+                    f"child aspect ratios {ratios[n, 0]:.4g} and {ratios[n, 1]:.4g}; "
+                    f"max_aspect is {settings.max_aspect:g}",
+                )
+        return refused, reasons
+
+    def _add_children(
+        self, parents: np.ndarray, children: _Children, keep: np.ndarray, joint: Joint, step: int
+    ) -> np.ndarray:
+        """Store the children that ``keep`` marks (two per accepted cut); their new ids."""
+        starts = np.concatenate([[0], np.cumsum(children.counts)]).astype(np.int64)
+        codes = children.codes[flat_ranges(starts[:-1][keep], children.counts[keep])]
         below = 1 if joint.below_sign() > 0 else 0
         boundary_child = below if joint.boundary_side == "below" else 1 - below
-        pair = []
-        for i in range(2):
-            block = Block(
-                id=self.next_id + i,
-                faces=child.faces[i],
-                born=step,
-                parent=parent.id,
-                side=1 if i == 0 else -1,
-                boundary=joint.kind == FaceKind.BOUNDARY and i == boundary_child,
-            )
-            block.measures = child.recorded[i]
-            pair.append(block)
-        self.next_id += 2
-        self.blocks.extend(pair)
-        return Cut(parent.id, (pair[0].id, pair[1].id), child.dropped), pair
-
-    def _refuse_for_size(self, parent: Block, measures: list[BlockMeasures], refusals: list[Refusal]) -> bool:
-        settings = self.settings
-        diameters = [2.0 * m.inscribed_radius for m in measures]
-        if settings.checks_min_size and min(diameters) < settings.min_size:
-            detail = (
-                f"child inscribed diameters {diameters[0]:.4g} and {diameters[1]:.4g}; "
-                f"min_size is {settings.min_size:g}"
-            )
-            refusals.append(Refusal(parent.id, "min-size", detail))
-            return True
-        if settings.max_aspect is not None:
-            ratios = [
-                m.sphere_radius / m.inscribed_radius if m.inscribed_radius > 0 else np.inf for m in measures
-            ]
-            if max(ratios) > settings.max_aspect:
-                detail = (
-                    f"child aspect ratios {ratios[0]:.4g} and {ratios[1]:.4g}; "
-                    f"max_aspect is {settings.max_aspect:g}"
-                )
-                refusals.append(Refusal(parent.id, "aspect", detail))
-                return True
-        return False
+        count = len(parents)
+        boundary = np.tile([boundary_child == 0, boundary_child == 1], count) & (
+            joint.kind == FaceKind.BOUNDARY
+        )
+        ids = self.store.add_blocks(
+            codes, children.counts[keep], step, np.repeat(parents, 2), np.tile([1, -1], count), boundary
+        )
+        if children.recorded is not None:
+            recorded = children.recorded
+            picked = np.flatnonzero(keep)
+            store_measures(
+                self.store,
+                ids,
+                MeasureArrays(
+                    recorded.ok[picked], [recorded.status[i] for i in picked], recorded.centres[picked],
+                    recorded.radii[picked], recorded.lowers[picked], recorded.uppers[picked],
+                    recorded.extremes[picked],
+                ),
+            )  # fmt: skip
+        return ids
 
     # ---- after the last joint -----------------------------------------------------------------
     def measure_final(self) -> None:
         """Measures (Eq. 17, 18) and redundant faces (Eq. 8) of every alive block that lacks them."""
-        alive = self.alive.blocks
-        unmeasured = [b for b in alive if b.chebyshev_centre is None]
-        recorded, _, _ = self.lp.measures(
-            [b.faces for b in unmeasured], [None] * len(unmeasured), self.monitor
-        )
-        for block, measures in zip(unmeasured, recorded, strict=True):
-            block.measures = measures
-        if self.settings.redundancy == "end":
-            masks, _ = self.lp.redundant_faces(
-                [b.faces for b in alive], [b.measures for b in alive], self.monitor
+        store, alive = self.store, self.alive
+        unmeasured = alive[store.status[alive] == UNKNOWN]
+        if len(unmeasured):
+            measures, _, _ = self.lp.measures(self._rows(unmeasured)[0], None, self.monitor)
+            store_measures(store, unmeasured, measures)
+        store.has_redundant[alive] = self.settings.redundancy != "off"
+        positions = flat_ranges(store.face_start[alive], store.face_count[alive])
+        store.redundant_faces[positions] = False  # each-step: dropped as the block was made
+        if self.settings.redundancy == "end" and len(alive):
+            redundant, _ = self.lp.redundant_faces(
+                self._rows(alive)[0], measures_of(store, alive), self.monitor
             )
-        else:
-            masks = [
-                np.zeros(len(b.faces), dtype=bool) if self.settings.redundancy == "each-step" else None
-                for b in alive
-            ]  # fmt: skip  (each-step: dropped as the block was made)
-        for block, mask in zip(alive, masks, strict=True):
-            block.redundant = mask
+            store.redundant_faces[positions] = redundant
 
     def finish(self, excavations: Sequence[Faces], measuring_lps: int) -> None:
         """Excavation, clustering and the redundancy record, once the final blocks are measured."""
-        final = self.alive.blocks
+        final = [self.store.view(b) for b in self.alive]
         if excavations:
             self.steps.append(excavate(final, excavations, len(self.steps) + 1, self.tol))
             final = [b for b in final if not b.removed]
@@ -369,11 +367,25 @@ class Slicer:
             )
 
 
+@dataclass(frozen=True)
+class _Children:
+    """The would-be children of one step's cuts, two per cut (``+`` side first): their face codes
+    (``counts`` each), measures to record and to decide by (``None`` when not measured), the
+    faces each lost to Eq. 8 (``each-step``), and the LPs each pair cost."""
+
+    codes: np.ndarray
+    counts: np.ndarray
+    recorded: MeasureArrays | None
+    deciding: MeasureArrays | None
+    dropped: np.ndarray
+    lps: np.ndarray
+
+
 def slice_sequentially(slicer: Slicer, joints: Sequence[Joint], first_step: int, last_step: int) -> None:
     """Introduce ``joints[first_step - 1 : last_step]`` as steps ``first_step..last_step``,
     reporting each to the slicer's monitor."""
     for k in range(first_step, last_step + 1):
         slicer.introduce(joints[k - 1], k, len(joints))
-        slicer.monitor.step_done(Progress(k, len(joints), len(slicer.alive.blocks), slicer.lp.solves))
+        slicer.monitor.step_done(Progress(k, len(joints), len(slicer.alive), slicer.lp.solves))
         if slicer.stopped:
             break
