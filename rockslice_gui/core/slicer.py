@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from concurrent.futures import Executor
 
 import numpy as np
 
@@ -37,11 +38,13 @@ def _complete(
     started: float,
     workers: int,
     domain_lps: int,
+    executor: Executor | None = None,
 ) -> SliceResult:
     """Introduce the joints from ``first_step`` on, finish, and gather the result."""
     last = len(joints) if stop_after is None else min(stop_after, len(joints))
-    if workers > 1:
-        measured_lps = slice_in_parallel(slicer, joints, first_step, last, workers, final=stop_after is None)
+    if workers > 1 or executor is not None:
+        final = stop_after is None
+        measured_lps = slice_in_parallel(slicer, joints, first_step, last, workers, final, executor)
     else:
         slice_sequentially(slicer, joints, first_step, last)
         before = slicer.lp.solves
@@ -80,12 +83,15 @@ def slice_blocks(
     stop_after: int | None = None,
     workers: int = 1,
     monitor: SliceMonitor = UNWATCHED,
+    executor: Executor | None = None,
 ) -> SliceResult:
     """Slice the convex ``domain`` by ``joints``, introduced in the given order.
 
     ``stop_after=k`` introduces only the first k joints and skips the final passes, so the
     result's blocks are exactly those alive after step k of a full run. ``workers > 1`` slices
-    independent lineages in that many processes; the result is the same, block for block.
+    independent lineages in that many processes, or in that many groups on ``executor`` (anything
+    with ``concurrent.futures``' ``map``: a Dask cluster's, ``cluster.dask_executor``); the
+    result is the same, block for block. ``settings.lp_backend`` says who solves the LPs.
     ``monitor`` hears of every step and may cancel the run (raising ``progress.Cancelled``).
     """
     started = time.perf_counter()
@@ -98,7 +104,7 @@ def slice_blocks(
     slicer = Slicer(settings, tolerances, store, [], monitor=monitor)
     if settings.needs_child_measures:
         slicer.measure_domain()
-    return _complete(slicer, joints, 1, excavations, stop_after, started, workers, slicer.lp.solves)
+    return _complete(slicer, joints, 1, excavations, stop_after, started, workers, slicer.lp.solves, executor)
 
 
 def resume_slice(
