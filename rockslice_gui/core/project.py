@@ -335,13 +335,26 @@ def with_settings(project: Project, overrides: dict[str, Any]) -> Project:
     return parse_project(document, project.source)
 
 
-def run_project(project: Project, overrides: dict[str, Any] | None = None, workers: int = 1) -> SliceResult:
+def run_project(
+    project: Project,
+    overrides: dict[str, Any] | None = None,
+    workers: int = 1,
+    scheduler: str | None = None,
+) -> SliceResult:
     """Slice the project's domain by its joints, in the order its sequence gives.
 
-    ``workers > 1`` slices independent lineages in that many processes (same result).
+    ``workers > 1`` slices independent lineages in that many processes, ``scheduler``
+    (``local:N`` or an address) on a Dask cluster's workers (``cluster``); same result.
     """
     if overrides:
         project = with_settings(project, overrides)
     joints = order_joints(project.joints, project.sequence)
     domain = box_faces(project.domain_lower, project.domain_upper)
+    if scheduler is not None:
+        from .cluster import dask_executor
+
+        with dask_executor(scheduler) as (executor, count):
+            return slice_blocks(
+                domain, joints, project.settings, project.excavations, workers=count, executor=executor
+            )
     return slice_blocks(domain, joints, project.settings, project.excavations, workers=workers)
