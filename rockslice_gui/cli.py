@@ -15,6 +15,7 @@ Each subcommand is a function that adds its parser and one that runs it; ``main`
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import sys
 from collections.abc import Sequence
@@ -25,6 +26,7 @@ from typing import Any
 from . import __version__
 from .core.block import Block
 from .core.blocksfile import blocks_document, final_geometries, write_blocks
+from .core.cluster import parse_scheduler
 from .core.errors import InputError
 from .core.geometry import BlockGeometry
 from .core.jointsets import generation_seed
@@ -32,7 +34,7 @@ from .core.jointsfile import joints_document
 from .core.jsonfile import read_json, write_json_atomic
 from .core.project import Project, check_setting, load_project, run_project, with_settings
 from .core.result import SliceResult
-from .core.settings import MODES
+from .core.settings import DEFAULT_LP_BACKEND, LP_BACKENDS, MODES
 from .core.statistics import block_statistics, format_statistics, joint_statistics
 
 __all__ = ["build_parser", "main", "summary_line"]
@@ -93,9 +95,39 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
         default=1,
         help="slice independent blocks in N processes (the same blocks; faster on large runs)",
     )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS|local:N",
+        help="slice independent blocks on a Dask cluster (a scheduler address, or local:N for N "
+        'processes here); needs pip install "rockslice-gui[cluster]"',
+    )
+    parser.add_argument(
+        "--lp-backend",
+        metavar="NAME",
+        default=DEFAULT_LP_BACKEND,
+        help=f"who solves the LPs: {', '.join(LP_BACKENDS)} (default {DEFAULT_LP_BACKEND}; the same blocks)",
+    )
     parser.add_argument("--out", metavar="BLOCKS.json", help="write the blocks (rockslice-blocks format)")
     parser.add_argument("--vtk", metavar="OUT.vtm", help="write the blocks (and joints, .vtm) for ParaView")
     parser.set_defaults(run=_run_slice)
+
+
+def _check_scheduler(args: argparse.Namespace) -> None:
+    """``--scheduler`` and ``--lp-backend``, checked before any slicing is done."""
+    if args.lp_backend not in LP_BACKENDS:
+        raise InputError("", "--lp-backend", args.lp_backend, f"is not one of {', '.join(LP_BACKENDS)}")
+    if args.scheduler is None:
+        return
+    if args.workers != 1:
+        raise InputError("", "--scheduler", args.scheduler, "cannot be combined with --workers")
+    try:
+        parse_scheduler(args.scheduler)
+    except ValueError as error:
+        raise InputError("", "--scheduler", args.scheduler, str(error)) from None
+    if importlib.util.find_spec("distributed") is None:
+        raise InputError(
+            "", "--scheduler", args.scheduler, 'needs Dask: pip install "rockslice-gui[cluster]"'
+        )
 
 
 def _slice_overrides(args: argparse.Namespace) -> dict[str, Any]:
@@ -159,12 +191,14 @@ def _run_slice(args: argparse.Namespace) -> int:
     overrides = _slice_overrides(args)
     if args.workers < 1:
         raise InputError("", "--workers", args.workers, "must be at least 1")
+    _check_scheduler(args)
     out = _output_path("--out", args.out)
     vtk = _output_path("--vtk", args.vtk, _VTK_SUFFIXES)
     project = load_project(args.project)
     if overrides:
         project = with_settings(project, overrides)
-    result = run_project(project, workers=args.workers)
+    project = replace(project, settings=replace(project.settings, lp_backend=args.lp_backend))
+    result = run_project(project, workers=args.workers, scheduler=args.scheduler)
     geometries = final_geometries(result) if out or vtk else []
     try:
         if out:

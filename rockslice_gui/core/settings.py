@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["LP_BACKENDS", "MODES", "REDUNDANCY", "SliceSettings"]
+__all__ = ["DEFAULT_LP_BACKEND", "LP_BACKENDS", "MODES", "REDUNDANCY", "SliceSettings"]
 
 MODES = ("persistent", "non-persistent", "min-size")
 REDUNDANCY = ("end", "each-step", "off")
 LP_BACKENDS = ("batched", "highs", "scipy")
+DEFAULT_LP_BACKEND = "batched"
 """Who solves the LPs (``batch``): the compiled batches with HiGHS for doubtful decisions, HiGHS
 for every LP, or a cold ``scipy.optimize.linprog`` per LP. All three give the same result."""
 
@@ -37,7 +38,7 @@ class SliceSettings:
     bounding_spheres: bool = True
     redundancy: str = "end"
     max_blocks: int = 100_000
-    lp_backend: str = "batched"
+    lp_backend: str = DEFAULT_LP_BACKEND
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
