@@ -13,6 +13,30 @@ from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
 from rockslice_gui.core.result import SliceResult
 
 
+def fingerprint(result: SliceResult) -> tuple:
+    """Everything a run decided and recorded, bit for bit: blocks, step log and LP count."""
+    blocks = [
+        (
+            b.id,
+            b.parent,
+            b.born,
+            b.died,
+            b.boundary,
+            b.removed,
+            b.cluster,
+            b.faces.normals.tobytes(),
+            b.faces.offsets.tobytes(),
+            b.faces.joints.tobytes(),
+            None if b.redundant is None else b.redundant.tobytes(),
+            b.chebyshev_centre.tobytes() if b.chebyshev_centre is not None else None,
+            b.inscribed_radius,
+            b.sphere_radius,
+        )
+        for b in result.blocks
+    ]
+    return blocks, result.steps, result.lp_solves
+
+
 def volume(block: Block, result: SliceResult) -> float:
     """Volume (area in 2-D) of a finished block, from its vertices."""
     return geometry_of(block, result.tolerances).volume

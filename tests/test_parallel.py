@@ -10,28 +10,7 @@ from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
 from rockslice_gui.core.parallel import BLOCKS_PER_WORKER
 from rockslice_gui.core.slicer import SliceSettings, slice_blocks
 
-
-def _fingerprint(result):
-    blocks = [
-        (
-            b.id,
-            b.parent,
-            b.born,
-            b.died,
-            b.boundary,
-            b.removed,
-            b.cluster,
-            b.faces.normals.tobytes(),
-            b.faces.offsets.tobytes(),
-            b.faces.joints.tobytes(),
-            None if b.redundant is None else b.redundant.tobytes(),
-            b.chebyshev_centre.tobytes() if b.chebyshev_centre is not None else None,
-            b.inscribed_radius,
-            b.sphere_radius,
-        )
-        for b in result.blocks
-    ]
-    return blocks, result.steps, result.lp_solves
+from helpers import fingerprint
 
 
 def _grid_and_fractures(seed):
@@ -59,7 +38,7 @@ def test_two_workers_give_the_sequential_result(mode):
     sequential = slice_blocks(domain, joints, options)
     parallel = slice_blocks(domain, joints, options, workers=2)
     assert len(sequential.final_blocks()) > 2 * BLOCKS_PER_WORKER  # the parallel path really ran
-    assert _fingerprint(parallel) == _fingerprint(sequential)
+    assert fingerprint(parallel) == fingerprint(sequential)
 
 
 @pytest.mark.parametrize("bounding_spheres", [True, False])
@@ -72,7 +51,7 @@ def test_parallel_run_that_reaches_max_blocks_stops_where_a_sequential_one_does(
     assert sequential.stopped and len(sequential.final_blocks()) == 60
     shared_out = next(k for k in range(99) if len(sequential.alive_after(k)) >= 2 * BLOCKS_PER_WORKER)
     assert shared_out < sequential.joint_steps  # the limit is reached after the groups were shared out
-    assert _fingerprint(parallel) == _fingerprint(sequential)
+    assert fingerprint(parallel) == fingerprint(sequential)
 
 
 @settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -91,4 +70,4 @@ def test_result_does_not_depend_on_the_number_of_workers(seed, workers):
     options = SliceSettings(mode="non-persistent")
     one = slice_blocks(domain, joints, options, excavations=[zone])
     many = slice_blocks(domain, joints, options, excavations=[zone], workers=workers)
-    assert _fingerprint(many) == _fingerprint(one)
+    assert fingerprint(many) == fingerprint(one)

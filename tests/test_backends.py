@@ -1,0 +1,116 @@
+"""Who solves the LPs, and where, changes the time and nothing else.
+
+* every LP backend (``batched``, ``highs``, ``scipy``) gives the same blocks, ids and step log,
+  record for record and bit for bit, on random projects in 2-D and 3-D in every mode;
+* the batched Eq. 7 / Eq. 16 rows are those of ``joint_lp`` (the LP the inspector prints);
+* ``--workers 1``, ``2``, ``3`` and ``--scheduler local:2`` write the same blocks file, byte for
+  byte but the ``seconds`` the run took.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from rockslice_gui.cli import main
+from rockslice_gui.core.batch import Rows, intersection_rows
+from rockslice_gui.core.block import box_faces
+from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
+from rockslice_gui.core.settings import LP_BACKENDS
+from rockslice_gui.core.slicer import SliceSettings, slice_blocks
+from rockslice_gui.core.subdivision import joint_lp
+
+from helpers import fingerprint
+
+SIZE = 10.0
+
+
+def _joints(seed: int, dimension: int, count: int):
+    rng = np.random.default_rng(seed)
+    joints = []
+    for i in range(count):
+        point = rng.uniform(0.5, SIZE - 0.5, dimension)
+        kind = FaceKind.CONSTRUCTION if i == count - 1 else FaceKind.BOUNDARY if i == 0 else FaceKind.JOINT
+        if dimension == 3:
+            extent = None if rng.random() < 0.3 else {"shape": "square", "length": float(rng.uniform(2, 8))}
+            joint = joint_3d(
+                rng.uniform(0, 90), rng.uniform(0, 360), point, extent=extent, index=i, kind=kind
+            )
+        else:
+            length = None if rng.random() < 0.3 else float(rng.uniform(2, 8))
+            joint = joint_2d(float(rng.uniform(0, 180)), point, length=length, index=i, kind=kind)
+        joints.append(joint)
+    return joints
+
+
+MODES = st.sampled_from(
+    [
+        SliceSettings(mode="persistent"),
+        SliceSettings(mode="non-persistent"),
+        SliceSettings(mode="min-size", min_size=1.0, max_aspect=12.0),
+        SliceSettings(mode="non-persistent", redundancy="each-step"),
+        SliceSettings(mode="persistent", bounding_spheres=False, redundancy="off"),
+    ]
+)
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 100_000), dimension=st.sampled_from([2, 3]), options=MODES)
+def test_every_backend_gives_the_same_blocks_ids_and_step_log(seed, dimension, options):
+    joints = _joints(seed, dimension, 9 if dimension == 3 else 14)
+    domain = box_faces(np.zeros(dimension), np.full(dimension, SIZE))
+    zone = box_faces(np.zeros(dimension), np.full(dimension, 2.0))
+    results = {
+        backend: slice_blocks(domain, joints, replace(options, lp_backend=backend), excavations=[zone])
+        for backend in LP_BACKENDS
+    }
+    expected = fingerprint(results["batched"])
+    for backend in ("highs", "scipy"):
+        assert fingerprint(results[backend]) == expected, backend
+
+
+def test_the_batched_rows_are_the_rows_of_joint_lp():
+    """One source of truth for the LP inspector: each block's rows in a batch are ``joint_lp``'s."""
+    rng = np.random.default_rng(5)
+    blocks = [box_faces(np.zeros(3), np.full(3, SIZE))]
+    for k in range(5):
+        blocks.append(
+            blocks[-1].with_joint_face(joint_3d(*rng.uniform(0, 90, 2), rng.uniform(1, 9, 3), index=k), 1.0)
+        )
+    starts = np.concatenate([[0], np.cumsum([len(b) for b in blocks])]).astype(np.int64)
+    rows = Rows(np.vstack([b.normals for b in blocks]), np.concatenate([b.offsets for b in blocks]), starts)
+    joint = joint_3d(40, 120, [5, 5, 5], extent={"shape": "polygon", "sides": 6, "radius": 2.0})
+    for mode in ("persistent", "non-persistent"):
+        options = SliceSettings(mode=mode)
+        batch = intersection_rows(rows, joint, options.mode != "persistent")
+        for k, faces in enumerate(blocks):
+            model = joint_lp(faces, joint, options)
+            lo, hi = batch.starts[k], batch.starts[k + 1]
+            assert np.array_equal(batch.normals[lo:hi], model.normals)
+            assert np.array_equal(batch.offsets[lo:hi], model.offsets)
+
+
+SAMPLE = str(Path(__file__).resolve().parents[1] / "samples" / "hudson-limestone-3d.rockslice.json")
+
+
+def _blocks_file(tmp_path, name: str, *options: str) -> str:
+    out = tmp_path / f"{name}.json"
+    assert main(["slice", SAMPLE, "--out", str(out), *options]) == 0
+    document = json.loads(out.read_text())
+    assert document["summary"]["blocks"] > 100
+    return re.sub(r'"seconds": [0-9.e+-]+', '"seconds": 0', out.read_text())
+
+
+def test_workers_and_a_dask_cluster_write_the_same_blocks_file(tmp_path):
+    pytest.importorskip("distributed")
+    one = _blocks_file(tmp_path, "one")
+    assert _blocks_file(tmp_path, "two", "--workers", "2") == one
+    assert _blocks_file(tmp_path, "three", "--workers", "3") == one
+    assert _blocks_file(tmp_path, "dask", "--scheduler", "local:2") == one
