@@ -57,9 +57,11 @@ CONFIRM_MARGIN = 1e-6
 """A decision closer than this to its threshold (in units of the domain's diagonal) is HiGHS's."""
 TRUSTED_CONDITION = 1e8
 TRUSTED_VIOLATION = 1e-11
-AGREEMENT = 1e-9
+AGREEMENT = 1e-7
 """How close (domain diagonals) a reference's answer must be to the kernel's for the kernel's
-numbers to be recorded."""
+numbers to be recorded: HiGHS's own primal feasibility tolerance, so HiGHS may be this far from
+the exact optimum (on an empty block it reports ``s`` 1e-8 below it), and the kernel, whose
+error is far smaller, is recorded whenever the two agree to that."""
 
 
 @dataclass(frozen=True)
