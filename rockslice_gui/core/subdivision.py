@@ -65,6 +65,15 @@ def joint_lp(faces: Faces, joint: Joint, settings: SliceSettings) -> Intersectio
     return intersection_lp(faces, joint.normal, joint.offset)
 
 
+def _no_solves(dimension: int, edges: int) -> LPSolves:
+    return LPSolves(np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, dimension)), (), edges)
+
+
+_NO_CUTS = Cuts(
+    np.zeros(0, dtype=np.int64), np.zeros((0, 2), dtype=np.int64), np.zeros((0, 2), dtype=np.int64)
+)
+
+
 def measures_of(store: BlockStore, ids: np.ndarray) -> MeasureArrays:
     """The stored measures of blocks ``ids`` as a batch's arrays (``ok`` where all optimal)."""
     status = store.status[ids]
@@ -153,6 +162,11 @@ class Slicer:
         tested = candidates
         if settings.bounding_spheres:
             tested = candidates[self._reachable(joint, use_extent)]
+        edges = len(joint.extent.edge_offsets) if use_extent else 0
+        if not len(tested):  # the joint reaches no block: a step with nothing to solve
+            self.monitor.check()
+            self._record(joint, step, len(candidates), 0, _no_solves(joint.dimension, edges), _NO_CUTS, (), 0)
+            return
         rows, codes, counts = self._rows(tested)
         found = self.lp.intersections(rows, joint, use_extent, self.monitor)
         optimal = np.array([status == "optimal" for status in found.status], dtype=bool)
@@ -191,19 +205,38 @@ class Slicer:
         ids = self._add_children(parents, children, np.repeat(accepted, 2), joint, step)
         store.died[parents] = step
         self.alive = np.concatenate([candidates[~np.isin(candidates, parents)], ids])
-        edges = len(joint.extent.edge_offsets) if use_extent else 0
+        self._record(
+            joint,
+            step,
+            len(candidates),
+            len(tested),
+            LPSolves(tested[:last], found.s[:last], found.points[:last], found.status[:last], edges),
+            Cuts(parents, ids.reshape(-1, 2), children.dropped.reshape(-1, 2)[accepted]),
+            tuple(refusal for _, refusal in refusals),
+            int(lps[:last].sum()),
+        )
+
+    def _record(
+        self,
+        joint: Joint,
+        step: int,
+        candidates: int,
+        tested: int,
+        solves: LPSolves,
+        cuts: Cuts,
+        refusals: tuple[Refusal, ...],
+        lps: int,
+    ) -> None:
         self.steps.append(
             JointStep(
                 step=step,
                 joint=joint.index,
-                candidates=len(candidates),
-                culled=len(candidates) - len(tested),
-                solves=LPSolves(
-                    tested[:last], found.s[:last], found.points[:last], found.status[:last], edges
-                ),
-                cuts=Cuts(parents, ids.reshape(-1, 2), children.dropped.reshape(-1, 2)[accepted]),
-                refusals=tuple(refusal for _, refusal in refusals),
-                lp_solves=int(lps[:last].sum()),
+                candidates=candidates,
+                culled=candidates - tested,
+                solves=solves,
+                cuts=cuts,
+                refusals=refusals,
+                lp_solves=lps,
                 stopped=self.stopped,
             )
         )
@@ -354,7 +387,8 @@ class Slicer:
         if excavations:
             self.steps.append(excavate(final, excavations, len(self.steps) + 1, self.tol))
             final = [b for b in final if not b.removed]
-        if any((b.faces.kinds == FaceKind.CONSTRUCTION).any() for b in final):
+        codes, _ = self.store.codes_of(np.array([b.id for b in final], dtype=np.int64))
+        if np.any(self.store.table[2][codes] == FaceKind.CONSTRUCTION):
             self.steps.append(cluster_construction_faces(final, len(self.steps) + 1, self.lp.reference))
         if self.settings.redundancy == "end":
             self.steps.append(
