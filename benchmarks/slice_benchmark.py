@@ -1,79 +1,217 @@
-"""Slicing speed on the paper's scaling input (Table 3, Fig. 20): prints a table of medians.
+"""Slicing speed on the paper's scaling input (Table 3, Fig. 20): a table, a fitted exponent, a plot.
 
-    python benchmarks/slice_benchmark.py [--repeats 3] [--scales 0.1 0.25 0.5] [--workers 1 2]
+    python benchmarks/slice_benchmark.py [--repeats 3] [--blocks 500 1000 2000 5000 10000 20000]
+        [--with-100k] [--out docs/speed]
 
-Each row slices the Table 3 sample with its joint densities multiplied by ``scale``: as the
-sample stands (non-persistent joints, minimum inscribed diameter 0.4 m, maximum aspect ratio
-8000: Fig. 20b) with and without bounding spheres, and in persistent mode (Fig. 20a, at 6 % of
-that density: persistent joints multiply blocks, and the full density would make tens of
-millions). ``--scales 1`` is the sample itself (about 2,500 blocks). Times are
-medians of ``--repeats`` runs on this machine; the ratio column compares each row with the same
-input sliced without bounding spheres. Timing is never asserted in the tests: machines are
-shared and noisy.
+The Table 3 sample's joints (three near-orthogonal sets of square joints, Poisson centres in a
+100 m box, introduced alternately) at densities scaled to give about the requested number of
+blocks, in ``persistent`` mode (Fig. 20a: its orientations, every joint a plane) and in
+``non-persistent`` mode (Fig. 20b: the sample's squares), redundancy at the end as in the sample.
+For every size: the default backend (``batched``) on 1 and 2 workers with bounding spheres, and
+without them; ``highs`` and ``scipy`` (a cold linprog per LP) up to ``--highs-limit`` and
+``--scipy-limit`` blocks, their LP cost making larger runs minutes long; ``--scheduler local:2``
+at the largest size. Each run is a fresh process, as ``rockslice slice`` is: ``seconds`` is the
+slicing time the command line reports (``SliceResult.seconds``; starting worker processes is in
+it, importing the engine is not), ``peak MB`` the process's peak resident memory and, with
+workers, each worker's (``in all``: the process plus every worker at the largest one's peak).
+
+The table goes to ``OUT.md`` and the log-log plot (time against blocks, like the paper's
+Fig. 20) to ``OUT.png``; the exponent is fitted to the 1-worker batched runs with spheres from
+1,000 blocks on. Timings are this machine's and noisy when it is shared: the load average is
+printed with every row, and the tests never assert a time.
 """
 
 from __future__ import annotations
 
 import argparse
-import copy
 import json
+import os
+import resource
 import statistics
+import subprocess
+import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
-from rockslice_gui.core.project import parse_project, run_project
-
 SAMPLE = Path(__file__).resolve().parents[1] / "samples" / "table3-box.rockslice.json"
+# Blocks against the sample's density scale, fitted to runs of this engine: persistent blocks
+# grow as the cube of the density (3 sets of planes), non-persistent ones as its power 1.48.
+CALIBRATION = {"persistent": (18_606, 0.078, 3.0), "non-persistent": (2_916, 1.0, 1.48)}
 
 
-def _scaled(document: dict, scale: float) -> dict:
-    scaled = copy.deepcopy(document)
-    for joint_set in scaled["joint_sets"]:
-        joint_set["placement"]["density"] *= scale
-    return scaled
+def density_scale(mode: str, blocks: int) -> float:
+    reference_blocks, reference_scale, power = CALIBRATION[mode]
+    return reference_scale * (blocks / reference_blocks) ** (1.0 / power)
 
 
-def _time(project, overrides: dict, workers: int, repeats: int) -> tuple[float, object]:
-    seconds = []
+def run_case(case: dict) -> dict:
+    """One slicing run in this process (``--case``): what the command line would report."""
+    from rockslice_gui.core.project import parse_project, run_project
+
+    document = json.loads(SAMPLE.read_text())
+    for joint_set in document["joint_sets"]:
+        joint_set["placement"]["density"] *= case["scale"]
+    project = parse_project(document, str(SAMPLE))
+    settings = replace(
+        project.settings, mode=case["mode"], bounding_spheres=case["spheres"], lp_backend=case["backend"]
+    )
+    project = replace(project, settings=settings)
+    started = time.perf_counter()
+    result = run_project(project, workers=case["workers"], scheduler=case.get("scheduler"))
+    wall = time.perf_counter() - started
+    return {
+        "joints": len(project.joints),
+        "blocks": len(result.final_blocks()),
+        "lps": result.lp_solves,
+        "seconds": result.seconds,
+        "wall": wall,
+        "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "worker_peak_mb": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024,
+    }
+
+
+def measure(case: dict, repeats: int) -> dict:
+    """``repeats`` fresh processes of one case; medians of their seconds."""
+    runs = []
     for _ in range(repeats):
-        started = time.perf_counter()
-        result = run_project(project, overrides, workers=workers)
-        seconds.append(time.perf_counter() - started)
-    return statistics.median(seconds), result
+        output = subprocess.run(
+            [sys.executable, __file__, "--case", json.dumps(case)], capture_output=True, text=True, check=True
+        )
+        runs.append(json.loads(output.stdout.strip().splitlines()[-1]))
+    row = dict(case)
+    row.update({key: runs[0][key] for key in ("joints", "blocks", "lps")})
+    row["seconds"] = statistics.median(run["seconds"] for run in runs)
+    row["wall"] = statistics.median(run["wall"] for run in runs)
+    row["peak_mb"] = max(run["peak_mb"] for run in runs)
+    workers = case.get("count", case["workers"])
+    row["all_mb"] = row["peak_mb"] + (
+        workers * max(run["worker_peak_mb"] for run in runs) if workers > 1 else 0
+    )
+    row["load"] = os.getloadavg()[0]
+    return row
+
+
+def cases(args: argparse.Namespace) -> list[dict]:
+    sizes = sorted(set(args.blocks + ([100_000] if args.with_100k else [])))
+    largest = max(size for size in sizes if size <= 20_000)
+    plan = []
+    for mode in ("persistent", "non-persistent"):
+        for blocks in sizes:
+            base = {"mode": mode, "target": blocks, "scale": density_scale(mode, blocks), "spheres": True}
+            plan.append(base | {"backend": "batched", "workers": 1})
+            plan.append(base | {"backend": "batched", "workers": 2})
+            if blocks <= args.no_spheres_limit or (blocks == largest and mode == "non-persistent"):
+                plan.append(base | {"backend": "batched", "workers": 1, "spheres": False})
+            if blocks <= args.highs_limit:
+                plan.append(base | {"backend": "highs", "workers": 1})
+            if blocks <= args.scipy_limit:
+                plan.append(base | {"backend": "scipy", "workers": 1})
+            if blocks == largest:
+                plan.append(base | {"backend": "batched", "workers": 1, "scheduler": "local:2", "count": 2})
+    return plan
+
+
+def label(row: dict) -> str:
+    where = f"scheduler {row['scheduler']}" if row.get("scheduler") else f"{row['workers']} worker"
+    where += "s" if row.get("workers", 1) > 1 and not row.get("scheduler") else ""
+    return f"{row['backend']}, {where}, spheres {'on' if row['spheres'] else 'off'}"
+
+
+def fitted_exponent(rows: list[dict], mode: str) -> float | None:
+    import numpy as np
+
+    points = [
+        (row["blocks"], row["seconds"])
+        for row in rows
+        if row["mode"] == mode
+        and label(row) == "batched, 1 worker, spheres on"
+        and 1_000 <= row["target"] <= 20_000
+    ]
+    if len(points) < 2:
+        return None
+    x, y = np.log([p[0] for p in points]), np.log([p[1] for p in points])
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def table(rows: list[dict]) -> str:
+    lines = [
+        "| mode | run | joints | blocks | LPs | median s | µs/LP | blocks/s | peak MB (in all) | load |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for row in rows:
+        memory = f"{row['peak_mb']:.0f}" + (
+            f" ({row['all_mb']:.0f})" if row["all_mb"] != row["peak_mb"] else ""
+        )
+        lines.append(
+            f"| {row['mode']} | {label(row)} | {row['joints']:,} | {row['blocks']:,} | {row['lps']:,} | "
+            f"{row['seconds']:.2f} | {1e6 * row['seconds'] / row['lps']:.1f} | "
+            f"{row['blocks'] / row['seconds']:,.0f} | {memory} | {row['load']:.1f} |"
+        )
+    for mode in ("persistent", "non-persistent"):
+        exponent = fitted_exponent(rows, mode)
+        if exponent is not None:
+            lines.append(
+                f"\n{mode}: time ∝ blocks^{exponent:.2f} "
+                "(batched, 1 worker, spheres on, 1,000 to 20,000 blocks)"
+            )
+    return "\n".join(lines)
+
+
+def plot(rows: list[dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
+    for axis, mode, title in zip(
+        axes, ("persistent", "non-persistent"), ("(a) persistent", "(b) non-persistent"), strict=True
+    ):
+        series: dict[str, list[tuple[int, float]]] = {}
+        for row in rows:
+            if row["mode"] == mode:
+                series.setdefault(label(row), []).append((row["blocks"], row["seconds"]))
+        for name, points in sorted(series.items()):
+            points.sort()
+            style = "o-" if len(points) > 1 else "s"
+            axis.loglog([p[0] for p in points], [p[1] for p in points], style, label=name, markersize=4)
+        exponent = fitted_exponent(rows, mode)
+        axis.set_title(f"{title}" + (f": time ∝ blocks^{exponent:.2f}" if exponent else ""))
+        axis.set_xlabel("blocks")
+        axis.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("slicing time, s (median)")
+    axes[1].legend(fontsize=7, loc="upper left")
+    figure.suptitle("Table 3 joints at scaled densities (the paper's Fig. 20), this 2-core machine")
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--project", type=Path, default=SAMPLE)
+    parser.add_argument("--case", help=argparse.SUPPRESS)
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--scales", type=float, nargs="+", default=[0.1, 0.25, 0.5])
-    parser.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--blocks", type=int, nargs="+", default=[500, 1_000, 2_000, 5_000, 10_000, 20_000])
+    parser.add_argument("--with-100k", action="store_true", help="also about 100,000 blocks")
+    parser.add_argument("--no-spheres-limit", type=int, default=5_000)
+    parser.add_argument("--highs-limit", type=int, default=5_000)
+    parser.add_argument("--scipy-limit", type=int, default=1_000)
+    parser.add_argument("--out", type=Path, default=Path("docs/speed"))
     args = parser.parse_args()
-    document = json.loads(args.project.read_text())
-    rows = [(None, True, 1.0), (None, False, 1.0), ("persistent", True, 0.06), ("persistent", False, 0.06)]
-    header = f"{'mode':<15} {'spheres':>7} {'scale':>6} {'workers':>7} {'joints':>7} {'blocks':>7} "
-    header += f"{'LPs':>8} {'median s':>9} {'ms/block':>9} {'vs no spheres':>13}"
-    print(header)
-    print("-" * len(header))
-    for scale in args.scales:
-        baseline: dict[tuple[str, float, int], float] = {}
-        for mode, spheres, density in sorted(rows, key=lambda row: row[1]):  # no spheres first
-            label = mode or document["settings"]["mode"]
-            project = parse_project(_scaled(document, scale * density), str(args.project))
-            for workers in args.workers:
-                overrides = {"bounding_spheres": spheres} | ({"mode": mode} if mode else {})
-                median, result = _time(project, overrides, workers, args.repeats)
-                blocks = len(result.final_blocks())
-                key = (label, scale, workers)
-                ratio = "" if not spheres else f"{baseline[key] / median:.2f}x"
-                if not spheres:
-                    baseline[key] = median
-                print(
-                    f"{label:<15} {'on' if spheres else 'off':>7} {scale * density:>6.3g} {workers:>7} "
-                    f"{len(project.joints):>7} {blocks:>7} {result.lp_solves:>8} {median:>9.2f} "
-                    f"{1000 * median / blocks:>9.2f} {ratio:>13}",
-                    flush=True,
-                )
+    if args.case:
+        print(json.dumps(run_case(json.loads(args.case))))
+        return
+    rows = []
+    for case in cases(args):
+        row = measure(case, args.repeats)
+        rows.append(row)
+        print(table([row]).splitlines()[-1], flush=True)
+    rows.sort(key=lambda row: (row["mode"] != "persistent", label(row), row["target"]))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.with_suffix(".md").write_text(table(rows) + "\n")
+    args.out.with_suffix(".json").write_text(json.dumps(rows, indent=1) + "\n")
+    plot(rows, args.out.with_suffix(".png"))
+    print(table(rows))
 
 
 if __name__ == "__main__":
