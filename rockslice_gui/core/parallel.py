@@ -44,6 +44,8 @@ _SPAWN = multiprocessing.get_context("spawn")  # safe beside Qt's threads, unlik
 
 BLOCKS_PER_WORKER = 16
 """Slice sequentially until there are this many blocks per worker, then share them out."""
+MEASURE_SHARES = 4
+"""Groups per worker for measuring the final blocks of a run that reached ``max_blocks``."""
 
 
 @dataclass(frozen=True)
@@ -100,14 +102,14 @@ def _slice_group(group: _Group) -> _GroupResult:
     before = slicer.lp.solves
     if group.final and not limited:
         slicer.measure_final()
-    return _GroupResult(slicer.store, slicer.steps, slicer.lp.solves - before)
+    return _GroupResult(slicer.store.compact(), slicer.steps, slicer.lp.solves - before)
 
 
 def _measure_group(group: _Group) -> _GroupResult:
     """Run in a worker: the final measures and redundant faces of one group's blocks."""
     slicer = Slicer(group.settings, group.tolerances, group.store, [])
     slicer.measure_final()
-    return _GroupResult(slicer.store, [], slicer.lp.solves)
+    return _GroupResult(slicer.store.compact(), [], slicer.lp.solves)
 
 
 @contextmanager
@@ -205,13 +207,17 @@ def _balanced(store: BlockStore, alive: np.ndarray, workers: int) -> list[np.nda
 
 
 def _measure_on(slicer: Slicer, workers: int, run: Callable[[Callable, Iterable], Iterable]) -> int:
-    """``Slicer.measure_final`` shared out among ``workers`` groups; returns its LP count."""
-    shares = [slicer.alive[w::workers] for w in range(workers)]
-    groups = [_Group(slicer.settings, slicer.tol, slicer.store.subset(ids), (), 0, 0, True) for ids in shares]
-    outputs = list(run(_measure_group, groups))
-    for ids, output in zip(shares, outputs, strict=True):
+    """``Slicer.measure_final`` shared out among ``workers`` (in ``MEASURE_SHARES`` groups each,
+    taken back one by one, so that the parent never holds all the copies at once); returns its
+    LP count."""
+    alive = slicer.alive
+    shares = [alive[k :: workers * MEASURE_SHARES] for k in range(workers * MEASURE_SHARES)]
+    groups = (_Group(slicer.settings, slicer.tol, slicer.store.subset(ids), (), 0, 0, True) for ids in shares)
+    lps = 0
+    for ids, output in zip(shares, run(_measure_group, groups), strict=True):
         slicer.store.update(ids, output.store, np.arange(len(ids)))
-    return sum(output.measure_lps for output in outputs)
+        lps += output.measure_lps
+    return lps
 
 
 def _steps_below_limit(outputs: list[_GroupResult], alive: int, limit: int) -> int:
@@ -289,7 +295,7 @@ def _merge(
     truncated = kept < wanted
     last_kept = slicer.steps[-1].step + kept if slicer.steps else kept
     ids = _renumber(shares, outputs, store.size, kept)
-    parts, order = [], []
+    parts = []
     for share, output, mapping in zip(shares, outputs, ids, strict=True):
         group = output.store
         group.died[: group.size][group.died[: group.size] > last_kept] = -1
@@ -301,15 +307,9 @@ def _merge(
         store.update(share, group, np.arange(len(share)))
         new = np.arange(len(share), group.size)
         new = new[group.born[new] <= last_kept]
-        part = group.subset(new)
-        part.parent[: part.size] = mapping[part.parent[: part.size]]
-        parts.append(part)
-        order.append(mapping[new])
-    if parts:
-        merged = parts[0]
-        for part in parts[1:]:
-            merged.extend(part)
-        store.extend(merged.subset(np.argsort(np.concatenate(order), kind="stable")))
+        group.parent[new] = mapping[group.parent[new]]
+        parts.append((group, new, mapping[new]))
+    store.place(parts)
     for records in list(zip(*(output.steps for output in outputs), strict=False))[:kept]:
         slicer.steps.append(_merged_step(records, ids))
     slicer.alive = store.alive_ids()

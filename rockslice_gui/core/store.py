@@ -116,7 +116,7 @@ class BlockStore:
     # ---- growing ---------------------------------------------------------------------------
     def _reserve(self, blocks: int, codes: int) -> None:
         if self.size + blocks > len(self.parent):
-            capacity = max(2 * len(self.parent), self.size + blocks)
+            capacity = max(len(self.parent) * 3 // 2 + 16, self.size + blocks)
             for name in [c[0] for c in self._BLOCK_COLUMNS] + ["centre", "lower", "upper", "extremes"]:
                 old = getattr(self, name)
                 fill = {"centre": np.nan, "lower": -np.inf, "upper": np.inf, "extremes": np.nan}.get(name)
@@ -126,7 +126,7 @@ class BlockStore:
                 new[: self.size] = old[: self.size]
                 setattr(self, name, new)
         if self.code_size + codes > len(self.codes):
-            capacity = max(2 * len(self.codes), self.code_size + codes)
+            capacity = max(len(self.codes) * 3 // 2 + 64, self.code_size + codes)
             for name in ("codes", "redundant_faces"):
                 old = getattr(self, name)
                 new = np.zeros(capacity, dtype=old.dtype)
@@ -239,6 +239,37 @@ class BlockStore:
         self.size += other.size
         self.code_size += other.code_size
 
+    def place(self, parts: Sequence[tuple[BlockStore, np.ndarray, np.ndarray]]) -> None:
+        """Append the blocks ``parts`` name — (store, its block ids, the ids they take here) —
+        whose new ids are exactly the next ``size .. size + n - 1``; each store's ``parent``
+        column must already hold ids of this store. One copy, straight into place."""
+        count = sum(len(ids) for _, _, ids in parts)
+        counts = np.zeros(count, dtype=np.int64)
+        for other, others, ids in parts:
+            counts[ids - self.size] = other.face_count[others]
+        self._reserve(count, int(counts.sum()))
+        first = self.size
+        starts = self.code_size + np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+        for other, others, ids in parts:
+            for name, _, _ in self._BLOCK_COLUMNS:
+                getattr(self, name)[ids] = getattr(other, name)[others]
+            for name in ("centre", "lower", "upper", "extremes"):
+                getattr(self, name)[ids] = getattr(other, name)[others]
+            self.face_start[ids] = starts[ids - first]
+            mine = flat_ranges(self.face_start[ids], self.face_count[ids])
+            theirs = flat_ranges(other.face_start[others], other.face_count[others])
+            self.codes[mine] = other.codes[theirs]
+            self.redundant_faces[mine] = other.redundant_faces[theirs]
+            self.failed.update(
+                {
+                    int(b): other.failed[int(o)]
+                    for o, b in zip(others, ids, strict=True)
+                    if int(o) in other.failed
+                }
+            )
+        self.size += count
+        self.code_size += int(counts.sum())
+
     def update(self, ids: np.ndarray, other: BlockStore, others: np.ndarray) -> None:
         """Blocks ``ids`` take what ``other``'s blocks ``others`` (the same blocks, sliced
         elsewhere) learnt: when they died, their measures and their redundant faces."""
@@ -252,6 +283,14 @@ class BlockStore:
             self.failed.pop(int(block), None)
             if int(source) in other.failed:
                 self.failed[int(block)] = other.failed[int(source)]
+
+    def compact(self) -> BlockStore:
+        """This store with its columns cut to its blocks (no room to grow): for shipping."""
+        for name in [c[0] for c in self._BLOCK_COLUMNS] + ["centre", "lower", "upper", "extremes"]:
+            setattr(self, name, getattr(self, name)[: self.size].copy())
+        self.codes = self.codes[: self.code_size].copy()
+        self.redundant_faces = self.redundant_faces[: self.code_size].copy()
+        return self
 
     def view(self, block: int) -> Block:
         return Block(self, int(block))

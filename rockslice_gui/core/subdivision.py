@@ -65,6 +65,10 @@ def joint_lp(faces: Faces, joint: Joint, settings: SliceSettings) -> Intersectio
     return intersection_lp(faces, joint.normal, joint.offset)
 
 
+FINAL_BATCH = 4096
+"""Final blocks measured (and their faces tested by Eq. 8) in one batch."""
+
+
 def _no_solves(dimension: int, edges: int) -> LPSolves:
     return LPSolves(np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, dimension)), (), edges)
 
@@ -366,20 +370,23 @@ class Slicer:
 
     # ---- after the last joint -----------------------------------------------------------------
     def measure_final(self) -> None:
-        """Measures (Eq. 17, 18) and redundant faces (Eq. 8) of every alive block that lacks them."""
-        store, alive = self.store, self.alive
-        unmeasured = alive[store.status[alive] == UNKNOWN]
-        if len(unmeasured):
-            measures, _, _ = self.lp.measures(self._rows(unmeasured)[0], None, self.monitor)
-            store_measures(store, unmeasured, measures)
-        store.has_redundant[alive] = self.settings.redundancy != "off"
-        positions = flat_ranges(store.face_start[alive], store.face_count[alive])
-        store.redundant_faces[positions] = False  # each-step: dropped as the block was made
-        if self.settings.redundancy == "end" and len(alive):
-            redundant, _ = self.lp.redundant_faces(
-                self._rows(alive)[0], measures_of(store, alive), self.monitor
-            )
-            store.redundant_faces[positions] = redundant
+        """Measures (Eq. 17, 18) and redundant faces (Eq. 8) of every alive block that lacks
+        them, ``FINAL_BATCH`` blocks a batch (so 100,000 blocks never have all their rows out
+        at once)."""
+        store = self.store
+        for first in range(0, len(self.alive), FINAL_BATCH):
+            alive = self.alive[first : first + FINAL_BATCH]
+            unmeasured = alive[store.status[alive] == UNKNOWN]
+            if len(unmeasured):
+                measures, _, _ = self.lp.measures(self._rows(unmeasured)[0], None, self.monitor)
+                store_measures(store, unmeasured, measures)
+            store.has_redundant[alive] = self.settings.redundancy != "off"
+            positions = flat_ranges(store.face_start[alive], store.face_count[alive])
+            store.redundant_faces[positions] = False  # each-step: dropped as the block was made
+            if self.settings.redundancy == "end":
+                rows = self._rows(alive)[0]
+                redundant, _ = self.lp.redundant_faces(rows, measures_of(store, alive), self.monitor)
+                store.redundant_faces[positions] = redundant
 
     def finish(self, excavations: Sequence[Faces], measuring_lps: int) -> None:
         """Excavation, clustering and the redundancy record, once the final blocks are measured."""
