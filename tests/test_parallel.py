@@ -71,3 +71,26 @@ def test_result_does_not_depend_on_the_number_of_workers(seed, workers):
     one = slice_blocks(domain, joints, options, excavations=[zone])
     many = slice_blocks(domain, joints, options, excavations=[zone], workers=workers)
     assert fingerprint(many) == fingerprint(one)
+
+
+def test_workers_started_from_a_thread_are_spawned_and_agree():
+    """Beside a GUI's threads workers are spawned, not forked: the same result either way."""
+    import threading
+
+    from rockslice_gui.core.parallel import _processes
+
+    joints = _grid_and_fractures(4)
+    domain = box_faces(np.zeros(3), np.full(3, 10.0))
+    options = SliceSettings(mode="non-persistent")
+    sequential = slice_blocks(domain, joints, options)
+    found = {}
+
+    def run() -> None:
+        found["method"] = _processes().get_start_method()
+        found["result"] = slice_blocks(domain, joints, options, workers=2)
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    thread.join()
+    assert found["method"] == "spawn"
+    assert fingerprint(found["result"]) == fingerprint(sequential)

@@ -23,6 +23,8 @@ to stop.
 from __future__ import annotations
 
 import multiprocessing
+import sys
+import threading
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import contextmanager
@@ -40,7 +42,20 @@ from .tolerance import Tolerances
 
 __all__ = ["BLOCKS_PER_WORKER", "process_pool", "slice_in_parallel"]
 
-_SPAWN = multiprocessing.get_context("spawn")  # safe beside Qt's threads, unlike fork
+_GUI_TOOLKITS = ("PySide6", "PyQt6", "PyQt5")
+
+
+def _processes() -> multiprocessing.context.BaseContext:
+    """How worker processes start: ``fork`` from the main thread of a process without a GUI
+    toolkit (the command line, the benchmarks: a worker is up in milliseconds, against 0.8 s for
+    a fresh interpreter to import numpy, scipy, HiGHS and load the compiled kernels), ``spawn``
+    anywhere else — beside Qt's threads, or from a thread of the window, fork is unsafe."""
+    gui = any(name in sys.modules for name in _GUI_TOOLKITS)
+    main = threading.current_thread() is threading.main_thread()
+    if main and not gui and "fork" in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("fork")
+    return multiprocessing.get_context("spawn")
+
 
 BLOCKS_PER_WORKER = 16
 """Slice sequentially until there are this many blocks per worker, then share them out."""
@@ -96,7 +111,7 @@ def _slice_group(group: _Group) -> _GroupResult:
     limited = False
     for offset, joint in enumerate(group.joints):
         slicer.introduce(joint, group.first_step + offset, group.total)
-        if _count_reaches(len(slicer.steps[-1].cuts), len(slicer.alive), group.settings.max_blocks):
+        if _count_reaches(len(slicer.steps[-1].cuts), slicer.alive_count, group.settings.max_blocks):
             limited = True  # the merge keeps the steps before the limit; the rest is sequential
             break
     before = slicer.lp.solves
@@ -113,10 +128,10 @@ def _measure_group(group: _Group) -> _GroupResult:
 
 
 @contextmanager
-def process_pool(workers: int, counter: Synchronized):
-    """``workers`` spawned processes sharing ``counter``, started at once (see ``_warm``)."""
+def process_pool(workers: int, context: multiprocessing.context.BaseContext, counter: Synchronized):
+    """``workers`` processes (``_processes``) sharing ``counter``, started at once (``_warm``)."""
     with ProcessPoolExecutor(
-        workers, mp_context=_SPAWN, initializer=_share_count, initargs=(counter,)
+        workers, mp_context=context, initializer=_share_count, initargs=(counter,)
     ) as pool:
         for _ in range(workers):
             pool.submit(_warm)
@@ -135,9 +150,10 @@ def slice_in_parallel(
     """Introduce steps ``first_step..last_step`` in ``workers`` groups, on ``executor`` or else on
     a pool of spawned processes; measure the final blocks if ``final``. Returns the LPs spent
     measuring the final blocks."""
-    counter = _SPAWN.Value("q", 0)
     if executor is None:
-        with process_pool(workers, counter) as pool:
+        context = _processes()
+        counter = context.Value("q", 0)
+        with process_pool(workers, context, counter) as pool:
             return _slice_on(slicer, joints, first_step, last_step, workers, final, pool.map, counter)
     return _slice_on(slicer, joints, first_step, last_step, workers, final, executor.map, None)
 
@@ -153,13 +169,13 @@ def _slice_on(
     counter: Synchronized | None,
 ) -> int:
     step = first_step
-    while step <= last_step and len(slicer.alive) < workers * BLOCKS_PER_WORKER and not slicer.stopped:
+    while step <= last_step and slicer.alive_count < workers * BLOCKS_PER_WORKER and not slicer.stopped:
         slicer.introduce(joints[step - 1], step, len(joints))
         step += 1
     if step <= last_step and not slicer.stopped:
         shares = _balanced(slicer.store, slicer.alive, workers)
         if counter is not None:
-            counter.value = len(slicer.alive)
+            counter.value = slicer.alive_count
         groups = [
             _Group(
                 slicer.settings,
@@ -174,7 +190,7 @@ def _slice_on(
         ]
         outputs = list(run(_slice_group, groups))
         wanted = last_step - step + 1
-        kept = _merge(slicer, shares, outputs, len(slicer.alive), wanted)
+        kept = _merge(slicer, shares, outputs, slicer.alive_count, wanted)
         if kept == wanted:
             return sum(output.measure_lps for output in outputs)
         slice_sequentially(slicer, joints, step + kept, last_step)
@@ -187,23 +203,23 @@ def _slice_on(
 
 
 def _balanced(store: BlockStore, alive: np.ndarray, workers: int) -> list[np.ndarray]:
-    """Share the blocks out so that each group holds about the same volume of rock.
+    """Share the blocks out in slabs of about the same volume of rock.
 
     In a rock mass of even joint density a block's descendants are about proportional to its
-    volume, which its bounding box (Eq. 17) measures well enough; the largest go first, each to
-    the group with the least so far. Without measured extents the blocks are dealt in turn.
-    Each group keeps id order.
+    volume, which its bounding box (Eq. 17) measures well enough. The blocks are ordered along
+    the axis their centres spread furthest on and cut into ``workers`` runs of equal volume, so
+    that a small joint mostly reaches one group's blocks and the others skip the step. Without
+    measured extents the blocks are dealt in turn. Each group keeps id order.
     """
     if np.any(store.status[alive] == UNKNOWN):
         return [alive[w::workers] for w in range(workers)]
-    sizes = np.prod(store.upper[alive] - store.lower[alive], axis=1)
-    groups: list[list[int]] = [[] for _ in range(workers)]
-    totals = [0.0] * workers
-    for index in sorted(range(len(alive)), key=lambda i: -sizes[i]):
-        lightest = totals.index(min(totals))
-        groups[lightest].append(int(alive[index]))
-        totals[lightest] += float(sizes[index])
-    return [np.array(sorted(group), dtype=np.int64) for group in groups]
+    lower, upper = store.lower[alive], store.upper[alive]
+    centres = (lower + upper) / 2.0
+    axis = int(np.argmax(centres.max(axis=0) - centres.min(axis=0)))
+    order = np.argsort(centres[:, axis], kind="stable")
+    volumes = np.cumsum(np.prod(upper - lower, axis=1)[order])
+    cuts = np.searchsorted(volumes, volumes[-1] * np.arange(1, workers) / workers)
+    return [np.sort(alive[part]) for part in np.split(order, cuts)]
 
 
 def _measure_on(slicer: Slicer, workers: int, run: Callable[[Callable, Iterable], Iterable]) -> int:
@@ -305,6 +321,9 @@ def _merge(
                 group.status[: group.size] = UNKNOWN
                 group.lower[: group.size], group.upper[: group.size] = -np.inf, np.inf
         store.update(share, group, np.arange(len(share)))
+        children = group.first_child[: group.size]
+        group.first_child[: group.size] = np.where(children >= 0, mapping[children], -1)
+        store.first_child[share] = group.first_child[: len(share)]
         new = np.arange(len(share), group.size)
         new = new[group.born[new] <= last_kept]
         group.parent[new] = mapping[group.parent[new]]

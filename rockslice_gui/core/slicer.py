@@ -51,7 +51,7 @@ def _complete(
         if stop_after is None:
             done = slicer.steps[-1].step if slicer.steps else 0
             slicer.monitor.step_done(
-                Progress(done, len(joints), len(slicer.alive), slicer.lp.solves, phase="final")
+                Progress(done, len(joints), slicer.alive_count, slicer.lp.solves, phase="final")
             )
             slicer.measure_final()
         measured_lps = slicer.lp.solves - before

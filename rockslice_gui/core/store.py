@@ -7,7 +7,9 @@ points) and the faces. A face is not stored per block: block faces are codes int
 the domain's faces first, then for joint step k the joint's face ``+n . x <= d`` (code
 ``D + 2 (k - 1)``) and ``-n . x <= -d`` (the next code), with the joint's kind, index, friction
 and cohesion (section 2.2). A child's codes are its parent's plus one, so 100,000 blocks of
-twenty faces take some 8 MB of codes instead of the faces themselves.
+twenty faces take some 8 MB of codes instead of the faces themselves. A cut block knows its
+children (``first_child`` and the next id), so the lineage doubles as a bounding-volume
+hierarchy (``culling.reachable_in_tree``).
 
 ``Block`` (``block``) is a view of one row, so ``result.blocks[i].faces.normals`` reads as
 before; ``BlockList`` is the run's sequence of such views.
@@ -44,6 +46,7 @@ class BlockStore:
 
     _BLOCK_COLUMNS = (
         ("parent", np.int64, -1),
+        ("first_child", np.int64, -1),
         ("born", np.int32, 0),
         ("died", np.int32, -1),
         ("side", np.int8, 0),

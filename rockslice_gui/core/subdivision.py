@@ -65,6 +65,9 @@ def joint_lp(faces: Faces, joint: Joint, settings: SliceSettings) -> Intersectio
     return intersection_lp(faces, joint.normal, joint.offset)
 
 
+PRUNE_MARGIN = 1e-6
+"""How far (domain diagonals) a cut block's box must miss a joint for its lineage to be skipped:
+its descendants' boxes lie inside it up to their LPs' rounding, far less than this."""
 FINAL_BATCH = 4096
 """Final blocks measured (and their faces tested by Eq. 8) in one batch."""
 
@@ -110,7 +113,9 @@ class Slicer:
     """One slicing run's state: the solver, the blocks made so far and the steps so far.
 
     ``store`` holds every block this slicer made or was given, ``alive`` the ids of those not yet
-    cut (in id order); new blocks get the next ids. ``max_blocks`` is the settings' limit unless
+    cut (in id order); new blocks get the next ids. ``roots`` are the blocks whose lineages
+    hold every alive block (those alive at the start, unless told): culling walks down from
+    them. ``max_blocks`` is the settings' limit unless
     a caller slicing part of the rock mass sets it otherwise. ``monitor`` hears of every step and
     may cancel the run (``progress``).
     """
@@ -122,6 +127,7 @@ class Slicer:
         store: BlockStore,
         steps: list[Step],
         monitor: SliceMonitor = UNWATCHED,
+        roots: np.ndarray | None = None,
     ) -> None:
         self.settings = settings
         self.tol = tolerances
@@ -132,6 +138,19 @@ class Slicer:
         self.stopped: str | None = None
         self.monitor = monitor
         self.alive = store.alive_ids()
+        self.roots = self.alive if roots is None else roots
+
+    @property
+    def alive(self) -> np.ndarray:
+        """The ids of the blocks not yet cut, in id order (gathered when asked for)."""
+        if self._alive is None:
+            self._alive = self.store.alive_ids()
+        return self._alive
+
+    @alive.setter
+    def alive(self, ids: np.ndarray) -> None:
+        self._alive = ids
+        self.alive_count = len(ids)
 
     @property
     def blocks(self) -> BlockList:
@@ -162,14 +181,12 @@ class Slicer:
         """
         settings, store = self.settings, self.store
         use_extent = uses_extent(settings, joint)
-        candidates = self.alive
-        tested = candidates
-        if settings.bounding_spheres:
-            tested = candidates[self._reachable(joint, use_extent)]
+        candidates = self.alive_count
+        tested = self._reachable(joint, use_extent) if settings.bounding_spheres else self.alive
         edges = len(joint.extent.edge_offsets) if use_extent else 0
         if not len(tested):  # the joint reaches no block: a step with nothing to solve
             self.monitor.check()
-            self._record(joint, step, len(candidates), 0, _no_solves(joint.dimension, edges), _NO_CUTS, (), 0)
+            self._record(joint, step, candidates, 0, _no_solves(joint.dimension, edges), _NO_CUTS, (), 0)
             return
         rows, codes, counts = self._rows(tested)
         found = self.lp.intersections(rows, joint, use_extent, self.monitor)
@@ -183,7 +200,7 @@ class Slicer:
         lps = np.ones(len(tested), dtype=np.int64)
         lps[cutting] += children.lps
         last = len(tested)
-        reach = np.flatnonzero(made & (len(candidates) + np.cumsum(made) >= self.max_blocks))
+        reach = np.flatnonzero(made & (candidates + np.cumsum(made) >= self.max_blocks))
         if len(reach):
             last = int(reach[0]) + 1
             self.stopped = (
@@ -208,11 +225,13 @@ class Slicer:
         parents = tested[cutting[accepted]]
         ids = self._add_children(parents, children, np.repeat(accepted, 2), joint, step)
         store.died[parents] = step
-        self.alive = np.concatenate([candidates[~np.isin(candidates, parents)], ids])
+        store.first_child[parents] = ids[0::2]
+        if len(parents):
+            self._alive, self.alive_count = None, self.alive_count + len(parents)
         self._record(
             joint,
             step,
-            len(candidates),
+            candidates,
             len(tested),
             LPSolves(tested[:last], found.s[:last], found.points[:last], found.status[:last], edges),
             Cuts(parents, ids.reshape(-1, 2), children.dropped.reshape(-1, 2)[accepted]),
@@ -246,14 +265,16 @@ class Slicer:
         )
 
     def _reachable(self, joint: Joint, use_extent: bool) -> np.ndarray:
-        """Mask of the alive blocks whose bounding volumes may reach the joint (``culling``)."""
-        extent = joint.extent if use_extent else None
-        dim = joint.dimension
-        return culling.reachable(
-            self.store.lower, self.store.upper, self.alive, joint.normal, joint.offset, self.tol.cut,
-            use_extent, joint.centre if extent else np.zeros(dim), extent.radius if extent else 0.0,
-            extent.corners.min(axis=0) if extent else np.zeros(dim),
-            extent.corners.max(axis=0) if extent else np.zeros(dim),
+        """The alive blocks whose bounding volumes may reach the joint, in id order (``culling``)."""
+        dim, store = joint.dimension, self.store
+        centre, radius, low, high = np.zeros(dim), 0.0, np.zeros(dim), np.zeros(dim)
+        if use_extent:
+            extent = joint.extent
+            centre, radius = joint.centre, extent.radius
+            low, high = extent.corners.min(axis=0), extent.corners.max(axis=0)
+        return culling.reachable_in_tree(
+            self.roots, store.died, store.first_child, store.lower, store.upper, joint.normal, joint.offset,
+            self.tol.cut, PRUNE_MARGIN * self.tol.length, use_extent, centre, radius, low, high,
         )  # fmt: skip
 
     def _children(
@@ -427,6 +448,6 @@ def slice_sequentially(slicer: Slicer, joints: Sequence[Joint], first_step: int,
     reporting each to the slicer's monitor."""
     for k in range(first_step, last_step + 1):
         slicer.introduce(joints[k - 1], k, len(joints))
-        slicer.monitor.step_done(Progress(k, len(joints), len(slicer.alive), slicer.lp.solves))
+        slicer.monitor.step_done(Progress(k, len(joints), slicer.alive_count, slicer.lp.solves))
         if slicer.stopped:
             break
