@@ -28,14 +28,14 @@ import threading
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from multiprocessing.sharedctypes import Synchronized
 
 import numpy as np
 
 from .joint import Joint
 from .settings import SliceSettings
-from .steplog import Cuts, JointStep, LPSolves
+from .steplog import Cuts, JointStep, LPSolves, Refusal
 from .store import UNKNOWN, BlockStore
 from .subdivision import Slicer, slice_sequentially
 from .tolerance import Tolerances
@@ -75,9 +75,69 @@ class _Group:
 
 
 @dataclass(frozen=True)
+class _StepTable:
+    """A group's joint steps as columns: a few arrays to ship and merge, not thousands of records.
+
+    Step ``k``'s LPs are rows ``solve_starts[k]`` to ``solve_starts[k + 1]`` of ``blocks``, ``s``,
+    ``points`` and ``status``, its cuts rows ``cut_starts[k]`` on of ``parents``, ``children`` and
+    ``dropped``; ``refusals`` pairs each refusal with its step's position.
+    """
+
+    steps: np.ndarray
+    joints: np.ndarray
+    candidates: np.ndarray
+    culled: np.ndarray
+    lp_solves: np.ndarray
+    edges: np.ndarray
+    solve_starts: np.ndarray
+    blocks: np.ndarray
+    s: np.ndarray
+    points: np.ndarray
+    status: list[str]
+    cut_starts: np.ndarray
+    parents: np.ndarray
+    children: np.ndarray
+    dropped: np.ndarray
+    refusals: list[tuple[int, Refusal]]
+
+    @classmethod
+    def of(cls, steps: list[JointStep], dimension: int) -> _StepTable:
+        def starts(sizes: list[int]) -> np.ndarray:
+            return np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+
+        def joined(parts: list[np.ndarray], shape: tuple[int, ...], dtype: type) -> np.ndarray:
+            return np.concatenate(parts) if parts else np.zeros(shape, dtype=dtype)
+
+        return cls(
+            np.array([step.step for step in steps], dtype=np.int64),
+            np.array([step.joint for step in steps], dtype=np.int64),
+            np.array([step.candidates for step in steps], dtype=np.int64),
+            np.array([step.culled for step in steps], dtype=np.int64),
+            np.array([step.lp_solves for step in steps], dtype=np.int64),
+            np.array([step.solves.edges for step in steps], dtype=np.int64),
+            starts([len(step.solves) for step in steps]),
+            joined([step.solves.blocks for step in steps], (0,), np.int64),
+            joined([step.solves.s for step in steps], (0,), float),
+            joined([step.solves.points for step in steps], (0, dimension), float),
+            [status for step in steps for status in step.solves.status],
+            starts([len(step.cuts) for step in steps]),
+            joined([step.cuts.parents for step in steps], (0,), np.int64),
+            joined([step.cuts.children for step in steps], (0, 2), np.int64),
+            joined([step.cuts.dropped for step in steps], (0, 2), np.int64),
+            [(k, refusal) for k, step in enumerate(steps) for refusal in step.refusals],
+        )
+
+    def __len__(self) -> int:
+        return len(self.steps)
+
+    def cuts_per_step(self) -> np.ndarray:
+        return np.diff(self.cut_starts)
+
+
+@dataclass(frozen=True)
 class _GroupResult:
     store: BlockStore
-    steps: list[JointStep]
+    steps: _StepTable
     measure_lps: int
 
 
@@ -117,14 +177,15 @@ def _slice_group(group: _Group) -> _GroupResult:
     before = slicer.lp.solves
     if group.final and not limited:
         slicer.measure_final()
-    return _GroupResult(slicer.store.compact(), slicer.steps, slicer.lp.solves - before)
+    steps = _StepTable.of(slicer.steps, slicer.store.dimension)
+    return _GroupResult(slicer.store.compact(), steps, slicer.lp.solves - before)
 
 
 def _measure_group(group: _Group) -> _GroupResult:
     """Run in a worker: the final measures and redundant faces of one group's blocks."""
     slicer = Slicer(group.settings, group.tolerances, group.store, [])
     slicer.measure_final()
-    return _GroupResult(slicer.store.compact(), [], slicer.lp.solves)
+    return _GroupResult(slicer.store.compact(), _StepTable.of([], slicer.store.dimension), slicer.lp.solves)
 
 
 @contextmanager
@@ -238,11 +299,10 @@ def _measure_on(slicer: Slicer, workers: int, run: Callable[[Callable, Iterable]
 
 def _steps_below_limit(outputs: list[_GroupResult], alive: int, limit: int) -> int:
     """How many of the groups' steps a sequential run would complete without reaching ``limit``."""
-    for kept, records in enumerate(zip(*(output.steps for output in outputs), strict=False)):
-        alive += sum(len(record.cuts) for record in records)
-        if alive >= limit:
-            return kept
-    return min(len(output.steps) for output in outputs)
+    common = min(len(output.steps) for output in outputs)
+    added = sum(output.steps.cuts_per_step()[:common] for output in outputs)
+    reached = np.flatnonzero(alive + np.cumsum(added) >= limit)
+    return int(reached[0]) if len(reached) else common
 
 
 def _renumber(
@@ -255,50 +315,75 @@ def _renumber(
         mapping = np.full(output.store.size, -1, dtype=np.int64)
         mapping[: len(share)] = share
         ids.append(mapping)
-    for records in list(zip(*(output.steps for output in outputs), strict=False))[:kept]:
-        parents = np.concatenate([ids[w][record.cuts.parents] for w, record in enumerate(records)])
-        owner = np.concatenate([np.full(len(record.cuts), w) for w, record in enumerate(records)])
-        local = np.concatenate([record.cuts.children for record in records]).reshape(-1, 2)
-        for rank, k in enumerate(np.argsort(parents, kind="stable")):
-            ids[owner[k]][local[k]] = next_id + 2 * rank + np.arange(2)
+    tables = [output.steps for output in outputs]
+    for k in range(kept):
+        spans = [(table.cut_starts[k], table.cut_starts[k + 1]) for table in tables]
+        parents = np.concatenate([ids[w][tables[w].parents[a:b]] for w, (a, b) in enumerate(spans)])
+        if not len(parents):
+            continue
+        order = np.argsort(parents, kind="stable")
+        new = next_id + 2 * np.argsort(order, kind="stable")  # each cut's first child's id
+        at = 0
+        for w, (a, b) in enumerate(spans):
+            children = tables[w].children[a:b]
+            ids[w][children[:, 0]], ids[w][children[:, 1]] = new[at : at + b - a], new[at : at + b - a] + 1
+            at += b - a
         next_id += 2 * len(parents)
     return ids
 
 
-def _merged_step(records: Sequence[JointStep], ids: list[np.ndarray]) -> JointStep:
-    first = records[0]
-    blocks = np.concatenate([ids[w][r.solves.blocks] for w, r in enumerate(records)])
-    order = np.argsort(blocks, kind="stable")
-    status = [s for r in records for s in r.solves.status]
-    solves = LPSolves(
-        blocks[order],
-        np.concatenate([r.solves.s for r in records])[order],
-        np.concatenate([r.solves.points for r in records])[order],
-        [status[k] for k in order],
-        first.solves.edges,
-    )
-    parents = np.concatenate([ids[w][r.cuts.parents] for w, r in enumerate(records)])
-    children = np.concatenate([ids[w][r.cuts.children] for w, r in enumerate(records)]).reshape(-1, 2)
-    dropped = np.concatenate([r.cuts.dropped for r in records]).reshape(-1, 2)
-    order = np.argsort(parents, kind="stable")
-    refusals = sorted(
-        (
-            type(refusal)(int(ids[w][refusal.block]), refusal.reason, refusal.detail)
-            for w, r in enumerate(records)
-            for refusal in r.refusals
-        ),
-        key=lambda refusal: refusal.block,
-    )
-    return JointStep(
-        step=first.step,
-        joint=first.joint,
-        candidates=sum(r.candidates for r in records),
-        culled=sum(r.culled for r in records),
-        solves=solves,
-        cuts=Cuts(parents[order], children[order], dropped[order]),
-        refusals=tuple(refusals),
-        lp_solves=sum(r.lp_solves for r in records),
-    )
+def _merged_steps(tables: list[_StepTable], ids: list[np.ndarray], kept: int) -> list[JointStep]:
+    """The first ``kept`` steps of the groups as the sequential run records them: LPs in block
+    order, cuts in parent order, refusals in block order, counts summed."""
+    first = tables[0]
+
+    def gathered(column: str, upto: str, mapped: bool) -> tuple[np.ndarray, np.ndarray]:
+        values, steps = [], []
+        for w, table in enumerate(tables):
+            end = getattr(table, upto)[kept]
+            value = getattr(table, column)[:end]
+            values.append(ids[w][value] if mapped else value)
+            steps.append(np.repeat(np.arange(kept), np.diff(getattr(table, upto)[: kept + 1])))
+        return np.concatenate(values), np.concatenate(steps)
+
+    blocks, solve_step = gathered("blocks", "solve_starts", True)
+    order = np.lexsort((blocks, solve_step))
+    s = np.concatenate([table.s[: table.solve_starts[kept]] for table in tables])[order]
+    points = np.concatenate([table.points[: table.solve_starts[kept]] for table in tables])[order]
+    status = [st for table in tables for st in table.status[: table.solve_starts[kept]]]
+    status = [status[k] for k in order]
+    blocks, solve_bounds = blocks[order], np.searchsorted(solve_step[order], np.arange(kept + 1))
+    parents, cut_step = gathered("parents", "cut_starts", True)
+    children, _ = gathered("children", "cut_starts", True)
+    dropped, _ = gathered("dropped", "cut_starts", False)
+    order = np.lexsort((parents, cut_step))
+    parents, children, dropped = parents[order], children[order], dropped[order]
+    cut_bounds = np.searchsorted(cut_step[order], np.arange(kept + 1))
+    refusals: list[list[Refusal]] = [[] for _ in range(kept)]
+    for w, table in enumerate(tables):
+        for k, refusal in table.refusals:
+            if k < kept:
+                refusals[k].append(replace(refusal, block=int(ids[w][refusal.block])))
+    candidates = sum(table.candidates[:kept] for table in tables)
+    culled = sum(table.culled[:kept] for table in tables)
+    lp_solves = sum(table.lp_solves[:kept] for table in tables)
+    steps = []
+    for k in range(kept):
+        a, b = solve_bounds[k], solve_bounds[k + 1]
+        c, d = cut_bounds[k], cut_bounds[k + 1]
+        steps.append(
+            JointStep(
+                step=int(first.steps[k]),
+                joint=int(first.joints[k]),
+                candidates=int(candidates[k]),
+                culled=int(culled[k]),
+                solves=LPSolves(blocks[a:b], s[a:b], points[a:b], status[a:b], int(first.edges[k])),
+                cuts=Cuts(parents[c:d], children[c:d], dropped[c:d]),
+                refusals=tuple(sorted(refusals[k], key=lambda refusal: refusal.block)),
+                lp_solves=int(lp_solves[k]),
+            )
+        )
+    return steps
 
 
 def _merge(
@@ -329,7 +414,6 @@ def _merge(
         group.parent[new] = mapping[group.parent[new]]
         parts.append((group, new, mapping[new]))
     store.place(parts)
-    for records in list(zip(*(output.steps for output in outputs), strict=False))[:kept]:
-        slicer.steps.append(_merged_step(records, ids))
+    slicer.steps.extend(_merged_steps([output.steps for output in outputs], ids, kept))
     slicer.alive = store.alive_ids()
     return kept
