@@ -1,4 +1,9 @@
-"""Every linear program of the method, solved with HiGHS.
+"""Every linear program of the method, one at a time, with HiGHS: the reference solver.
+
+The slicer solves its LPs in batches (``batch``, compiled in ``lpkernel``) and asks this module
+to decide whatever the batch cannot vouch for; the window's LP inspector asks it for one
+block's LP, measures (``LPSolver.measures``) or redundant faces (``LPSolver.redundant_faces``).
+The written-out Eq. 7 / Eq. 16 LP (``IntersectionLP``) is the one source of the rows both read.
 
 * Eq. 7 / Eq. 16 — does a joint cut a block? ``minimise s`` subject to ``a_i . x - d_i <= s``
   for the block's faces, ``a_j,bound . x - d_j,bound <= s`` for a non-persistent joint's polygon
@@ -393,7 +398,8 @@ class LPSolver:
         The block's ``measures`` (Eq. 17, 18), when known and optimal, settle most faces without
         an LP, with the LP's own answer: a face the whole extent box lies inside is redundant
         (it does not even touch the block), and a face that the ray from the Chebyshev centre
-        along its normal reaches before any other face is not (``_reached_first``).
+        along its normal reaches before any other face is not (``settled_by_measures``, one
+        compiled routine shared with the batches).
         """
         self._pass_block(faces)
         self._fix_column(faces.dimension, 0.0)

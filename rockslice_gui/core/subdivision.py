@@ -6,9 +6,11 @@ For each joint, in the sequence's order:
 1. The blocks alive are the candidates. With bounding spheres on, a candidate whose sphere
    cannot reach the joint is culled without an LP (Fig. 18): for a persistent joint, the
    distance from the sphere's centre to the plane exceeds its radius (Fig. 18b); for a
-   non-persistent one, also the two spheres do not overlap (Fig. 18a).
+   non-persistent one, also the two spheres do not overlap (Fig. 18a). The lineage serves as a
+   bounding-volume hierarchy, so the culled blocks are not even visited (``culling``).
 2. For every other candidate, Eq. 7 (persistent) or Eq. 16 (with the polygon's edges) is
-   solved. ``s < -cut`` cuts the block; anything but an optimal LP never cuts (section 2.2).
+   solved — all of them as one batch (``batch``). ``s < -cut`` cuts the block; anything but an
+   optimal LP never cuts (section 2.2).
 3. The children inherit the parent's faces plus ``+n . x <= d`` and ``-n . x <= -d``. In
    ``min-size`` mode, or with ``max_aspect``, the children's inscribed spheres (Eq. 18) and
    bounding spheres (Eq. 17) are measured and the cut is refused — the parent stays — if a
@@ -18,6 +20,10 @@ For each joint, in the sequence's order:
 
 Then, once: the final blocks' measures and redundant faces (Eq. 8), removal of the blocks whose
 Chebyshev centre lies in an excavation zone, and clustering across construction faces.
+
+The blocks live in a ``store.BlockStore`` (columns of arrays); each step's children are built,
+measured (one batch), refused or kept by array operations, and the decisions are those of a
+run that takes the tested blocks one by one in id order.
 
 Block ids follow the order of a sequential run: step by step, and within a step in the order of
 the blocks cut. Whether a joint cuts a block depends only on that block, so a block's
