@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from concurrent.futures import Executor
 from contextlib import contextmanager
+from importlib import import_module
 
 __all__ = ["dask_executor", "parse_scheduler"]
 
@@ -32,6 +33,12 @@ def parse_scheduler(value: str) -> tuple[str, int | None]:
     return "local", int(count)
 
 
+def _load_engine() -> None:
+    """Run on every worker as the cluster is joined: import the engine and load its compiled
+    kernels there once, not in the first group's time."""
+    import_module("rockslice_gui.core.parallel")
+
+
 @contextmanager
 def dask_executor(scheduler: str) -> Iterator[tuple[Executor, int]]:
     """A Dask cluster's executor and its number of workers, for ``slice_blocks(executor=...)``."""
@@ -41,16 +48,23 @@ def dask_executor(scheduler: str) -> Iterator[tuple[Executor, int]]:
         raise RuntimeError(
             'the Dask scheduler needs the cluster extra: pip install "rockslice-gui[cluster]"'
         ) from error
+    import dask
+
     address, count = parse_scheduler(scheduler)
+    # pure=False: a group's key need not hash its thousands of joints (4 s of 7 at 20,000 blocks);
+    # on a local cluster the workers' statistical profiler, sampling every 10 ms, is not wanted.
     if count is not None:
         with (
+            dask.config.set({"distributed.worker.profile.enabled": False}),
             LocalCluster(
                 n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None
             ) as local,
             Client(local) as client,
         ):
-            yield client.get_executor(), count
+            client.run(_load_engine)
+            yield client.get_executor(pure=False), count
         return
     with Client(address) as client:
+        client.run(_load_engine)
         workers = max(1, len(client.scheduler_info().get("workers", {})))
-        yield client.get_executor(), workers
+        yield client.get_executor(pure=False), workers
