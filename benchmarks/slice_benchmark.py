@@ -1,7 +1,7 @@
 """Slicing speed on the paper's scaling input (Table 3, Fig. 20): a table, a fitted exponent, a plot.
 
     python benchmarks/slice_benchmark.py [--repeats 3] [--blocks 500 1000 2000 5000 10000 20000]
-        [--with-100k] [--out docs/speed]
+        [--with-100k] [--out docs/speed] [--update] [--only TEXT ...]
 
 The Table 3 sample's joints (three near-orthogonal sets of square joints, Poisson centres in a
 100 m box, introduced alternately) at densities scaled to give about the requested number of
@@ -15,9 +15,11 @@ slicing time the command line reports (``SliceResult.seconds``; starting worker 
 it, importing the engine is not), ``peak MB`` the process's peak resident memory and, with
 workers, each worker's (``in all``: the process plus every worker at the largest one's peak).
 
-The table goes to ``OUT.md`` and the log-log plot (time against blocks, like the paper's
-Fig. 20) to ``OUT.png``; the exponent is fitted to the 1-worker batched runs with spheres from
-1,000 blocks on. Timings are this machine's and noisy when it is shared: the load average is
+The table goes to ``OUT.md`` (the rows also to ``OUT.json``; ``--update`` keeps its rows but
+those measured again, ``--only "spheres on"`` runs only the runs so labelled) and the log-log
+plot (time against blocks, like the paper's Fig. 20) to ``OUT.png``; the exponent is fitted to
+the 1-worker batched runs with spheres from 1,000 blocks on. Timings are this machine's and
+noisy when it is shared: the load average is
 printed with every row, and the tests never assert a time.
 """
 
@@ -38,6 +40,9 @@ SAMPLE = Path(__file__).resolve().parents[1] / "samples" / "table3-box.rockslice
 # Blocks against the sample's density scale, fitted to runs of this engine: persistent blocks
 # grow as the cube of the density (3 sets of planes), non-persistent ones as its power 1.48.
 CALIBRATION = {"persistent": (18_606, 0.078, 3.0), "non-persistent": (2_916, 1.0, 1.48)}
+# The engine before the batches, one worker, on the same input (issue 8's table): drawn for
+# comparison.
+PREVIOUS = {"persistent": [(18_606, 31.9), (100_000, 180.0)], "non-persistent": [(2_916, 7.0)]}
 
 
 def density_scale(mode: str, blocks: int) -> float:
@@ -164,7 +169,7 @@ def plot(rows: list[dict], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    figure, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
+    figure, axes = plt.subplots(1, 2, figsize=(11, 5.4), sharey=True)
     for axis, mode, title in zip(
         axes, ("persistent", "non-persistent"), ("(a) persistent", "(b) non-persistent"), strict=True
     ):
@@ -176,14 +181,19 @@ def plot(rows: list[dict], path: Path) -> None:
             points.sort()
             style = "o-" if len(points) > 1 else "s"
             axis.loglog([p[0] for p in points], [p[1] for p in points], style, label=name, markersize=4)
+        previous = PREVIOUS[mode]
+        axis.loglog(*zip(*previous, strict=True), "kx", label="previous engine (HiGHS per LP), 1 worker")
         exponent = fitted_exponent(rows, mode)
         axis.set_title(f"{title}" + (f": time ∝ blocks^{exponent:.2f}" if exponent else ""))
         axis.set_xlabel("blocks")
         axis.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("slicing time, s (median)")
-    axes[1].legend(fontsize=7, loc="upper left")
+    legend = {}
+    for axis in axes:
+        legend.update(zip(*reversed(axis.get_legend_handles_labels()), strict=True))
+    figure.legend(legend.values(), legend.keys(), loc="lower center", ncol=4, fontsize=8, frameon=False)
     figure.suptitle("Table 3 joints at scaled densities (the paper's Fig. 20), this 2-core machine")
-    figure.tight_layout()
+    figure.tight_layout(rect=(0, 0.1, 1, 1))
     figure.savefig(path, dpi=120)
 
 
@@ -197,14 +207,23 @@ def main() -> None:
     parser.add_argument("--highs-limit", type=int, default=5_000)
     parser.add_argument("--scipy-limit", type=int, default=1_000)
     parser.add_argument("--out", type=Path, default=Path("docs/speed"))
+    parser.add_argument(
+        "--update", action="store_true", help="keep OUT.json's rows but those re-measured now"
+    )
+    parser.add_argument(
+        "--only", nargs="+", metavar="TEXT", help="only the runs whose label has one of these"
+    )
     args = parser.parse_args()
     if args.case:
         print(json.dumps(run_case(json.loads(args.case))))
         return
-    rows = []
+    rows = json.loads(args.out.with_suffix(".json").read_text()) if args.update else []
     for case in cases(args):
+        if args.only and not any(text in label(case) for text in args.only):
+            continue
         row = measure(case, args.repeats)
-        rows.append(row)
+        same = (row["mode"], label(row), row["target"])
+        rows = [old for old in rows if (old["mode"], label(old), old["target"]) != same] + [row]
         print(table([row]).splitlines()[-1], flush=True)
     rows.sort(key=lambda row: (row["mode"] != "persistent", label(row), row["target"]))
     args.out.parent.mkdir(parents=True, exist_ok=True)
