@@ -173,7 +173,6 @@ class _Batch:
         self.status = np.zeros(count, dtype=np.int64)
         self.condition = np.zeros(count)
         self.violation = np.zeros(count)
-        self.multiplier = np.zeros(count)
 
     def solve(self, normals: np.ndarray, offsets: np.ndarray, monitor: SliceMonitor) -> None:
         """Solve the batch, ``CHECK_EVERY`` LPs a call, looking at the cancel flag between calls."""
@@ -184,7 +183,7 @@ class _Batch:
             lpkernel.solve_batch(
                 normals, offsets, off, self.lo, self.hi, self.slack, self.has_plane, self.planes,
                 self.plane_offsets, self.costs, self.starts, first, min(count, first + CHECK_EVERY),
-                self.points, self.status, self.condition, self.violation, self.multiplier,
+                self.points, self.status, self.condition, self.violation,
             )  # fmt: skip
 
     @property

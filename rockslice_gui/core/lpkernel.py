@@ -16,8 +16,8 @@ linearly independent active rows; the step is the steepest descent of ``c`` proj
 null space, the ratio test finds the first row it meets, and when ``c`` lies in the span of the
 working set the row with the most negative multiplier leaves (Bland's smallest-index rule once
 steps stall, against cycling). The final vertex is recomputed from its active rows, and the
-condition of that basis, the largest row violation and the smallest multiplier are returned, so
-that the caller (``batch``) can tell a trustworthy answer from one HiGHS must confirm.
+condition of that basis and the largest row violation are returned, so that the caller
+(``batch``) can tell a trustworthy answer from one HiGHS must confirm.
 
 Numba compiles this once per machine and caches the machine code beside the module
 (``cache=True``): the first slice on a fresh install pays a few seconds, later ones load it.
@@ -127,7 +127,7 @@ def _solve_square(matrix, rhs, n, out):
 def _solve_one(normals, offsets, off, lo, hi, slack, has_plane, plane, plane_offset, cost, start, y):
     """One LP (see the module docstring); ``y`` holds the start on entry and the answer on exit.
 
-    Returns (status, condition of the final basis, largest row violation, smallest multiplier).
+    Returns (status, condition of the final basis, largest row violation).
     """
     d = normals.shape[1]
     n = d + 1 if slack else d
@@ -158,7 +158,7 @@ def _solve_one(normals, offsets, off, lo, hi, slack, has_plane, plane, plane_off
             for k in range(d):
                 value += normals[i, k] * y[k]
             if value > _START:
-                return NO_START, np.inf, value, 0.0
+                return NO_START, np.inf, value
     working = np.empty(n, dtype=np.int64)  # row indices; -1 is the plane
     rows = np.zeros((n, n))
     q = np.zeros((n, n))
@@ -175,7 +175,6 @@ def _solve_one(normals, offsets, off, lo, hi, slack, has_plane, plane, plane_off
     stalled = 0
     limit = 20 + 4 * (hi - lo)
     status = ITERATION_LIMIT
-    smallest = 0.0
     for _ in range(limit):
         if not _orthonormal(rows, count, q, r):
             status = ITERATION_LIMIT
@@ -250,8 +249,6 @@ def _solve_one(normals, offsets, off, lo, hi, slack, has_plane, plane, plane_off
                 leave, smallest = j, multiplier[j]
         if count == 0 or smallest >= -_MULTIPLIER:
             status = OPTIMAL
-            if count == 0:
-                smallest = 0.0
             break
         for j in range(leave, count - 1):
             working[j] = working[j + 1]
@@ -289,13 +286,13 @@ def _solve_one(normals, offsets, off, lo, hi, slack, has_plane, plane, plane_off
         for k in range(d):
             activity += plane[k] * y[k]
         violation = max(violation, abs(activity))
-    return status, condition, violation, smallest
+    return status, condition, violation
 
 
 @njit(cache=True)
 def solve_batch(
     normals, offsets, off, lo, hi, slack, has_plane, planes, plane_offsets, costs, starts, first, last,
-    points, status, condition, violation, multiplier,
+    points, status, condition, violation,
 ):  # fmt: skip
     """Solve LP ``j`` for ``first <= j < last``: rows ``lo[j]..hi[j]-1`` of ``normals``/``offsets``
     but those ``off``, the slack column if ``slack[j]``, the plane ``planes[j] . x =
@@ -306,7 +303,7 @@ def solve_batch(
             normals, offsets, off, lo[j], hi[j], slack[j], has_plane[j], planes[j],
             plane_offsets[j], costs[j], starts[j], points[j],
         )  # fmt: skip
-        status[j], condition[j], violation[j], multiplier[j] = result
+        status[j], condition[j], violation[j] = result
 
 
 SETTLED_BY_LP = 0
@@ -382,7 +379,7 @@ def redundancy_batch(
                 off[i] = True
                 for k in range(d):
                     cost[k] = -normals[i, k]
-                status, condition, violation, _ = _solve_one(
+                status, condition, violation = _solve_one(
                     normals, offsets, off, lo[b], hi[b], False, False, plane, 0.0, cost, start, y
                 )
                 reach = 0.0
@@ -413,7 +410,6 @@ def _load() -> None:
     solve_batch(
         normals, offsets, off, one, four, np.ones(1, dtype=bool), np.zeros(1, dtype=bool), np.zeros((1, 2)),
         np.zeros(1), width.copy(), width.copy(), 0, 1, width.copy(), one.copy(), np.zeros(1), np.zeros(1),
-        np.zeros(1),
     )  # fmt: skip
     settled = np.zeros(4, dtype=np.int8)
     centre = np.zeros((1, 2))
