@@ -114,3 +114,20 @@ def test_workers_and_a_dask_cluster_write_the_same_blocks_file(tmp_path):
     assert _blocks_file(tmp_path, "two", "--workers", "2") == one
     assert _blocks_file(tmp_path, "three", "--workers", "3") == one
     assert _blocks_file(tmp_path, "dask", "--scheduler", "local:2") == one
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (["--lp-backend", "glpk"], '--lp-backend: "glpk" is not one of batched, highs, scipy'),
+        (["--scheduler", "local:0"], '--scheduler: "local:0" needs a whole number of workers of at least 1'),
+        (
+            ["--scheduler", "local:2", "--workers", "2"],
+            '--scheduler: "local:2" cannot be combined with --workers',
+        ),
+    ],
+)
+def test_bad_backend_or_scheduler_is_one_line_and_exit_2(options, message, capsys):
+    assert main(["slice", SAMPLE, *options]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"rockslice: {message}") and "\n" not in err
