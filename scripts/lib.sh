@@ -88,5 +88,9 @@ install_package() {
     fi
     say "installing rockslice-gui${1:+[$1]} into $VENV"
     "$VENV/bin/python" -m pip install --quiet --editable "$REPO_ROOT${1:+[$1]}"
+    # numba compiles the LP kernels on first use and caches them: pay that here, not in the window
+    say "compiling the LP kernels (once per installation)"
+    "$VENV/bin/rockslice" slice "$REPO_ROOT/samples/classroom-3d.rockslice.json" --mode min-size --min-size 1 \
+        >/dev/null
     _wanted >"$(_stamp "$1")"
 }

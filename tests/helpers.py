@@ -17,6 +17,30 @@ from rockslice_gui.core.steplog import JointStep
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
 
+def fingerprint(result: SliceResult) -> tuple:
+    """Everything a run decided and recorded, bit for bit: blocks, step log and LP count."""
+    blocks = [
+        (
+            b.id,
+            b.parent,
+            b.born,
+            b.died,
+            b.boundary,
+            b.removed,
+            b.cluster,
+            b.faces.normals.tobytes(),
+            b.faces.offsets.tobytes(),
+            b.faces.joints.tobytes(),
+            None if b.redundant is None else b.redundant.tobytes(),
+            b.chebyshev_centre.tobytes() if b.chebyshev_centre is not None else None,
+            b.inscribed_radius,
+            b.sphere_radius,
+        )
+        for b in result.blocks
+    ]
+    return blocks, result.steps, result.lp_solves
+
+
 def volume(block: Block, result: SliceResult) -> float:
     """Volume (area in 2-D) of a finished block, from its vertices."""
     return geometry_of(block, result.tolerances).volume

@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 import pyvista as pv
 
-from rockslice_gui.core.block import Block, Faces, box_faces
-from rockslice_gui.core.geometry import BlockGeometry, block_geometry
+from rockslice_gui.core.block import Faces, box_faces
+from rockslice_gui.core.geometry import BlockGeometry, block_geometry, geometry_of
 from rockslice_gui.core.joint import FaceKind, Joint, joint_2d, joint_3d
+from rockslice_gui.core.slicer import SliceSettings, slice_blocks
 from rockslice_gui.viz import block_mesh, blocks_grid, faces_polydata, joint_polydata, write_vtk
 
 TOL = 1e-9
@@ -222,11 +223,8 @@ def test_joints_carry_their_set_and_kind_as_text() -> None:
 def test_faces_of_a_cut_block_name_their_block_joint_and_set() -> None:
     cube = box_faces(np.zeros(3), np.ones(3))
     joint = joint_3d(0.0, 0.0, [0.5, 0.5, 0.25], index=7, joint_set=0)
-    blocks = []
-    for number, sign in enumerate((1.0, -1.0)):
-        faces = cube.with_joint_face(joint, sign)
-        inside = np.array([0.5, 0.5, 0.125 if sign > 0 else 0.625])
-        blocks.append((Block(id=number + 1, faces=faces), block_geometry(faces, inside, TOL)))
+    result = slice_blocks(cube, [joint], SliceSettings(mode="persistent"))
+    blocks = [(block, geometry_of(block, result.tolerances)) for block in result.final_blocks()]
     mesh = faces_polydata(blocks, [joint], {0: "bedding"})
     assert mesh.cell_data["block"].tolist() == [1, 2]  # the domain's faces are left out
     assert mesh.cell_data["joint"].tolist() == [7, 7]

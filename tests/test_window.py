@@ -204,28 +204,17 @@ def test_a_long_slice_can_be_cancelled_keeping_the_old_result_and_the_window_res
     window = open_window("classroom-3d")
     session = window.session
     old = session.result
-    ticks: list[float] = []
+    for name, dip, direction in (("flat", 0, 0), ("north", 90, 0), ("east", 90, 90)):
+        spaced = {"method": "spacing", "spacing": 0.2}  # 50 planes a set: 51**3 blocks, past max_blocks
+        entry = {"name": name, "dip": dip, "dip_direction": direction, "placement": spaced}
+        session.edit(edits.add_joint_set(session.document, entry))
+    session.edit(edits.set_setting(session.document, "mode", "persistent"))
+    qtbot.waitUntil(lambda: session.last_progress is not None, timeout=30000)
+    ticks: list[float] = []  # while the slice runs, a 20 ms timer must keep firing
     timer = QTimer()
     timer.timeout.connect(lambda: ticks.append(time.monotonic()))
     timer.start(20)
-    dense = {
-        "name": "dense",
-        "dip": 0,
-        "dip_direction": 0,
-        "placement": {"method": "spacing", "spacing": 0.25},
-    }
-    steep = {
-        "name": "steep",
-        "dip": 90,
-        "dip_direction": 0,
-        "placement": {"method": "spacing", "spacing": 0.25},
-    }
-    session.edit(edits.add_joint_set(session.document, dense))
-    session.edit(edits.add_joint_set(session.document, steep))
-    session.edit(edits.set_setting(session.document, "mode", "persistent"))
-    qtbot.waitUntil(
-        lambda: session.last_progress is not None and session.last_progress.step >= 20, timeout=30000
-    )
+    qtbot.waitUntil(lambda: session.last_progress.blocks >= 20000, timeout=30000)
     assert session.busy and window.status.cancel.isEnabled()
     assert window.status.progress.text.startswith("joint ")
     started = time.monotonic()
@@ -236,7 +225,7 @@ def test_a_long_slice_can_be_cancelled_keeping_the_old_result_and_the_window_res
     assert session.result is old and len(session.result.final_blocks()) == 21
     assert not window.status.cancel.isEnabled() and window.status.progress.text == ""
     assert session.stale and "Slicing cancelled" in window.statusBar().currentMessage()
-    assert [s["name"] for s in session.document.tree["joint_sets"]] == ["dense", "steep"]
+    assert [s["name"] for s in session.document.tree["joint_sets"]] == ["flat", "north", "east"]
     gaps = np.diff(ticks)
     assert len(ticks) >= 5 and np.max(gaps) < 0.5, f"the GUI thread stalled for {np.max(gaps):.2f} s"
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from concurrent.futures import Executor
 from dataclasses import replace
 
 import numpy as np
@@ -111,6 +112,7 @@ def slice_ending_at_earlier_sets(
     monitor: SliceMonitor = UNWATCHED,
     previous: SliceResult | None = None,
     kept: int = 0,
+    executor: Executor | None = None,
 ) -> SliceResult:
     """Slice ``domain`` by ``joints`` in the given order, each non-persistent joint held to the
     block of the older sets that holds its centre (the module docstring).
@@ -131,12 +133,20 @@ def slice_ending_at_earlier_sets(
             pass  # the blocks the older sets left are the previous run's: hold this set by them
         elif result is None:
             result = slice_blocks(
-                domain, joints, settings, stop_after=start, workers=workers, monitor=monitor
+                domain,
+                joints,
+                settings,
+                stop_after=start,
+                workers=workers,
+                monitor=monitor,
+                executor=executor,
             )
         else:
             result = resume_slice(result, done, joints, stop_after=start, monitor=monitor)
         if result.stopped:
-            result = slice_blocks(domain, joints, settings, excavations, workers=workers, monitor=monitor)
+            result = slice_blocks(
+                domain, joints, settings, excavations, workers=workers, monitor=monitor, executor=executor
+            )
             break
         done = max(done, start)
         compartments = result.alive_after(start)
@@ -147,7 +157,9 @@ def slice_ending_at_earlier_sets(
                 joints[position] = held_to_compartment(joint, _compartment(compartments, joint.centre).faces)
     else:
         if result is None:
-            result = slice_blocks(domain, joints, settings, excavations, workers=workers, monitor=monitor)
+            result = slice_blocks(
+                domain, joints, settings, excavations, workers=workers, monitor=monitor, executor=executor
+            )
         else:
             result = resume_slice(result, done, joints, excavations, monitor=monitor)
     return replace(result, seconds=time.perf_counter() - started)

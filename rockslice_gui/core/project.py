@@ -356,16 +356,24 @@ def run_project(
     overrides: dict[str, Any] | None = None,
     workers: int = 1,
     monitor: SliceMonitor = UNWATCHED,
+    scheduler: str | None = None,
 ) -> SliceResult:
     """Slice the project's domain by its joints, in the order its sequence gives.
 
     With ``end_at_earlier_sets`` each non-persistent joint ends against the sets older than its
-    own (``genesis``). ``workers > 1`` slices independent lineages in that many processes (same
-    result). ``monitor`` hears of every joint step and may cancel the run (``progress``).
+    own (``genesis``). ``workers > 1`` slices independent lineages in that many processes,
+    ``scheduler`` (``local:N`` or an address) on a Dask cluster's workers (``cluster``); the
+    result is the same. ``monitor`` hears of every joint step and may cancel the run (``progress``).
     """
     if overrides:
         project = with_settings(project, overrides)
     joints = order_joints(project.joints, project.sequence)
     domain = box_faces(project.domain_lower, project.domain_upper)
     run = slice_ending_at_earlier_sets if project.end_at_earlier_sets else slice_blocks
-    return run(domain, joints, project.settings, project.excavations, workers=workers, monitor=monitor)
+    arguments = (domain, joints, project.settings, project.excavations)
+    if scheduler is not None:
+        from .cluster import dask_executor
+
+        with dask_executor(scheduler) as (executor, count):
+            return run(*arguments, workers=count, monitor=monitor, executor=executor)
+    return run(*arguments, workers=workers, monitor=monitor)

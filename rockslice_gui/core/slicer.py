@@ -11,16 +11,18 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from concurrent.futures import Executor
 
 import numpy as np
 
-from .block import Block, Faces
+from .block import Faces
 from .joint import Joint, shared_prefix
 from .lp import LPSolver
 from .parallel import slice_in_parallel
 from .progress import UNWATCHED, Progress, SliceMonitor
 from .result import SliceResult
 from .settings import SliceSettings
+from .store import BlockStore
 from .subdivision import Slicer, slice_sequentially
 from .tolerance import Tolerances
 
@@ -36,18 +38,20 @@ def _complete(
     started: float,
     workers: int,
     domain_lps: int,
+    executor: Executor | None = None,
 ) -> SliceResult:
     """Introduce the joints from ``first_step`` on, finish, and gather the result."""
     last = len(joints) if stop_after is None else min(stop_after, len(joints))
-    if workers > 1:
-        measured_lps = slice_in_parallel(slicer, joints, first_step, last, workers, final=stop_after is None)
+    if workers > 1 or executor is not None:
+        final = stop_after is None
+        measured_lps = slice_in_parallel(slicer, joints, first_step, last, workers, final, executor)
     else:
         slice_sequentially(slicer, joints, first_step, last)
         before = slicer.lp.solves
         if stop_after is None:
             done = slicer.steps[-1].step if slicer.steps else 0
             slicer.monitor.step_done(
-                Progress(done, len(joints), len(slicer.alive.blocks), slicer.lp.solves, phase="final")
+                Progress(done, len(joints), slicer.alive_count, slicer.lp.solves, phase="final")
             )
             slicer.measure_final()
         measured_lps = slicer.lp.solves - before
@@ -79,22 +83,28 @@ def slice_blocks(
     stop_after: int | None = None,
     workers: int = 1,
     monitor: SliceMonitor = UNWATCHED,
+    executor: Executor | None = None,
 ) -> SliceResult:
     """Slice the convex ``domain`` by ``joints``, introduced in the given order.
 
     ``stop_after=k`` introduces only the first k joints and skips the final passes, so the
     result's blocks are exactly those alive after step k of a full run. ``workers > 1`` slices
-    independent lineages in that many processes; the result is the same, block for block.
+    independent lineages in that many processes, or in that many groups on ``executor`` (anything
+    with ``concurrent.futures``' ``map``: a Dask cluster's, ``cluster.dask_executor``); the
+    result is the same, block for block. ``settings.lp_backend`` says who solves the LPs.
     ``monitor`` hears of every step and may cancel the run (raising ``progress.Cancelled``).
     """
     started = time.perf_counter()
     if tolerances is None:
         lower, upper = _box_of(domain)
         tolerances = Tolerances.for_domain(lower, upper)
-    slicer = Slicer(settings, tolerances, [Block(id=0, faces=domain)], [], next_id=1, monitor=monitor)
+    store = BlockStore(domain, joints)
+    count = len(domain)
+    store.add_blocks(np.arange(count, dtype=np.int32), np.array([count]), 0, -1, 0, False)  # block 0
+    slicer = Slicer(settings, tolerances, store, [], monitor=monitor)
     if settings.needs_child_measures:
         slicer.measure_domain()
-    return _complete(slicer, joints, 1, excavations, stop_after, started, workers, slicer.lp.solves)
+    return _complete(slicer, joints, 1, excavations, stop_after, started, workers, slicer.lp.solves, executor)
 
 
 def resume_slice(
@@ -117,14 +127,14 @@ def resume_slice(
         raise ValueError(
             f"cannot resume from step {step}: the previous run introduced {previous.joint_steps}"
         )
-    kept = [b.revived() if b.alive_after(step) else b for b in previous.blocks if b.born <= step]
+    old = previous.blocks.store
+    store = old.copy(int(np.count_nonzero(old.born[: old.size] <= step)))  # ids are in birth order
+    store.set_joints(joints)
+    revived = store.alive_after(step)
+    store.died[revived], store.removed[revived], store.cluster[revived] = -1, False, -1
+    store.has_redundant[revived] = False
     slicer = Slicer(
-        previous.settings,
-        previous.tolerances,
-        kept,
-        list(previous.steps[:step]),
-        next_id=len(kept),
-        monitor=monitor,
+        previous.settings, previous.tolerances, store, list(previous.steps[:step]), monitor=monitor
     )
     domain_lps = 2 * previous.dimension + 1 if previous.settings.needs_child_measures else 0  # Eq. 18, Eq. 17
     return _complete(slicer, joints, step + 1, excavations, stop_after, started, 1, domain_lps)
