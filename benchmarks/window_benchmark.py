@@ -7,6 +7,8 @@ Prints a table of medians:
 * **frame**: the 3-D view redrawing the Table 3 sample (about 2,500 blocks): the blocks' mesh for
   the step, its colours, and one render (``BlockView3D.refresh``); the render alone; and the 2-D
   view painting Kim's section and the Vajont slope;
+* **stepping**: a step forward without animation on Table 3 and on Hudson (the view draws the
+  step's blocks and marks); **cancel**: how soon a long slice stops after Cancel;
 * **pole drag on Hudson**: a set's mean pole dragged across the stereonet at 60 mouse moves a
   second for a few seconds, as a lecturer would; how many re-sliced pictures reach the screen
   per second, and how long the last one takes to arrive after the mouse stops.
@@ -27,6 +29,7 @@ from rockslice_gui.app.main import application, wait_for_slicing
 from rockslice_gui.app.mainwindow import MainWindow
 from rockslice_gui.app.session import Session
 from rockslice_gui.bundled import bundled_folder
+from rockslice_gui.core import edits
 from rockslice_gui.core.document import ProjectDocument
 from rockslice_gui.core.stereonet import pole_xy
 
@@ -80,6 +83,48 @@ def frames(repeats: int) -> list[tuple[str, str]]:
         )
         window.close_discarding()
     return rows
+
+
+def stepping(repeats: int) -> list[tuple[str, str]]:
+    """A step forward without animation: the player moves, the view draws the step and its marks."""
+    rows = []
+    for sample in ("table3-box", "hudson-limestone-3d"):
+        window = _window(sample)
+        player = window.player
+        player.set_animate(False)
+        steps = window.session.result.last_step
+        player.go_to(steps // 3)
+
+        def forward(player=player) -> None:
+            player.forward()
+            QCoreApplication.processEvents()
+
+        rows.append(
+            (
+                f"step forward, {sample} ({steps:,} steps), no animation",
+                f"{_median_ms(forward, repeats):.1f} ms",
+            )
+        )
+        window.close_discarding()
+    return rows
+
+
+def cancelling() -> list[tuple[str, str]]:
+    """Cancel clicked while Table 3 slices in persistent mode (minutes, 100,000 blocks): how soon
+    the worker stops and the window is idle again."""
+    window = _window("table3-box")
+    session = window.session
+    session.edit(edits.set_setting(session.document, "mode", "persistent"))
+    while session.last_progress is None or session.last_progress.blocks < 10000:
+        QCoreApplication.processEvents()
+        time.sleep(0.01)
+    clicked = time.perf_counter()
+    QTest.mouseClick(window.status.cancel, Qt.MouseButton.LeftButton)
+    while session.busy:
+        QCoreApplication.processEvents()
+    stopped = time.perf_counter()
+    window.close_discarding()
+    return [("cancel a long slice (Table 3, persistent): until idle", f"{1000 * (stopped - clicked):.0f} ms")]
 
 
 def pole_drag(seconds: float) -> list[tuple[str, str]]:
@@ -140,7 +185,7 @@ def main() -> None:
     parser.add_argument("--drag-seconds", type=float, default=5.0, help="how long the drag lasts")
     args = parser.parse_args()
     application()
-    rows = frames(args.repeats) + pole_drag(args.drag_seconds)
+    rows = frames(args.repeats) + stepping(args.repeats) + cancelling() + pole_drag(args.drag_seconds)
     width = max(len(name) for name, _ in rows)
     print(f"{'measure':<{width}}  median")
     print(f"{'-' * width}  ------")

@@ -22,7 +22,9 @@ from ..bundled import explain, glossary, resource
 from ..ui.block_info import BlockInfo
 from ..ui.modebar import ModeBar
 from ..ui.panels import JointSetsPanel, JointsPanel
+from ..ui.player import StepPlayer
 from ..ui.slicestatus import SliceStatus, SlicingBanner
+from ..ui.stepbar import StepBar
 from ..ui.stereonet_panel import StereonetPanel
 from ..ui.view2d import SectionView
 from ..ui.view_options import ViewOptions
@@ -61,9 +63,10 @@ class MainWindow(QMainWindow):
 
     # ---- layout ------------------------------------------------------------------------------
     def _build_views(self) -> None:
+        self.player = StepPlayer(self.session, self)
         self.view_bar = ViewBar(self.options, self)
         self.view_bar.standard_view.connect(self._standard_view)
-        self.section_view = SectionView(self.session, self.options)
+        self.section_view = SectionView(self.session, self.options, self.player)
         self.block_view = None  # the 3-D view, made when a 3-D project is first shown
         self.views = QStackedWidget()
         self.views.addWidget(self.section_view)
@@ -73,6 +76,9 @@ class MainWindow(QMainWindow):
         layout.setSpacing(0)
         layout.addWidget(self.view_bar)
         layout.addWidget(self.views, 1)
+        self.step_bar = StepBar(self.session, self.player, centre)
+        layout.addWidget(self.step_bar)
+        self.step_bar.add_shortcuts(centre, self)
         self.setCentralWidget(centre)
         self.banner = SlicingBanner(self.session, self.views)
 
@@ -152,6 +158,24 @@ class MainWindow(QMainWindow):
         slice_menu.addSeparator()
         slice_menu.addActions([self.reslice_action, self.cancel_action])
         view_menu = bar.addMenu("&View")
+        for text, option, tip in (
+            (
+                "Step &marks",
+                "show_marks",
+                "Outline the blocks the step's joint cut, tested and refused; fade the culled",
+            ),
+            (
+                "&Bounding spheres (Fig. 18)",
+                "show_spheres",
+                "The bounding spheres of the blocks the joint was tested on",
+            ),
+        ):
+            toggle = view_menu.addAction(text)
+            toggle.setCheckable(True)
+            toggle.setChecked(getattr(self.options, option))
+            toggle.setStatusTip(tip)
+            toggle.toggled.connect(lambda on, name=option: self.options.set(**{name: on}))
+        view_menu.addSeparator()
         for dock in (self.sets_dock, self.joints_dock, self.stereonet_dock, self.block_dock):
             view_menu.addAction(dock.toggleViewAction())
         help_menu = bar.addMenu("&Help")
@@ -164,7 +188,7 @@ class MainWindow(QMainWindow):
         if dimension == 3 and self.block_view is None:
             from ..ui.view3d import BlockView3D  # VTK starts only when a 3-D project is shown
 
-            self.block_view = BlockView3D(self.session, self.options)
+            self.block_view = BlockView3D(self.session, self.options, self.player)
             self.views.addWidget(self.block_view)
         self.views.setCurrentWidget(self.block_view if dimension == 3 else self.section_view)
         self.view_bar.show_for(dimension)

@@ -11,7 +11,7 @@ final redundancy pass (Eq. 8), when they apply.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from .joint import FaceKind, Joint
@@ -119,24 +119,27 @@ class StepStory:
     def refused_blocks(self) -> tuple[int, ...]:
         return tuple(refusal.block for refusal in self.refusals)
 
-    def _joint_words(self, names: Sequence[str], set_names: Sequence[str]) -> str:
+    def _joint_words(self, names: Sequence[str], set_names: Mapping[int, str | int]) -> str:
         joint = self.joint
         name = names[joint.index] if joint.index < len(names) else f"#{joint.index + 1}"
         where = []
-        if joint.joint_set is not None and joint.joint_set < len(set_names):
+        if joint.joint_set is not None and joint.joint_set in set_names:
             where.append(f"set {set_names[joint.joint_set]}")
         if "dip" in joint.orientation:
             where.append(
-                f"dip {joint.orientation['dip']:.0f} / dip direction {joint.orientation['dip_direction']:.0f}"
+                f"dip {round(joint.orientation['dip'])} / "
+                f"dip direction {round(joint.orientation['dip_direction']) % 360}"
             )
         else:
-            where.append(f"angle {joint.orientation['angle']:.0f}")
+            where.append(f"angle {round(joint.orientation['angle']) % 180}")
         if joint.kind != FaceKind.JOINT:
             where.append(joint.kind.label)
         return f"joint {name} ({', '.join(where)})"
 
-    def caption(self, names: Sequence[str] = (), set_names: Sequence[str] = ()) -> str:
-        """One line for the step bar: the step, the joint and what it did."""
+    def caption(self, names: Sequence[str] = (), set_names: Mapping[int, str | int] | None = None) -> str:
+        """One line for the step bar: the step, the joint and what it did. ``names`` name the joints
+        by index (``joint_names``), ``set_names`` the sets (``Project.set_labels``)."""
+        set_names = set_names or {}
         head = f"Step {self.step} / {self.last_step}"
         if self.kind == "domain":
             return f"{head} — the domain: one block, {self.faces} faces"
@@ -153,8 +156,9 @@ class StepStory:
             counts += f", refused {len(self.refusals)} ({', '.join(reasons)})"
         return f"{head} — {self._joint_words(names, set_names)}: {counts}"
 
-    def explanation(self, names: Sequence[str] = (), set_names: Sequence[str] = ()) -> str:
-        """The step in plain words, for students."""
+    def explanation(self, names: Sequence[str] = (), set_names: Mapping[int, str | int] | None = None) -> str:
+        """The step in plain words, for students (``names`` and ``set_names`` as for ``caption``)."""
+        set_names = set_names or {}
         if self.kind == "domain":
             return (
                 f"The rock mass starts as one convex block, the domain, stored only as its "

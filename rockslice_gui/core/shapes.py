@@ -13,8 +13,9 @@ from collections.abc import Iterable
 
 import numpy as np
 
-from .block import Block
+from .block import Block, Faces
 from .geometry import BlockGeometry, DegenerateBlockError, block_geometry, vertex_tolerance
+from .joint import Joint
 from .lp import LPSolver
 from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
 from .result import SliceResult
@@ -33,6 +34,7 @@ class BlockShapes:
         self.result = result
         self._geometry: dict[int, BlockGeometry | None] = {}
         self._solver: LPSolver | None = None
+        self._halves: dict[tuple[int, int], tuple[BlockGeometry | None, BlockGeometry | None]] = {}
         self.failed: set[int] = set()
 
     def geometry(self, block_id: int) -> BlockGeometry | None:
@@ -51,6 +53,17 @@ class BlockShapes:
                 monitor.check()
             self.geometry(block_id)
 
+    def halves(self, block_id: int, joint: Joint) -> tuple[BlockGeometry | None, BlockGeometry | None]:
+        """The two pieces ``joint``'s plane would cut the block into, as ``Cut.children`` orders
+        them (``n . x <= d`` first): what a refused cut would have made (section 2.6)."""
+        key = (block_id, joint.index)
+        if key not in self._halves:
+            faces = self.result.blocks[block_id].faces
+            self._halves[key] = tuple(
+                self._of_faces(faces.with_joint_face(joint, sign)) for sign in (1.0, -1.0)
+            )
+        return self._halves[key]
+
     def carried_into(self, result: SliceResult, kept: int) -> BlockShapes:
         """The shapes of ``result``, a run resumed from step ``kept`` of this one: every block born
         by then has the same faces, so its geometry is shared."""
@@ -61,24 +74,25 @@ class BlockShapes:
         shapes.failed = {b for b in self.failed if b in shapes._geometry}
         return shapes
 
-    def _interior_point(self, block: Block) -> tuple[np.ndarray | None, float]:
-        """A strictly interior point and its clearance: the Chebyshev centre and radius (Eq. 18)."""
-        if block.chebyshev_centre is not None and block.inscribed_radius and block.inscribed_radius > 0:
-            return block.chebyshev_centre, block.inscribed_radius
-        if self._solver is None:
-            self._solver = LPSolver(self.result.tolerances)
-        centre = self._solver.chebyshev(block.faces)  # Eq. 18
-        if not centre.optimal or not centre.objective > 0:
-            return None, 0.0
-        return centre.point, centre.objective
+    def _of_faces(
+        self, faces: Faces, centre: np.ndarray | None = None, radius: float = 0.0
+    ) -> BlockGeometry | None:
+        """The geometry of a block given as faces, from its Chebyshev centre (Eq. 18, solved by LP
+        unless given); ``None`` if it has no interior or Qhull cannot build it."""
+        if centre is None or not radius > 0:
+            if self._solver is None:
+                self._solver = LPSolver(self.result.tolerances)
+            chebyshev = self._solver.chebyshev(faces)
+            if not chebyshev.optimal or not chebyshev.objective > 0:
+                return None
+            centre, radius = chebyshev.point, chebyshev.objective
+        try:
+            return block_geometry(faces, centre, vertex_tolerance(self.result.tolerances, radius))
+        except (DegenerateBlockError, ValueError):
+            return None
 
     def _compute(self, block: Block) -> BlockGeometry | None:
-        point, radius = self._interior_point(block)
-        if point is None:
+        geometry = self._of_faces(block.faces, block.chebyshev_centre, block.inscribed_radius or 0.0)
+        if geometry is None:
             self.failed.add(block.id)
-            return None
-        try:
-            return block_geometry(block.faces, point, vertex_tolerance(self.result.tolerances, radius))
-        except (DegenerateBlockError, ValueError):
-            self.failed.add(block.id)
-            return None
+        return geometry

@@ -69,12 +69,12 @@ class JointSetsPanel(QWidget):
         self.description.setToolTip("What this project shows (its title and description)")
         buttons = QHBoxLayout()
         self.add = _button("Add", "Add a joint set (last in the genesis order)", self._add)
-        self.duplicate = _button("Duplicate", "A copy of the selected set, right after it", self._duplicate)
+        self.duplicate = _button("Copy", "Duplicate the selected set, right after it", self._duplicate)
         self.remove = _button("Remove", "Remove the selected set", self._remove)
         self.up = _button(
-            "Up", "Introduce the selected set earlier (section 2.5: the order matters)", self._up
+            "▲", "Move up: the set is introduced earlier (section 2.5: the order matters)", self._up
         )
-        self.down = _button("Down", "Introduce the selected set later", self._down)
+        self.down = _button("▼", "Move down: the set is introduced later", self._down)
         for button in (self.add, self.duplicate, self.remove, self.up, self.down):
             buttons.addWidget(button)
         buttons.addStretch(1)

@@ -28,8 +28,9 @@ class StereonetPanel(QWidget):
         self.net = StereonetWidget()
         options = QHBoxLayout()
         self.projection = QComboBox()
-        self.projection.addItem("equal-area (Schmidt)", "equal-area")
-        self.projection.addItem("equal-angle (Wulff)", "equal-angle")
+        self.projection.addItem("Schmidt", "equal-area")
+        self.projection.addItem("Wulff", "equal-angle")
+        self.projection.setToolTip("Equal-area (Schmidt) or equal-angle (Wulff) net, lower hemisphere")
         self.projection.currentIndexChanged.connect(
             lambda _: self.net.set_projection(self.projection.currentData())
         )
@@ -37,8 +38,9 @@ class StereonetPanel(QWidget):
         self.grid.toggled.connect(self.net.set_net_visible)
         self.contours = QComboBox()
         self.contours.addItem("no contours", "none")
-        self.contours.addItem("Kamb contours", "kamb")
-        self.contours.addItem("1 % contours", "1%")
+        self.contours.addItem("Kamb", "kamb")
+        self.contours.addItem("1 %", "1%")
+        self.contours.setToolTip("Density contours of the poles: Kamb (in σ) or the 1 % counting circle")
         self.contours.currentIndexChanged.connect(
             lambda _: self.net.set_contours(self.contours.currentData())
         )

@@ -1,9 +1,15 @@
-"""The 2-D view: a section's blocks after the session's step, painted with QPainter.
+"""The 2-D view: a section's blocks at the step player's step, painted with QPainter.
 
 x to the right, y up (DESIGN.md section 3). Blocks are drawn in world coordinates through one
-transform with cosmetic pens, so lines stay one crisp pixel wide at any zoom. The wheel zooms
-about the cursor, dragging pans, a click picks a block, double-click fits the domain again.
-Construction faces are red dots (Fig. 24), boundary blocks grey, joints in their set's colour.
+transform with cosmetic pens, so lines stay crisp at any zoom. The wheel zooms about the cursor,
+dragging pans, a click picks a block, double-click fits the domain again. Construction faces are
+red dots (Fig. 24), boundary blocks grey, joints in their set's colour.
+
+At a joint step the step's joint is drawn (its segment, or its line across the domain when
+persistent) and the blocks are marked (``viz.frame``): the children of its cuts outlined orange,
+the blocks it was tested against and missed blue, refused cuts red with their reason, the blocks
+its bounding volumes ruled out faded; optionally their bounding circles (Fig. 18). Between steps
+the view draws the player's animation frames.
 """
 
 from __future__ import annotations
@@ -13,16 +19,18 @@ from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QPainter, QPen, QPolygonF, QTransform
 from PySide6.QtWidgets import QWidget
 
+from ..core.geometry import BlockGeometry
 from ..core.joint import FaceKind
-from ..viz.colours import hex_rgb, viridis
+from ..core.replay import REFUSAL_WORDS
+from ..viz.colours import MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, viridis
+from ..viz.frame import Frame, bounding_sphere
 from ..viz.meshes import drawn_joints, joint_segments_2d
-from ..viz.scene import Moment
 from .view_options import ViewOptions
 
 __all__ = ["SectionView"]
 
 _MARGIN = 36
-_SELECTED = QColor("#e6007e")
+_SELECTED = QColor(MARKS["selected"])
 _CONSTRUCTION = QColor("#d62728")
 
 
@@ -30,16 +38,24 @@ def _qcolour(rgb: np.ndarray) -> QColor:
     return QColor(int(rgb[0]), int(rgb[1]), int(rgb[2]))
 
 
+def _polygon_of(geometry: BlockGeometry, offset: np.ndarray | None = None) -> QPolygonF:
+    corners = geometry.vertices[list(geometry.polygon)]
+    if offset is not None:
+        corners = corners + offset[:2]
+    return QPolygonF([QPointF(float(x), float(y)) for x, y in corners])
+
+
 class SectionView(QWidget):
-    """The session's blocks at its current step, in a 2-D section."""
+    """The session's blocks at the player's step, in a 2-D section."""
 
     rendered = Signal()
 
-    def __init__(self, session, options: ViewOptions, parent: QWidget | None = None) -> None:
+    def __init__(self, session, options: ViewOptions, player=None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.session = session
         self.options = options
-        self.moment: Moment | None = None
+        self.player = player
+        self.frame: Frame | None = None
         self._zoom = 1.0
         self._pan = QPointF(0.0, 0.0)
         self._press: QPointF | None = None
@@ -47,13 +63,19 @@ class SectionView(QWidget):
         self._polygons: dict[int, QPolygonF] = {}
         self.setMinimumSize(320, 240)
         self.setMouseTracking(True)
-        self.setAutoFillBackground(True)
-        self.setBackgroundRole(self.backgroundRole())
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         session.outcome_changed.connect(self._new_outcome)
         session.step_changed.connect(lambda _: self.refresh())
         session.selection_changed.connect(self.update)
         session.document_replaced.connect(self.fit)
         options.changed.connect(self.refresh)
+        if player is not None:
+            player.frame_changed.connect(self.refresh)
+
+    @property
+    def moment(self):
+        """The blocks drawn (``viz.scene.Moment``), or ``None``."""
+        return None if self.frame is None else self.frame.moment
 
     # ---- state -----------------------------------------------------------------------------
     def _new_outcome(self) -> None:
@@ -63,9 +85,17 @@ class SectionView(QWidget):
     def refresh(self) -> None:
         session = self.session
         if session.result is None or session.shapes is None or session.result.dimension != 2:
-            self.moment = None
+            self.frame = None
         else:
-            self.moment = Moment.of(session.result, session.shapes, session.step, self.options.colour_by)
+            transition = None if self.player is None else self.player.transition
+            self.frame = Frame.of(
+                session.result,
+                session.shapes,
+                session.step,
+                self.options.colour_by,
+                transition,
+                self.options.show_marks,
+            )
         self.update()
 
     def fit(self) -> None:
@@ -76,9 +106,7 @@ class SectionView(QWidget):
 
     def _polygon(self, block_id: int) -> QPolygonF:
         if block_id not in self._polygons:
-            geometry = self.session.shapes.geometry(block_id)
-            corners = geometry.vertices[list(geometry.polygon)]
-            self._polygons[block_id] = QPolygonF([QPointF(float(x), float(y)) for x, y in corners])
+            self._polygons[block_id] = _polygon_of(self.session.shapes.geometry(block_id))
         return self._polygons[block_id]
 
     # ---- world and screen ------------------------------------------------------------------------
@@ -103,13 +131,13 @@ class SectionView(QWidget):
 
     def block_at(self, point: QPointF) -> int | None:
         """The block drawn at a widget pixel, or ``None``."""
-        if self.moment is None:
+        if self.frame is None:
             return None
         inverse, invertible = self.world_to_screen().inverted()
         if not invertible:
             return None
         world = inverse.map(QPointF(point))
-        for block_id in self.moment.ids[::-1]:
+        for block_id in self.frame.moment.ids[::-1]:
             if self._polygon(int(block_id)).containsPoint(world, Qt.FillRule.OddEvenFill):
                 return int(block_id)
         return None
@@ -119,67 +147,153 @@ class SectionView(QWidget):
         painter = QPainter(self)
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         painter.fillRect(self.rect(), QColor("white"))
-        session = self.session
         transform = self.world_to_screen()
         painter.setTransform(transform)
-        self._paint_blocks(painter)
-        self._paint_construction(painter)
-        self._paint_joints(painter)
+        if self.frame is not None:
+            self._paint_blocks(painter)
+            self._paint_ghosts(painter)
+            self._paint_construction(painter)
+            self._paint_joints(painter)
+            self._paint_marks(painter)
+            self._paint_step_joint(painter)
+            if self.options.show_spheres:
+                self._paint_spheres(painter)
         self._paint_domain(painter)
         self._paint_selection(painter)
         painter.resetTransform()
         self._paint_scale(painter, transform)
-        if self.options.colour_by == "volume" and self.moment is not None and len(self.moment.ids):
-            self._paint_legend(painter)
-        if session.result is None:
+        if self.frame is not None:
+            self._paint_labels(painter, transform)
+            if self.options.colour_by == "volume" and len(self.frame.moment.ids):
+                self._paint_legend(painter)
+        if self.session.result is None:
             painter.setPen(QColor("#555555"))
             painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, "Slicing…")
         painter.end()
         self.rendered.emit()
 
     def _pen(self, colour: QColor, width: float, style: Qt.PenStyle = Qt.PenStyle.SolidLine) -> QPen:
-        pen = QPen(colour, width, style)
+        pen = QPen(colour, width * self.options.line_scale, style)
         pen.setCosmetic(True)
         pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
         return pen
 
+    def _shape(self, block_id: int) -> QPolygonF:
+        """The block's polygon where the frame puts it."""
+        offset = self.frame.offsets.get(block_id)
+        if offset is None:
+            return self._polygon(block_id)
+        return _polygon_of(self.session.shapes.geometry(block_id), offset)
+
     def _paint_blocks(self, painter: QPainter) -> None:
-        if self.moment is None:
-            return
-        painter.setPen(self._pen(QColor("#2b2b2b"), 1.0))
-        for block_id, colour in zip(self.moment.ids, self.moment.colours, strict=True):
+        frame = self.frame
+        edge = self._pen(QColor("#2b2b2b"), 1.0)
+        for block_id, colour in zip(frame.moment.ids.tolist(), frame.moment.colours, strict=True):
+            if block_id in frame.hidden:
+                continue
+            if frame.roles.get(block_id) == "culled":
+                colour = faded(colour)
+            painter.setOpacity(frame.fading.get(block_id, 1.0))
+            painter.setPen(edge)
             painter.setBrush(QBrush(_qcolour(colour)))
-            painter.drawPolygon(self._polygon(int(block_id)))
+            painter.drawPolygon(self._shape(block_id))
+        painter.setOpacity(1.0)
+
+    def _paint_ghosts(self, painter: QPainter) -> None:
+        """A refused cut's would-be halves, parting and snapping back."""
+        painter.setPen(self._pen(QColor(MARKS["refused"]), 2.0, Qt.PenStyle.DashLine))
+        painter.setBrush(QBrush(QColor(255, 220, 220)))
+        for geometry, offset in self.frame.ghosts:
+            painter.drawPolygon(_polygon_of(geometry, offset))
 
     def _paint_construction(self, painter: QPainter) -> None:
         """Construction faces (section 3.4) dotted red, as in the paper's Fig. 24."""
-        if self.moment is None:
-            return
         painter.setPen(self._pen(_CONSTRUCTION, 2.5, Qt.PenStyle.DotLine))
         shapes, blocks = self.session.shapes, self.session.result.blocks
-        for block_id in self.moment.ids:
-            kinds = blocks[int(block_id)].faces.kinds
+        for block_id in self.frame.moment.ids.tolist():
+            kinds = blocks[block_id].faces.kinds
             if not (kinds == FaceKind.CONSTRUCTION).any():
                 continue
-            geometry = shapes.geometry(int(block_id))
+            geometry = shapes.geometry(block_id)
+            offset = self.frame.offsets.get(block_id, np.zeros(2))[:2]
             for face, loop in geometry.face_loops:
                 if kinds[face] == FaceKind.CONSTRUCTION:
-                    a, b = geometry.vertices[list(loop)]
+                    a, b = geometry.vertices[list(loop)] + offset
                     painter.drawLine(QPointF(*a), QPointF(*b))
+
+    def _set_colour(self, joint) -> QColor:
+        return _qcolour(hex_rgb(joint_colour(self.session.project, joint)))
 
     def _paint_joints(self, painter: QPainter) -> None:
         result = self.session.result
-        if not self.options.show_joints or result is None:
+        if not self.options.show_joints:
             return
         project = self.session.project
-        for joint, (a, b) in joint_segments_2d(
-            drawn_joints(result), project.domain_lower, project.domain_upper
-        ):
-            colour = QColor("#5a5a5a")
-            if joint.joint_set is not None and joint.joint_set < len(project.joint_sets):
-                colour = _qcolour(hex_rgb(project.joint_sets[joint.joint_set].colour))
-            painter.setPen(self._pen(colour, 1.5))
+        segments = joint_segments_2d(drawn_joints(result), project.domain_lower, project.domain_upper)
+        for joint, (a, b) in segments:
+            painter.setPen(self._pen(self._set_colour(joint), 1.5))
             painter.drawLine(QPointF(*a), QPointF(*b))
+
+    def _paint_step_joint(self, painter: QPainter) -> None:
+        """The joint the step introduces: its segment, or its line when it acts as persistent."""
+        story = self.frame.story
+        if story.kind != "joint" or not self.options.show_marks or self.frame.story.step == 0:
+            return
+        joint = story.joint
+        if story.persistent:
+            from dataclasses import replace
+
+            joint = replace(joint, extent=None)
+        project = self.session.project
+        painter.setOpacity(self.frame.joint_opacity)
+        for _, (a, b) in joint_segments_2d([joint], project.domain_lower, project.domain_upper):
+            painter.setPen(self._pen(QColor("white"), 6.0))
+            painter.drawLine(QPointF(*a), QPointF(*b))
+            painter.setPen(
+                self._pen(QColor(STEP_JOINT) if joint.joint_set is None else self._set_colour(joint), 3.5)
+            )
+            painter.drawLine(QPointF(*a), QPointF(*b))
+        painter.setOpacity(1.0)
+
+    def _paint_marks(self, painter: QPainter) -> None:
+        frame = self.frame
+        if not frame.roles:
+            return
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        for role, width, style in (
+            ("tested", 2.0, Qt.PenStyle.SolidLine),
+            ("made", 3.0, Qt.PenStyle.SolidLine),
+            ("refused", 3.0, Qt.PenStyle.DashLine),
+        ):
+            painter.setPen(self._pen(QColor(MARKS[role]), width, style))
+            for block_id, block_role in frame.roles.items():
+                if block_role == role and block_id not in frame.hidden:
+                    painter.drawPolygon(self._shape(block_id))
+
+    def _paint_spheres(self, painter: QPainter) -> None:
+        """Bounding circles of the blocks the joint was tested on (blue) and culled (grey), and the
+        joint's own circle when it is non-persistent (Fig. 18)."""
+        frame, result, shapes = self.frame, self.session.result, self.session.shapes
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        for role, style in (
+            ("culled", Qt.PenStyle.DashLine),
+            ("tested", Qt.PenStyle.SolidLine),
+            ("refused", Qt.PenStyle.SolidLine),
+        ):
+            painter.setPen(self._pen(QColor(MARKS[role]), 1.2, style))
+            for block_id, block_role in frame.roles.items():
+                if block_role == role and (sphere := bounding_sphere(result, shapes, block_id)) is not None:
+                    centre, radius = sphere
+                    painter.drawEllipse(QPointF(float(centre[0]), float(centre[1])), radius, radius)
+        story = frame.story
+        if story.kind == "joint" and not story.persistent:
+            joint = story.joint
+            painter.setPen(self._pen(self._set_colour(joint), 1.5, Qt.PenStyle.DashDotLine))
+            painter.drawEllipse(
+                QPointF(float(joint.centre[0]), float(joint.centre[1])),
+                joint.extent.radius,
+                joint.extent.radius,
+            )
 
     def _paint_domain(self, painter: QPainter) -> None:
         project = self.session.project
@@ -190,11 +304,36 @@ class SectionView(QWidget):
 
     def _paint_selection(self, painter: QPainter) -> None:
         block = self.session.selection.block
-        if block is None or self.moment is None or block not in set(self.moment.ids.tolist()):
+        if block is None or self.frame is None or block not in set(self.frame.moment.ids.tolist()):
             return
         painter.setBrush(Qt.BrushStyle.NoBrush)
         painter.setPen(self._pen(_SELECTED, 4.0))
-        painter.drawPolygon(self._polygon(block))
+        painter.drawPolygon(self._shape(block))
+
+    def _font(self, scale: float = 1.0) -> QFont:
+        font = QFont(self.font())
+        font.setPointSizeF(max(9.0, font.pointSizeF()) * scale * max(1.0, self.options.line_scale * 0.8))
+        return font
+
+    def _paint_labels(self, painter: QPainter, transform: QTransform) -> None:
+        """A refused cut's reason beside its block, and during the animation across the top."""
+        frame = self.frame
+        painter.setFont(self._font())
+        for refusal in frame.story.refusals if frame.roles else ():
+            geometry = self.session.shapes.geometry(refusal.block)
+            if geometry is None:
+                continue
+            at = transform.map(QPointF(*geometry.centroid[:2]))
+            text = f"refused: {REFUSAL_WORDS.get(refusal.reason, refusal.reason)}"
+            painter.setPen(QColor(MARKS["refused"]))
+            painter.drawText(at + QPointF(6, -6), text)
+        if frame.reason:
+            painter.setPen(QColor("white"))
+            box = QRectF(12, 34, self.width() - 24, 26)
+            painter.fillRect(box, QColor(203, 24, 29, 220))
+            painter.drawText(
+                box.adjusted(8, 0, -8, 0), Qt.AlignmentFlag.AlignVCenter, f"Refused: {frame.reason}"
+            )
 
     def _paint_scale(self, painter: QPainter, transform: QTransform) -> None:
         """A scale bar of a round length, bottom left, and the axes' directions."""
@@ -210,15 +349,13 @@ class SectionView(QWidget):
         painter.drawLine(QPointF(12, y), QPointF(12 + bar, y))
         painter.drawLine(QPointF(12, y - 4), QPointF(12, y + 2))
         painter.drawLine(QPointF(12 + bar, y - 4), QPointF(12 + bar, y + 2))
-        font = QFont(self.font())
-        font.setPointSizeF(max(9.0, font.pointSizeF()))
-        painter.setFont(font)
+        painter.setFont(self._font())
         painter.drawText(QPointF(18 + bar, y + 4), f"{length:g} m")
         painter.drawText(QPointF(12, 20), "y ↑   x →")
 
     def _paint_legend(self, painter: QPainter) -> None:
         """The volume scale: viridis over log10 area, 2nd to 98th percentile (``viz.colours``)."""
-        low, high = self.moment.log_range
+        low, high = self.frame.moment.log_range
         top, height, left, width = 40, min(220, self.height() - 100), self.width() - 70, 16
         for row in range(int(height)):
             rgb = viridis(np.array([1.0 - row / max(1.0, height - 1)]))[0]
@@ -242,6 +379,7 @@ class SectionView(QWidget):
         if event.button() == Qt.MouseButton.LeftButton:
             self._press = event.position()
             self._dragged = False
+        self.setFocus()
 
     def mouseMoveEvent(self, event) -> None:
         if self._press is not None:

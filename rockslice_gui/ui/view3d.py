@@ -18,28 +18,32 @@ from PySide6.QtWidgets import QVBoxLayout, QWidget
 from pyvistaqt import QtInteractor
 
 from ..core.joint import FaceKind
-from ..viz.blockmesh import BlockSurfaces
-from ..viz.colours import hex_rgb
-from ..viz.dashes import dash_segments
+from ..viz.blockmesh import BlockSurfaces, geometry_arrays
+from ..viz.colours import MARKS, STEP_JOINT, faded, hex_rgb, joint_colour
+from ..viz.dashes import dashed_polydata
+from ..viz.frame import Frame, bounding_sphere
 from ..viz.meshes import drawn_joints, joint_polydata
-from ..viz.scene import Moment
+from ..viz.overlays import sphere_circles, step_joint
 from .view_options import ViewOptions
 
 __all__ = ["BlockView3D"]
 
 _DOWN = np.array([0.0, 0.0, -1.0])  # z points down: the camera's up is -z
 _CLIP_NORMALS = {"north": (1.0, 0.0, 0.0), "east": (0.0, 1.0, 0.0), "depth": (0.0, 0.0, 1.0)}
-_SELECTED = "#e6007e"
+_SELECTED = MARKS["selected"]
 _CONSTRUCTION = "#d62728"
+_MOST_SPHERES = 600  # beyond this many, Fig. 18's spheres hide more than they show
 
 
 class BlockView3D(QWidget):
     """The session's blocks at its current step, in 3-D."""
 
-    def __init__(self, session, options: ViewOptions, parent: QWidget | None = None) -> None:
+    def __init__(self, session, options: ViewOptions, player=None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.session = session
         self.options = options
+        self.player = player
+        self.frame: Frame | None = None
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         self.plotter = QtInteractor(self, auto_update=False)
@@ -48,7 +52,7 @@ class BlockView3D(QWidget):
         self.plotter.set_background("white")
         self.plotter.add_axes(xlabel="N", ylabel="E", zlabel="Down", line_width=3)
         self.blocks_mesh = pv.PolyData()
-        self.moment: Moment | None = None
+        self.moment = None  # the blocks drawn (viz.scene.Moment)
         self._surfaces: BlockSurfaces | None = None
         self._blocks_actor = None
         self._scheme_shown: str | None = None
@@ -56,12 +60,22 @@ class BlockView3D(QWidget):
         self._camera_set = False
         self._joints_shown = False
         self._clip_plane = vtk.vtkPlane()
+        # The step's joint and its marks lie inside the rock: they are drawn over it, in a second
+        # renderer on top that shares the camera (VTK's layers), so the class sees them.
+        self._overlay = vtk.vtkRenderer()
+        self._overlay.SetLayer(1)
+        self._overlay.InteractiveOff()
+        self.plotter.ren_win.SetNumberOfLayers(2)
+        self.plotter.ren_win.AddRenderer(self._overlay)
+        self._overlay_actors: dict[str, pv.Actor] = {}
         self.plotter.interactor.installEventFilter(self)
         session.outcome_changed.connect(self._new_outcome)
         session.step_changed.connect(lambda _: self.refresh())
         session.selection_changed.connect(self._draw_selection)
         session.document_replaced.connect(self._new_document)
         options.changed.connect(self._options_changed)
+        if player is not None:
+            player.frame_changed.connect(self.refresh)
 
     # ---- drawing ---------------------------------------------------------------------------
     def _new_document(self) -> None:
@@ -93,37 +107,180 @@ class BlockView3D(QWidget):
         session, options = self.session, self.options
         if options.explode or options.clip_axis != "off" or session.result is None:
             return False
-        return not any(block.removed and block.died <= session.step for block in session.result.blocks)
+        if self.frame is not None and (self.frame.animating or self.frame.hidden):
+            return False  # blocks apart, or a block's halves in its place: the inside shows
+        store = session.result.blocks.store
+        count = len(session.result.blocks)
+        died = store.died[:count]
+        return not np.any(store.removed[:count] & (died >= 0) & (died <= session.step))
 
     def refresh(self) -> None:
-        """Redraw the blocks for the session's step and the view options, then render once."""
+        """Redraw the player's frame (the blocks at the session's step, or the animation under way)
+        with the view options, then render once."""
         session = self.session
         project = session.project
         plotter = self.plotter
         if session.result is None or self._surfaces is None or session.result.dimension != 3:
-            self.moment = None
+            self.frame = self.moment = None
             self._show_blocks(pv.PolyData())
             plotter.render()
             return
         options = self.options
-        self.moment = Moment.of(session.result, session.shapes, session.step, options.colour_by)
+        transition = None if self.player is None else self.player.transition
+        self.frame = Frame.of(
+            session.result, session.shapes, session.step, options.colour_by, transition, options.show_marks
+        )
+        self.moment = self.frame.moment
+        frame = self.frame
         centre = (project.domain_lower + project.domain_upper) / 2.0
-        arrays = self._surfaces.arrays(self.moment.ids, options.explode, centre, shell_only=self.shell_only())
+        shown = [b for b in self.moment.ids.tolist() if b not in frame.hidden and b not in frame.fading]
+        arrays = self._surfaces.arrays(shown, options.explode, centre, self.shell_only(), frame.offsets)
         mesh = arrays.polydata()
         if len(arrays.block):
             where = np.searchsorted(self.moment.ids, arrays.block)
-            mesh.cell_data["rgb"] = self.moment.colours[where]
+            colours = self.moment.colours[where]
+            culled = np.array([frame.roles.get(b) == "culled" for b in arrays.block.tolist()], dtype=bool)
+            colours[culled] = faded(colours[culled])
+            mesh.cell_data["rgb"] = colours
             if options.colour_by == "volume":
                 mesh.cell_data["log10 volume"] = np.log10(np.maximum(self.moment.volumes[where], 1e-300))
         self._show_blocks(mesh)
         self._draw_construction(arrays)
+        self._draw_fading(centre)
+        self._draw_ghosts()
+        self._draw_marks(centre)
+        self._draw_step_joint()
+        self._draw_spheres()
         self._apply_clip()
         self._draw_selection(render=False)
         if not self._camera_set:
             self.view_iso(render=False)
             self._camera_set = True
         self._fit_anti_aliasing()
+        self._overlay.SetActiveCamera(plotter.renderer.GetActiveCamera())
         plotter.render()
+
+    # ---- the step player's marks ----------------------------------------------------------------
+    def _line_width(self, width: float) -> float:
+        return width * self.options.line_scale
+
+    def _draw_fading(self, centre: np.ndarray) -> None:
+        """Blocks an excavation removes, fading out (or in, stepping back)."""
+        self.plotter.remove_actor("fading", render=False)
+        fading = self.frame.fading
+        if not fading:
+            return
+        arrays = self._surfaces.arrays(list(fading), self.options.explode, centre)
+        if not len(arrays.block):
+            return
+        mesh = arrays.polydata()
+        mesh.cell_data["rgb"] = self.moment.colours[np.searchsorted(self.moment.ids, arrays.block)]
+        self.plotter.add_mesh(
+            mesh,
+            scalars="rgb",
+            rgb=True,
+            opacity=float(min(fading.values())),
+            name="fading",
+            show_edges=True,
+            edge_color="#303030",
+            reset_camera=False,
+            render=False,
+            show_scalar_bar=False,
+        )
+
+    def _draw_ghosts(self) -> None:
+        """A refused cut's would-be halves, parting and snapping back."""
+        self.plotter.remove_actor("ghosts", render=False)
+        if not self.frame.ghosts:
+            return
+        mesh = geometry_arrays(self.frame.ghosts).polydata()
+        self.plotter.add_mesh(
+            mesh,
+            color="#ffd6d6",
+            show_edges=True,
+            edge_color=MARKS["refused"],
+            line_width=self._line_width(2),
+            name="ghosts",
+            reset_camera=False,
+            render=False,
+        )
+
+    def _draw_over(
+        self, name: str, mesh: pv.PolyData | None, colour, width: float = 1.0, opacity: float = 1.0
+    ) -> None:
+        """Put ``mesh`` in the overlay renderer under ``name`` (``None`` removes it)."""
+        actor = self._overlay_actors.get(name)
+        if mesh is None or not mesh.n_cells:
+            if actor is not None:
+                actor.visibility = False
+            return
+        if actor is None:
+            actor = pv.Actor(mapper=pv.DataSetMapper(mesh))
+            self._overlay.AddActor(actor)
+            self._overlay_actors[name] = actor
+        else:
+            actor.mapper.SetInputData(mesh)
+            actor.visibility = True
+        actor.prop.color = colour
+        actor.prop.line_width = width
+        actor.prop.opacity = opacity
+        actor.prop.lighting = False
+
+    def _draw_marks(self, centre: np.ndarray) -> None:
+        """Outlines of the blocks the step's joint cut (their children), tested and missed, refused,
+        drawn over the rock (they are inside it)."""
+        for role, width in (("tested", 1.5), ("made", 3.0), ("refused", 3.0)):
+            ids = [b for b, r in self.frame.roles.items() if r == role and b not in self.frame.hidden]
+            arrays = (
+                self._surfaces.arrays(ids, self.options.explode, centre, moved=self.frame.offsets)
+                if ids
+                else None
+            )
+            mesh = None if arrays is None or not len(arrays.block) else arrays.outlines()
+            self._draw_over(f"marks-{role}", mesh, MARKS[role], self._line_width(width))
+
+    def _draw_step_joint(self) -> None:
+        """The joint the step introduces, translucent in its set's colour over the rock (its polygon,
+        or its plane across the domain when it acts as persistent)."""
+        story = self.frame.story
+        if story.kind != "joint" or not self.options.show_marks:
+            self._draw_over("step-joint", None, "white")
+            self._draw_over("step-joint-edge", None, "white")
+            return
+        project = self.session.project
+        mesh = step_joint(story.joint, story.persistent, project.domain_lower, project.domain_upper)
+        joint = story.joint
+        sets = project.joint_sets
+        known = joint.joint_set is not None and joint.joint_set < len(sets)
+        colour = self._joint_colour(joint.index) if known else STEP_JOINT
+        strength = self.frame.joint_opacity
+        self._draw_over("step-joint", mesh, colour, opacity=0.3 * strength)
+        edges = mesh.extract_feature_edges(boundary_edges=True, feature_edges=False, manifold_edges=False)
+        self._draw_over("step-joint-edge", edges, colour, self._line_width(3), strength)
+
+    def _draw_spheres(self) -> None:
+        """Fig. 18: the bounding spheres of the blocks the joint was tested on (blue), culled (grey)."""
+        for role in ("tested", "culled", "refused"):
+            self.plotter.remove_actor(f"spheres-{role}", render=False)
+        if not self.options.show_spheres:
+            return
+        result, shapes = self.session.result, self.session.shapes
+        for role in ("tested", "culled", "refused"):
+            spheres = [
+                sphere
+                for block, block_role in self.frame.roles.items()
+                if block_role == role and (sphere := bounding_sphere(result, shapes, block)) is not None
+            ][:_MOST_SPHERES]
+            if spheres:
+                mesh = sphere_circles([c for c, _ in spheres], [r for _, r in spheres])
+                self.plotter.add_mesh(
+                    mesh,
+                    color=MARKS[role],
+                    line_width=self._line_width(1.2),
+                    name=f"spheres-{role}",
+                    reset_camera=False,
+                    render=False,
+                )
 
     def _fit_anti_aliasing(self) -> None:
         """Multisampling costs a software renderer (Mesa's llvmpipe, as under Xvfb) five times the
@@ -207,10 +364,9 @@ class BlockView3D(QWidget):
 
     def _joint_colour(self, index: int) -> np.ndarray:
         project = self.session.project
-        joint = project.joints[index] if index < len(project.joints) else None
-        if joint is not None and joint.joint_set is not None and joint.joint_set < len(project.joint_sets):
-            return hex_rgb(project.joint_sets[joint.joint_set].colour)
-        return np.array([90, 90, 90], dtype=np.uint8)
+        if index < len(project.joints):
+            return hex_rgb(joint_colour(project, project.joints[index]))
+        return hex_rgb(STEP_JOINT)
 
     def _draw_construction(self, arrays) -> None:
         """Construction faces (section 3.4) as red dotted outlines, like the paper's Fig. 24."""
@@ -220,28 +376,13 @@ class BlockView3D(QWidget):
             return
         project = self.session.project
         dot = float(np.linalg.norm(project.domain_upper - project.domain_lower)) / 200.0
-        polygons = arrays.polygons
-        segments = []
-        position, cell = 0, 0
-        wanted = set(cells.tolist())
-        while position < len(polygons):
-            count = int(polygons[position])
-            if cell in wanted:
-                loop = arrays.points[polygons[position + 1 : position + 1 + count]]
-                segments.append(dash_segments(loop, dot, dot, closed=True))
-            position += count + 1
-            cell += 1
-        lines = np.concatenate(segments)
-        points = lines.reshape(-1, 3)
-        connectivity = np.column_stack(
-            [np.full(len(lines), 2), np.arange(0, 2 * len(lines)).reshape(-1, 2)]
-        ).ravel()
         self.plotter.add_mesh(
-            pv.PolyData(points, lines=connectivity),
+            dashed_polydata(arrays.loops(cells), dot, dot),
             color=_CONSTRUCTION,
-            line_width=3,
+            line_width=self._line_width(3),
             name="construction",
             reset_camera=False,
+            render=False,
         )
 
     def _apply_clip(self) -> None:

@@ -18,7 +18,8 @@ CLIP_AXES = ("off", "north", "east", "depth")
 
 class ViewOptions(QObject):
     """``colour_by`` (one of ``SCHEMES``), ``show_joints``, ``explode`` (0-1), ``clip_axis`` and
-    ``clip_at`` (0-1)."""
+    ``clip_at`` (0-1); for the step player ``show_marks`` (the step's marks), ``show_spheres``
+    (Fig. 18's bounding spheres) and ``line_scale`` (presentation mode's thicker lines)."""
 
     changed = Signal()
 
@@ -29,6 +30,9 @@ class ViewOptions(QObject):
         self.explode = 0.0
         self.clip_axis = "off"
         self.clip_at = 0.5
+        self.show_marks = True  # the step's cut, tested, refused and culled blocks
+        self.show_spheres = False  # bounding circles / spheres of the blocks the joint was tested on
+        self.line_scale = 1.0  # thicker lines for presentation mode
 
     def set(self, **values: object) -> None:
         """Change some options (``set(colour_by="volume")``) and tell the views once."""

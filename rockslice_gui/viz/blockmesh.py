@@ -9,7 +9,7 @@ or an explode factor only concatenates arrays: thousands of blocks in a few mill
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,7 +19,7 @@ from ..core.geometry import BlockGeometry
 from ..core.joint import FaceKind
 from ..core.shapes import BlockShapes
 
-__all__ = ["BlockSurfaces", "SurfaceArrays"]
+__all__ = ["BlockSurfaces", "SurfaceArrays", "geometry_arrays"]
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,26 @@ class SurfaceArrays:
         return SurfaceArrays(
             self.points, stream, self.block[keep], self.face[keep], self.kind[keep], self.sizes[keep]
         )
+
+    def outlines(self) -> pv.PolyData:
+        """Every cell's boundary as a closed polyline: the blocks' edges, to outline them."""
+        if not len(self.block):
+            return pv.PolyData()
+        starts = np.concatenate([[0], np.cumsum(self.sizes)[:-1]])
+        counts = self.sizes - 1
+        lines = []
+        for start, count in zip(starts.tolist(), counts.tolist(), strict=True):
+            loop = self.polygons[start + 1 : start + 1 + count]
+            lines.append(np.concatenate([[count + 1], loop, loop[:1]]))
+        return pv.PolyData(self.points, lines=np.concatenate(lines))
+
+    def loops(self, cells: np.ndarray) -> list[np.ndarray]:
+        """The corner points of the given cells, each an ``(n, 3)`` array in order."""
+        starts = np.concatenate([[0], np.cumsum(self.sizes)[:-1]])
+        return [
+            self.points[self.polygons[starts[c] + 1 : starts[c] + self.sizes[c]]]
+            for c in np.asarray(cells).tolist()
+        ]
 
     def polydata(self) -> pv.PolyData:
         mesh = pv.PolyData(self.points, faces=self.polygons) if len(self.block) else pv.PolyData()
@@ -110,30 +130,57 @@ class BlockSurfaces:
         explode: float = 0.0,
         centre: np.ndarray | None = None,
         shell_only: bool = False,
+        moved: Mapping[int, np.ndarray] | None = None,
     ) -> SurfaceArrays:
         """The blocks' surfaces together; ``explode`` moves each block away from ``centre`` by that
-        fraction of its centroid's distance from it (an exploded view). ``shell_only`` keeps only
-        the faces on the domain's boundary: all that can be seen of blocks that fill the domain."""
+        fraction of its centroid's distance from it (an exploded view); ``moved`` shifts blocks
+        by id (the step player's animation). ``shell_only`` keeps only the faces on the domain's
+        boundary: all that can be seen of blocks that fill the domain."""
         found = [(block_id, pieces) for block_id in block_ids if (pieces := self._of(block_id)) is not None]
-        if not found:
-            empty = np.empty(0, dtype=np.int64)
-            return SurfaceArrays(
-                np.empty((0, 3)), empty, empty, empty.astype(np.int32), empty.astype(np.int8), empty
-            )
-        point_counts = np.array([len(p.points) for _, p in found])
-        offsets = np.concatenate([[0], np.cumsum(point_counts)[:-1]])
-        points = np.vstack([p.points for _, p in found])
+        shifts = None
         if explode and centre is not None:
-            shift = np.vstack([p.centroid for _, p in found]) - _points_3d(np.asarray(centre)[None, :])[0]
-            points = points + explode * np.repeat(shift, point_counts, axis=0)
-        streams = np.concatenate([p.stream for _, p in found])
-        lengths = np.array([len(p.stream) for _, p in found])
-        mask = np.concatenate([p.is_index for _, p in found])
-        polygons = streams + mask * np.repeat(offsets, lengths)
-        cells = np.array([len(p.faces) for _, p in found])
-        block = np.repeat(np.array([block_id for block_id, _ in found], dtype=np.int64), cells)
-        face = np.concatenate([p.faces for _, p in found])
-        kind = np.concatenate([p.kinds for _, p in found])
-        sizes = np.concatenate([p.sizes for _, p in found])
-        arrays = SurfaceArrays(points, polygons, block, face, kind, sizes)
-        return arrays.only(kind == FaceKind.DOMAIN) if shell_only else arrays
+            shifts = explode * (
+                np.vstack([p.centroid for _, p in found]) - _points_3d(np.asarray(centre)[None, :])[0]
+            )
+        if moved:
+            extra = np.array(
+                [_points_3d(moved[b][None, :])[0] if b in moved else np.zeros(3) for b, _ in found]
+            )
+            shifts = extra if shifts is None else shifts + extra
+        arrays = _joined([pieces for _, pieces in found], [block_id for block_id, _ in found], shifts)
+        return arrays.only(arrays.kind == FaceKind.DOMAIN) if shell_only else arrays
+
+
+def geometry_arrays(shapes: Sequence[tuple[BlockGeometry, np.ndarray]]) -> SurfaceArrays:
+    """Surfaces of shapes that are not blocks of the run (a refused cut's would-be halves), each
+    shifted by its offset; their cells carry block id -1 and face kind ``DOMAIN``."""
+    pieces = []
+    for geometry, _ in shapes:
+        faces = 1 + max((face for face, _ in geometry.face_loops), default=0)
+        pieces.append(_pieces(geometry, np.zeros(faces, dtype=np.int8)))
+    shifts = np.array([_points_3d(np.asarray(offset)[None, :])[0] for _, offset in shapes]).reshape(-1, 3)
+    return _joined(pieces, [-1] * len(pieces), shifts)
+
+
+def _joined(found: Sequence[_Pieces], ids: Sequence[int], shifts: np.ndarray | None) -> SurfaceArrays:
+    """Pieces put together in one stream, each shifted by its row of ``shifts`` (if given)."""
+    if not found:
+        empty = np.empty(0, dtype=np.int64)
+        return SurfaceArrays(
+            np.empty((0, 3)), empty, empty, empty.astype(np.int32), empty.astype(np.int8), empty
+        )
+    point_counts = np.array([len(p.points) for p in found])
+    offsets = np.concatenate([[0], np.cumsum(point_counts)[:-1]])
+    points = np.vstack([p.points for p in found])
+    if shifts is not None:
+        points = points + np.repeat(shifts, point_counts, axis=0)
+    streams = np.concatenate([p.stream for p in found])
+    lengths = np.array([len(p.stream) for p in found])
+    mask = np.concatenate([p.is_index for p in found])
+    polygons = streams + mask * np.repeat(offsets, lengths)
+    cells = np.array([len(p.faces) for p in found])
+    block = np.repeat(np.asarray(ids, dtype=np.int64), cells)
+    face = np.concatenate([p.faces for p in found])
+    kind = np.concatenate([p.kinds for p in found])
+    sizes = np.concatenate([p.sizes for p in found])
+    return SurfaceArrays(points, polygons, block, face, kind, sizes)

@@ -18,10 +18,14 @@ import numpy as np
 
 __all__ = [
     "BOUNDARY_GREY",
+    "MARKS",
     "SCHEMES",
+    "STEP_JOINT",
     "block_colours",
     "cluster_colours",
+    "faded",
     "hex_rgb",
+    "joint_colour",
     "viridis",
     "volume_colours",
     "volume_range",
@@ -59,6 +63,37 @@ _VIRIDIS = np.array(
     ],
     dtype=float,
 )  # fmt: skip
+
+
+MARKS = {
+    "made": "#d6007a",  # the children of the step's cuts (magenta: no joint set is drawn in it)
+    "tested": "#00897b",  # an LP was solved and the joint missed (s >= 0)
+    "refused": "#cb181d",  # the joint reached the block but the cut was refused
+    "culled": "#9e9e9e",  # ruled out by bounding volumes, no LP (Fig. 18)
+    "selected": "#111111",  # the block the user picked
+    "witness": "#000000",  # the LP's witness point
+}
+"""How the step player marks blocks: outline colours (culled blocks are faded instead)."""
+
+
+STEP_JOINT = "#6a3d9a"
+"""The step's joint when it belongs to no set with a colour of its own."""
+
+_NO_SET = "#5a5a5a"
+
+
+def joint_colour(project, joint) -> str:
+    """A joint's colour: its set's (an entry of ``joint_sets``), else a neutral grey."""
+    sets = project.joint_sets
+    if joint.joint_set is not None and joint.joint_set < len(sets):
+        return sets[joint.joint_set].colour
+    return _NO_SET
+
+
+def faded(colours: np.ndarray, amount: float = 0.65) -> np.ndarray:
+    """Colours washed towards white: blocks the step's joint could not reach."""
+    colours = np.asarray(colours, dtype=float)
+    return np.rint(colours + amount * (255.0 - colours)).astype(np.uint8)
 
 
 def hex_rgb(colour: str) -> np.ndarray:

@@ -2,14 +2,18 @@
 
 Redundant faces are drawn dashed (Eq. 8, Fig. 9) and construction faces dotted (Fig. 24): each
 outline is cut into dash segments of a given length and gap along its arc length, so the
-pattern runs on evenly around corners. Pure numpy: the 2-D view and the 3-D view share it.
+pattern runs on evenly around corners. ``dash_segments`` is pure numpy (the 2-D view uses it);
+``dashed_polydata`` makes the 3-D view's line cells of it.
 """
 
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Sequence
 
-__all__ = ["dash_segments"]
+import numpy as np
+import pyvista as pv
+
+__all__ = ["dash_segments", "dashed_polydata"]
 
 
 def dash_segments(points: np.ndarray, dash: float, gap: float, closed: bool = False) -> np.ndarray:
@@ -47,3 +51,17 @@ def dash_segments(points: np.ndarray, dash: float, gap: float, closed: bool = Fa
         spots = at(stops)
         result.extend(np.stack([spots[:-1], spots[1:]], axis=1))
     return np.asarray(result).reshape(-1, 2, points.shape[1])
+
+
+def dashed_polydata(loops: Sequence[np.ndarray], dash: float, gap: float) -> pv.PolyData:
+    """Closed outlines (each an ``(n, 3)`` array of corners) as dashes, one line cell a dash."""
+    pieces = [dash_segments(loop, dash, gap, closed=True) for loop in loops]
+    pieces = [piece for piece in pieces if len(piece)]
+    if not pieces:
+        return pv.PolyData()
+    segments = np.concatenate(pieces)
+    points = segments.reshape(-1, segments.shape[-1])
+    if points.shape[1] == 2:
+        points = np.column_stack([points, np.zeros(len(points))])
+    lines = np.column_stack([np.full(len(segments), 2), np.arange(2 * len(segments)).reshape(-1, 2)]).ravel()
+    return pv.PolyData(points, lines=lines)

@@ -13,9 +13,15 @@ import numpy as np
 
 from ..core.result import SliceResult
 from ..core.shapes import BlockShapes
+from ..core.steplog import ClusterStep
 from .colours import BOUNDARY_GREY, block_colours, cluster_colours, volume_colours, volume_range
 
 __all__ = ["Moment"]
+
+
+def _cluster_step(result: SliceResult) -> int:
+    """The step that joined blocks into clusters (past the last step if there is none)."""
+    return next((s.step for s in result.steps if isinstance(s, ClusterStep)), result.last_step + 1)
 
 
 @dataclass(frozen=True)
@@ -38,7 +44,8 @@ class Moment:
         if scheme == "volume":
             colours = volume_colours(volumes, log_range)
         elif scheme == "cluster":
-            colours = cluster_colours([b.cluster for b in blocks])
+            joined = step >= _cluster_step(result)  # a block is in its cluster from the cluster step on
+            colours = cluster_colours([b.cluster if joined else None for b in blocks])
         else:
             colours = block_colours(ids)
         boundary = np.array([b.boundary for b in blocks], dtype=bool)

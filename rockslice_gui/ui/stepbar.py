@@ -1,0 +1,221 @@
+"""The step bar under the views: |< < ▶ > >|, a timeline over every step with marks where cuts were
+refused (red) and where the step log warns (orange), the speed, animation on or off, jumps to the
+next step that cuts, refuses or warns, and the step's caption and explanation.
+
+Keys (while the views or the bar have the focus): Left / Right step, Space plays and pauses,
+Home / End go to the first and last step; Page Up / Page Down (a presenter's clicker) step from
+anywhere in the window.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QRect, QSize, Qt
+from PySide6.QtGui import QColor, QIcon, QKeySequence, QPainter, QShortcut
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QMenu,
+    QSizePolicy,
+    QSlider,
+    QStyle,
+    QStyleOptionSlider,
+    QToolButton,
+    QVBoxLayout,
+    QWidget,
+)
+
+from ..core.replay import StepStory, joint_names
+from ..core.steplog import JointStep
+from .player import SPEEDS, StepPlayer
+
+__all__ = ["StepBar", "Timeline"]
+
+_REFUSED = QColor("#d62728")
+_WARNED = QColor("#ff8c00")
+
+
+class Timeline(QSlider):
+    """A slider over the steps that marks the steps with refused cuts and with warnings."""
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(Qt.Orientation.Horizontal, parent)
+        self.refused: list[int] = []
+        self.warned: list[int] = []
+        self.setMinimumWidth(80)
+        self.setPageStep(10)
+
+    def set_marks(self, refused: list[int], warned: list[int]) -> None:
+        self.refused, self.warned = refused, warned
+        self.update()
+
+    def paintEvent(self, event) -> None:
+        super().paintEvent(event)
+        if not (self.refused or self.warned) or self.maximum() <= self.minimum():
+            return
+        option = QStyleOptionSlider()
+        self.initStyleOption(option)
+        groove = self.style().subControlRect(
+            QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderGroove, self
+        )
+        handle = self.style().subControlRect(
+            QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderHandle, self
+        )
+        span = groove.width() - handle.width()
+        painter = QPainter(self)
+        for steps, colour in ((self.warned, _WARNED), (self.refused, _REFUSED)):
+            painter.setPen(colour)
+            for step in steps:
+                x = (
+                    groove.left()
+                    + handle.width() // 2
+                    + round(span * (step - self.minimum()) / (self.maximum() - self.minimum()))
+                )
+                painter.fillRect(QRect(x - 1, groove.top() - 4, 3, 5), colour)
+        painter.end()
+
+
+def _button(icon: QIcon, tip: str, slot, parent: QWidget) -> QToolButton:
+    button = QToolButton(parent)
+    button.setIcon(icon)
+    button.setIconSize(QSize(22, 22))
+    button.setToolTip(tip)
+    button.clicked.connect(slot)
+    return button
+
+
+class StepBar(QWidget):
+    """See the module docstring; ``caption`` and ``explanation`` say what the step shown did."""
+
+    def __init__(self, session, player: StepPlayer, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.session = session
+        self.player = player
+        icon = self.style().standardIcon
+        pixmaps = QStyle.StandardPixmap
+        self.first = _button(
+            icon(pixmaps.SP_MediaSkipBackward), "First step: the domain (Home)", player.first, self
+        )
+        self.back = _button(
+            icon(pixmaps.SP_MediaSeekBackward), "One step back (Left, Page Up)", player.back, self
+        )
+        self.play = _button(icon(pixmaps.SP_MediaPlay), "Play / pause (Space)", player.toggle_play, self)
+        self.forward = _button(
+            icon(pixmaps.SP_MediaSeekForward), "One step forward (Right, Page Down)", player.forward, self
+        )
+        self.last = _button(
+            icon(pixmaps.SP_MediaSkipForward), "Last step: the finished rock mass (End)", player.last, self
+        )
+        self._icons = (icon(pixmaps.SP_MediaPlay), icon(pixmaps.SP_MediaPause))
+        self.timeline = Timeline(self)
+        self.timeline.setToolTip("Every step of the slicing; red marks: refused cuts, orange: warnings")
+        self.timeline.valueChanged.connect(self._dragged)
+        self.speed = QComboBox(self)
+        for speed in SPEEDS:
+            self.speed.addItem(f"{speed:g}/s", speed)
+        self.speed.setCurrentIndex(SPEEDS.index(1.0))
+        self.speed.setToolTip("Playback speed, in steps a second")
+        self.speed.currentIndexChanged.connect(lambda _: player.set_speed(self.speed.currentData()))
+        self.animate = QCheckBox("Animate", self)
+        self.animate.setChecked(player.animate)
+        self.animate.setToolTip(
+            "Animate each cut: the two children part and settle; a refused cut snaps back"
+        )
+        self.animate.toggled.connect(player.set_animate)
+        self.jumps = QToolButton(self)
+        self.jumps.setText("Jump")
+        self.jumps.setPopupMode(QToolButton.ToolButtonPopupMode.InstantPopup)
+        menu = QMenu(self.jumps)
+        for what, title in (("cut", "cuts"), ("refusal", "refuses a cut"), ("warning", "warns")):
+            menu.addAction(f"Next step that {title}", lambda w=what: player.jump(w))
+            menu.addAction(f"Previous step that {title}", lambda w=what: player.jump(w, backwards=True))
+        self.jumps.setMenu(menu)
+        self.caption = QLabel(self)
+        self.caption.setObjectName("caption")
+        self.caption.setSizePolicy(
+            QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred
+        )  # clip, never widen
+        self.caption.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.explanation = QLabel(self)
+        self.explanation.setObjectName("explanation")
+        self.explanation.setWordWrap(True)
+        self.explanation.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
+        # a fixed height: a longer explanation must not shrink the view at every step
+        self.explanation.setFixedHeight(4 * self.explanation.fontMetrics().lineSpacing() + 4)
+        controls = QHBoxLayout()
+        controls.setContentsMargins(4, 2, 4, 0)
+        for widget in (self.first, self.back, self.play, self.forward, self.last):
+            controls.addWidget(widget)
+        controls.addWidget(self.timeline, 1)
+        for widget in (self.speed, self.animate, self.jumps):
+            controls.addWidget(widget)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 4)
+        layout.setSpacing(2)
+        layout.addLayout(controls)
+        layout.addWidget(self.caption)
+        layout.addWidget(self.explanation)
+        self._names: list[str] = []
+        session.outcome_changed.connect(self._new_result)
+        session.step_changed.connect(lambda _: self._show_step())
+        session.document_replaced.connect(self._new_result)
+        player.playing_changed.connect(lambda playing: self.play.setIcon(self._icons[bool(playing)]))
+        self._new_result()
+
+    def add_shortcuts(self, area: QWidget, window: QWidget) -> None:
+        """Left / Right / Space / Home / End while ``area`` has the focus; Page Up / Down anywhere."""
+        local = Qt.ShortcutContext.WidgetWithChildrenShortcut
+        for key, slot in (
+            (Qt.Key.Key_Left, self.player.back),
+            (Qt.Key.Key_Right, self.player.forward),
+            (Qt.Key.Key_Space, self.player.toggle_play),
+            (Qt.Key.Key_Home, self.player.first),
+            (Qt.Key.Key_End, self.player.last),
+        ):
+            shortcut = QShortcut(QKeySequence(key), area)
+            shortcut.setContext(local)
+            shortcut.activated.connect(slot)
+        for key, slot in ((Qt.Key.Key_PageUp, self.player.back), (Qt.Key.Key_PageDown, self.player.forward)):
+            shortcut = QShortcut(QKeySequence(key), window)
+            shortcut.setContext(Qt.ShortcutContext.WindowShortcut)
+            shortcut.activated.connect(slot)
+
+    def _new_result(self) -> None:
+        result = self.session.result
+        self._names = joint_names(self.session.project)
+        self.timeline.blockSignals(True)
+        self.timeline.setRange(0, 0 if result is None else result.last_step)
+        self.timeline.blockSignals(False)
+        if result is not None:
+            refused = [r.step for r in result.steps if isinstance(r, JointStep) and len(r.refusals)]
+            warned = [r.step for r in result.steps if r.warnings]
+            self.timeline.set_marks(refused, warned)
+        self._show_step()
+
+    def _dragged(self, value: int) -> None:
+        if value != self.session.step:
+            self.player.go_to(value)
+
+    def _show_step(self) -> None:
+        session = self.session
+        result = session.result
+        if result is None:
+            self.caption.setText("Slicing…")
+            self.explanation.setText("")
+            return
+        step = session.step
+        self.timeline.blockSignals(True)
+        self.timeline.setValue(step)
+        self.timeline.blockSignals(False)
+        story = StepStory.of(result, step)
+        sets = session.project.set_labels
+        names = (
+            self._names if len(self._names) == len(session.project.joints) else joint_names(session.project)
+        )
+        self.caption.setText(story.caption(names, sets))
+        self.explanation.setText(story.explanation(names, sets))
+        self.back.setEnabled(step > 0)
+        self.first.setEnabled(step > 0)
+        self.forward.setEnabled(step < result.last_step)
+        self.last.setEnabled(step < result.last_step)

@@ -1,0 +1,211 @@
+"""What a view draws at one moment of the step player: blocks, where they are, what they mean (no Qt).
+
+At rest on step k a frame is the blocks alive after step k (``Moment``) with that step's marks:
+the blocks its joint cut (their children, ``made``), the blocks it tested and did not cut
+(``tested``), those it culled without an LP (``culled``, Fig. 18), the cuts it refused
+(``refused``), and the joint itself.
+
+Between two steps a frame is a moment of the transition's animation (``phase`` in [0, 1]):
+
+* a cut: the two children move apart along the joint's normal and settle again
+  (``bump(phase)``), so the split is seen and the result is where it belongs;
+* a refused cut: the would-be halves (``BlockShapes.halves``) start to part, then snap back into
+  the whole block, and the reason is shown (``ghosts``);
+* an excavation: the removed blocks fade out (``fading``); a clustering: the clustered blocks'
+  colours turn into their cluster's (``blend``).
+
+Going back runs the same frames in reverse, so stepping back and forth is one animation played
+either way, and the last frame of a transition is exactly the frame at rest on its end step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..core.geometry import BlockGeometry
+from ..core.replay import StepStory
+from ..core.result import SliceResult
+from ..core.shapes import BlockShapes
+from .colours import cluster_colours
+from .scene import Moment
+
+__all__ = ["Frame", "Transition", "bounding_sphere", "bump", "snap"]
+
+_PART = 0.22
+"""How far apart a cut block's children move, as a fraction of the block's half-diagonal."""
+
+
+def bump(phase: float) -> float:
+    """0 at both ends, 1 in the middle, smooth: how far apart a cut's children are."""
+    return math.sin(math.pi * min(max(phase, 0.0), 1.0)) ** 2
+
+
+def snap(phase: float) -> float:
+    """A refused cut: the halves part for the first third, then snap back and stay together."""
+    phase = min(max(phase, 0.0), 1.0)
+    if phase < 0.3:
+        return math.sin(0.5 * math.pi * phase / 0.3) * 0.6
+    if phase < 0.42:
+        return 0.6 * (1.0 - (phase - 0.3) / 0.12) ** 2
+    return 0.0
+
+
+@dataclass(frozen=True)
+class Transition:
+    """The player moving from step ``start`` to the next or previous step ``end``, ``phase`` done."""
+
+    start: int
+    end: int
+    phase: float
+
+    @property
+    def event(self) -> int:
+        """The step whose event is animated: the later of the two."""
+        return max(self.start, self.end)
+
+    @property
+    def forward(self) -> bool:
+        return self.end > self.start
+
+    @property
+    def event_phase(self) -> float:
+        """How far the event is, 0 at the step before it, 1 at the step itself."""
+        return self.phase if self.forward else 1.0 - self.phase
+
+
+@dataclass
+class Frame:
+    """Everything a view draws for one frame; see the module docstring.
+
+    ``offsets`` move blocks (by id) for the animation; ``fading`` gives blocks an opacity;
+    ``ghosts`` are shapes that are not blocks (a refused cut's halves) with their own offsets;
+    ``roles`` maps the marked blocks to ``made``, ``tested``, ``refused`` or ``culled``;
+    ``joint_opacity`` is how strongly the step's joint is drawn; ``hidden`` blocks are not drawn
+    (a refused block while its ghost halves stand in for it).
+    """
+
+    moment: Moment
+    story: StepStory
+    offsets: dict[int, np.ndarray] = field(default_factory=dict)
+    fading: dict[int, float] = field(default_factory=dict)
+    ghosts: list[tuple[BlockGeometry, np.ndarray]] = field(default_factory=list)
+    roles: dict[int, str] = field(default_factory=dict)
+    hidden: set[int] = field(default_factory=set)
+    joint_opacity: float = 1.0
+    reason: str = ""
+
+    @property
+    def animating(self) -> bool:
+        return bool(self.offsets or self.fading or self.ghosts)
+
+    @classmethod
+    def of(
+        cls,
+        result: SliceResult,
+        shapes: BlockShapes,
+        step: int,
+        scheme: str,
+        transition: Transition | None = None,
+        marks: bool = True,
+    ) -> Frame:
+        """The frame at rest on ``step``, or of the ``transition`` under way."""
+        if transition is None or transition.phase >= 1.0:
+            story = StepStory.of(result, step)
+            frame = cls(Moment.of(result, shapes, step, scheme), story)
+            if marks:
+                frame._mark()
+            return frame
+        event = transition.event
+        phase = transition.event_phase
+        story = StepStory.of(result, event)
+        if story.kind == "excavation":
+            frame = cls(Moment.of(result, shapes, event - 1, scheme), story)
+            frame.fading = {block: 1.0 - phase for block in story.removed}
+            return frame
+        frame = cls(Moment.of(result, shapes, event, scheme), story, joint_opacity=min(1.0, 3.0 * phase))
+        if story.kind == "cluster":
+            frame._blend(phase)
+        elif story.kind == "joint":
+            frame._part(result, shapes, phase)
+        if marks:
+            frame._mark()
+        return frame
+
+    # ---- the animation -------------------------------------------------------------------------
+    def _part(self, result: SliceResult, shapes: BlockShapes, phase: float) -> None:
+        normal = self.story.joint.normal
+        apart = bump(phase)
+        for cut in self.story.cuts:
+            reach = _PART * _half_diagonal(shapes.geometry(cut.parent))
+            for child, side in zip(cut.children, (-1.0, 1.0), strict=True):  # children[0]: n . x <= d
+                self.offsets[child] = side * apart * reach * normal
+        parted = snap(phase)
+        if not parted:
+            return
+        for refusal in self.story.refusals:
+            halves = shapes.halves(refusal.block, self.story.joint)
+            if any(half is None for half in halves):
+                continue
+            reach = _PART * _half_diagonal(shapes.geometry(refusal.block))
+            self.hidden.add(refusal.block)
+            for half, side in zip(halves, (-1.0, 1.0), strict=True):
+                self.ghosts.append((half, side * parted * reach * normal))
+        if self.story.refusals:
+            self.reason = self.story.refusals[0].detail
+
+    def _blend(self, phase: float) -> None:
+        """Clustered blocks turn from their own colour into their cluster's."""
+        moment = self.moment
+        members = {block: number for number, group in enumerate(self.story.clusters) for block in group}
+        if not members:
+            return
+        colours = moment.colours.astype(float)
+        for position, block in enumerate(moment.ids.tolist()):
+            if block in members:
+                end = cluster_colours([members[block]])[0].astype(float)
+                colours[position] = (1.0 - phase) * colours[position] + phase * end
+        self.moment = Moment(
+            moment.step, moment.ids, np.rint(colours).astype(np.uint8), moment.volumes, moment.log_range
+        )
+
+    # ---- the marks of a step ---------------------------------------------------------------------
+    def _mark(self) -> None:
+        """Every block alive after a joint step was made by it, refused, tested and missed, or culled."""
+        story = self.story
+        if story.kind != "joint":
+            return
+        made, refused, tested = set(story.children), set(story.refused_blocks), set(story.tested)
+        for block in self.moment.ids.tolist():
+            if block in made:
+                self.roles[block] = "made"
+            elif block in refused:
+                self.roles[block] = "refused"
+            elif block in tested:
+                self.roles[block] = "tested"
+            else:
+                self.roles[block] = "culled"
+
+
+def _half_diagonal(geometry: BlockGeometry | None) -> float:
+    if geometry is None:
+        return 0.0
+    return 0.5 * float(np.linalg.norm(np.ptp(geometry.vertices, axis=0)))
+
+
+def bounding_sphere(
+    result: SliceResult, shapes: BlockShapes, block_id: int
+) -> tuple[np.ndarray, float] | None:
+    """A block's bounding sphere (section 2.6): the middle of its extents (Eq. 17) and half their
+    diagonal; from the slicer's measures, or from the vertices (the same extents) when it never
+    measured the block."""
+    block = result.blocks[block_id]
+    if block.lower is not None:
+        return block.sphere_centre, float(block.sphere_radius)
+    geometry = shapes.geometry(block_id)
+    if geometry is None:
+        return None
+    lower, upper = geometry.vertices.min(axis=0), geometry.vertices.max(axis=0)
+    return (lower + upper) / 2.0, 0.5 * float(np.linalg.norm(upper - lower))
