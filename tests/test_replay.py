@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from rockslice_gui.core.project import load_project, run_project
@@ -82,3 +83,69 @@ def test_excavation_and_clustering_steps_are_told_too():
     assert excavation.caption().endswith(f"excavation: {result.removed_count} blocks removed")
     clusters = StepStory.of(result, result.joint_steps + 2)
     assert len(clusters.clusters) == result.cluster_count
+
+
+def test_the_lp_decision_of_every_candidate_agrees_with_the_step_log(cube):
+    from rockslice_gui.core.replay import lp_decision
+    from rockslice_gui.core.subdivision import joint_lp
+
+    _, result = cube
+    seen = set()
+    for step in range(1, result.joint_steps + 1):
+        story = StepStory.of(result, step)
+        record = result.steps[step - 1]
+        for block in result.alive_after(step):
+            decision = lp_decision(result, step, block.id)
+            seen.add(decision.verdict)
+            about = result.blocks[decision.block]
+            if block.born == step:
+                assert decision.verdict == "cut" and decision.block == block.parent
+                assert block.id in decision.cut.children
+            if decision.verdict == "culled":
+                assert decision.block not in story.tested and decision.solve is None
+                continue
+            solve = next(s for s in record.solves if s.block == decision.block)
+            assert decision.solve == solve
+            model = joint_lp(about.faces, story.joint, result.settings)
+            assert np.array_equal(decision.model.normals, model.normals)
+            assert np.array_equal(decision.model.offsets, model.offsets)
+            if decision.verdict == "cut":
+                assert solve.s < -result.tolerances.cut and f"{solve.s:+.3g} < 0" in decision.text
+            if decision.verdict == "miss":
+                assert solve.s > 0 and "misses" in decision.text
+    assert {"cut", "culled", "refused"} <= seen
+
+
+def test_a_culled_block_is_explained_by_the_bounding_volume_that_rules_it_out(cube):
+    from rockslice_gui.core.replay import lp_decision
+
+    _, result = cube
+    step = next(k for k in range(1, result.joint_steps + 1) if StepStory.of(result, k).culled)
+    story = StepStory.of(result, step)
+    culled = [b for b in result.alive_after(step - 1) if b.id not in story.tested]
+    decision = lp_decision(result, step, culled[0].id)
+    assert decision.verdict == "culled" and decision.text.startswith("Culled: its bounding")
+    joint, block = story.joint, culled[0]
+    centre, radius = block.sphere_centre, block.sphere_radius
+    gap = abs(centre @ joint.normal - joint.offset) - radius
+    if gap > 0:
+        assert f"{gap:.3g} m clear of the joint's plane" in decision.text
+
+
+def test_redundant_faces_on_demand_are_the_faces_without_area():
+    from rockslice_gui.core.shapes import BlockShapes
+
+    project = load_project(SAMPLES / "hudson-limestone-3d.rockslice.json")
+    result = run_project(project, {"redundancy": "off"})
+    shapes = BlockShapes(result)
+    checked = 0
+    for block in list(result.blocks)[:120]:
+        geometry = shapes.geometry(block.id)
+        if geometry is None:
+            continue
+        mask = shapes.redundant_faces(block.id)
+        assert mask.shape == (len(block.faces),)
+        with_area = geometry.faces_with_area
+        assert {i for i in range(len(mask)) if not mask[i]} == set(with_area)
+        checked += int(mask.sum())
+    assert checked > 20  # blocks cut later keep faces of their parents that no longer touch them

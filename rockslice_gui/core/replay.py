@@ -14,13 +14,24 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from .joint import FaceKind, Joint
+from .lp import IntersectionLP
 from .project import Project
 from .result import SliceResult
-from .steplog import ClusterStep, Cut, ExcavationStep, JointStep, RedundancyStep, Refusal
-from .subdivision import uses_extent
+from .steplog import ClusterStep, Cut, ExcavationStep, JointStep, LPSolve, RedundancyStep, Refusal
+from .subdivision import joint_lp, uses_extent
 
-__all__ = ["REFUSAL_WORDS", "StepStory", "joint_names", "next_step"]
+__all__ = [
+    "REFUSAL_WORDS",
+    "LPDecision",
+    "StepStory",
+    "joint_names",
+    "lp_decision",
+    "next_step",
+    "why_culled",
+]
 
 REFUSAL_WORDS = {
     "min-size": "minimum size",
@@ -228,3 +239,99 @@ def next_step(result: SliceResult, step: int, what: str, backwards: bool = False
             if what == "refusal" and len(record.refusals):
                 return position
     return None
+
+
+@dataclass(frozen=True)
+class LPDecision:
+    """How joint step ``step`` decided about one block, as the LP inspector shows it.
+
+    ``block`` is the block the decision was about: the one picked, or, for a block the step made,
+    its parent. ``verdict`` is ``"cut"`` (s < 0), ``"miss"`` (s > 0: the joint passes it by),
+    ``"touch"`` (s = 0 within the tolerance: a face, an edge or a vertex, Fig. 10a),
+    ``"refused"``, ``"failed"`` (the LP did not end optimal), ``"culled"`` (no LP: its bounding
+    volumes could not reach the joint, Fig. 18) or ``"absent"`` (the block did not exist before the
+    step). ``model`` is the LP as the slicer posed it (``subdivision.joint_lp``, the one source of
+    its rows), ``solve`` the step log's record of it; ``text`` says it in a sentence.
+    """
+
+    step: int
+    block: int
+    verdict: str
+    text: str
+    model: IntersectionLP | None = None
+    solve: LPSolve | None = None
+    refusal: Refusal | None = None
+    cut: Cut | None = None
+
+
+def why_culled(block, joint: Joint, settings) -> str:
+    """Which bounding-volume test (Fig. 18) rules the block out, with the gap it leaves."""
+    if block.lower is None:
+        return "its bounding volumes were not measured"
+    lower, upper = np.asarray(block.lower), np.asarray(block.upper)
+    centre, radius = (lower + upper) / 2.0, float(np.linalg.norm(upper - lower) / 2.0)
+    plane_gap = abs(float(centre @ joint.normal) - joint.offset) - radius
+    if plane_gap > 0:
+        return f"its bounding sphere lies {plane_gap:.3g} m clear of the joint's plane (Fig. 18b)"
+    low = np.minimum(lower * joint.normal, upper * joint.normal).sum()
+    high = np.maximum(lower * joint.normal, upper * joint.normal).sum()
+    if low > joint.offset or high < joint.offset:
+        side = max(low - joint.offset, joint.offset - high)
+        return f"its bounding box lies {side:.3g} m to one side of the joint's plane"
+    if uses_extent(settings, joint):
+        extent = joint.extent
+        sphere_gap = float(np.linalg.norm(centre - joint.centre)) - radius - extent.radius
+        if sphere_gap > 0:
+            return f"its bounding sphere and the joint's are {sphere_gap:.3g} m apart (Fig. 18a)"
+        corners_low, corners_high = extent.corners.min(axis=0), extent.corners.max(axis=0)
+        apart = np.maximum(lower - corners_high, corners_low - upper).max()
+        if apart > 0:
+            return f"its bounding box and the joint polygon's are {apart:.3g} m apart"
+    return "its bounding volumes, or those of the block it was cut from, cannot reach the joint"
+
+
+def lp_decision(result: SliceResult, step: int, block: int) -> LPDecision:
+    """How step ``step`` (a joint step) decided about ``block`` (see ``LPDecision``)."""
+    story = StepStory.of(result, step)
+    if story.kind != "joint":
+        return LPDecision(step, block, "absent", f"Step {step} introduces no joint: no LP decides it.")
+    record = result.steps[step - 1]
+    this = result.blocks[block]
+    about = this.parent if this.born == step and this.parent is not None else block
+    about_block = result.blocks[about]
+    if not about_block.alive_after(step - 1):
+        return LPDecision(step, block, "absent", f"Block {block} did not exist before step {step}.")
+    joint = story.joint
+    cut = next((c for c in story.cuts if c.parent == about), None)
+    refusal = next((r for r in story.refusals if r.block == about), None)
+    where = np.flatnonzero(np.asarray(record.solves.blocks) == about)
+    if not len(where):
+        reason = why_culled(about_block, joint, result.settings)
+        return LPDecision(step, about, "culled", f"Culled: {reason}; no LP was solved for block {about}.")
+    solve = record.solves[int(where[0])]
+    model = joint_lp(about_block.faces, joint, result.settings)
+    s = solve.s
+    if solve.status != "optimal":
+        text = (
+            f"The LP ended {solve.status!r}: a failed LP never cuts (section 2.2), block {about} stays whole."
+        )
+        return LPDecision(step, about, "failed", text, model, solve, refusal)
+    if refusal is not None:
+        words = REFUSAL_WORDS.get(refusal.reason, refusal.reason)
+        text = (
+            f"s = {s:+.3g} < 0: the joint reaches block {about}, but the cut is refused ({words}): "
+            f"{refusal.detail}."
+        )
+        return LPDecision(step, about, "refused", text, model, solve, refusal)
+    if cut is not None:
+        a, b = cut.children
+        text = f"s = {s:+.3g} < 0 → the joint cuts block {about} into {a} and {b}."
+        return LPDecision(step, about, "cut", text, model, solve, cut=cut)
+    if s <= result.tolerances.cut:
+        text = (
+            f"s = {s:+.2g} ≈ 0 → no cut: the joint only touches block {about} "
+            "(along a face, an edge or at a vertex, Fig. 10a)."
+        )
+        return LPDecision(step, about, "touch", text, model, solve)
+    text = f"s = {s:+.3g} > 0 → no cut: the joint misses block {about} by {s:.3g} m."
+    return LPDecision(step, about, "miss", text, model, solve)

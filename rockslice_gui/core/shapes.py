@@ -35,6 +35,7 @@ class BlockShapes:
         self._geometry: dict[int, BlockGeometry | None] = {}
         self._solver: LPSolver | None = None
         self._halves: dict[tuple[int, int], tuple[BlockGeometry | None, BlockGeometry | None]] = {}
+        self._redundant: dict[int, np.ndarray] = {}
         self.failed: set[int] = set()
 
     def geometry(self, block_id: int) -> BlockGeometry | None:
@@ -52,6 +53,23 @@ class BlockShapes:
             if count % CHECK_EVERY == 0:
                 monitor.check()
             self.geometry(block_id)
+
+    def redundant_faces(self, block_id: int) -> np.ndarray:
+        """Which of the block's faces are geometrically redundant (Eq. 8): the final pass's mask
+        when the slicer found it, otherwise found now by LP (a block's faces never change once it
+        is made, so its mask is the same at every step) and kept."""
+        block = self.result.blocks[block_id]
+        known = block.redundant
+        if known is not None:
+            return np.asarray(known, dtype=bool)
+        if block_id not in self._redundant:
+            self._redundant[block_id] = self._lp().redundant_faces(block.faces, block.measures)
+        return self._redundant[block_id]
+
+    def _lp(self) -> LPSolver:
+        if self._solver is None:
+            self._solver = LPSolver(self.result.tolerances)
+        return self._solver
 
     def halves(self, block_id: int, joint: Joint) -> tuple[BlockGeometry | None, BlockGeometry | None]:
         """The two pieces ``joint``'s plane would cut the block into, as ``Cut.children`` orders
@@ -80,9 +98,7 @@ class BlockShapes:
         """The geometry of a block given as faces, from its Chebyshev centre (Eq. 18, solved by LP
         unless given); ``None`` if it has no interior or Qhull cannot build it."""
         if centre is None or not radius > 0:
-            if self._solver is None:
-                self._solver = LPSolver(self.result.tolerances)
-            chebyshev = self._solver.chebyshev(faces)
+            chebyshev = self._lp().chebyshev(faces)
             if not chebyshev.optimal or not chebyshev.objective > 0:
                 return None
             centre, radius = chebyshev.point, chebyshev.objective
