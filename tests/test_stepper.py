@@ -147,3 +147,72 @@ def test_the_timeline_marks_refusals_and_follows_a_drag(open_window, qtbot):
     for _ in range(5):
         qtbot.keyClick(timeline, Qt.Key.Key_PageUp)  # the slider's own page step, dragging it back
     assert session.step == timeline.value()
+
+
+def test_the_lp_inspector_shows_the_lp_the_slicer_solved_for_the_picked_block(open_window, qtbot):
+    from rockslice_gui.core.subdivision import joint_lp
+
+    window = open_window("classroom-2d")
+    session, inspector = window.session, window.inspector
+    window.player.set_animate(False)
+    result = session.result
+    step = next(k for k in range(1, result.joint_steps + 1) if StepStory.of(result, k).cuts)
+    story = StepStory.of(result, step)
+    window.player.go_to(step)
+    child = story.cuts[0].children[0]
+    session.select(block=child)
+    decision = inspector.decision
+    parent = story.cuts[0].parent
+    assert decision.verdict == "cut" and decision.block == parent
+    record = next(s for s in result.steps[step - 1].solves if s.block == parent)
+    assert decision.solve == record and decision.solve.s < 0
+    model = joint_lp(result.blocks[parent].faces, story.joint, result.settings)
+    assert np.array_equal(decision.model.normals, model.normals)
+    assert np.array_equal(decision.model.offsets, model.offsets)
+    text = inspector.text.toPlainText()
+    assert f"s = {record.s:+.3g} < 0 → the joint cuts block {parent} into" in text
+    assert text.count("− s ≤") == len(model.offsets)  # one printed row per row of the LP
+    drawn = window.section_view.picked  # the picked child's marks: its parent's LP witness point
+    assert drawn is not None and np.allclose(drawn.witness, record.point)
+
+
+def test_a_culled_block_says_which_bounding_volume_ruled_it_out(open_window, qtbot):
+    window = open_window("classroom-3d")
+    session = window.session
+    window.player.set_animate(False)
+    result = session.result
+    step = next(k for k in range(1, result.joint_steps + 1) if StepStory.of(result, k).culled)
+    window.player.go_to(step)
+    culled = next(b for b in result.alive_after(step - 1) if b.id not in StepStory.of(result, step).tested)
+    session.select(block=culled.id)
+    assert window.inspector.decision.verdict == "culled"
+    assert "no LP was solved" in window.inspector.text.toPlainText()
+
+
+def test_the_dashed_faces_of_a_block_are_the_faces_eq_8_calls_redundant(open_window, qtbot):
+    from rockslice_gui.core.lp import LPSolver
+
+    for sample in ("classroom-2d", "hudson-limestone-3d"):
+        window = open_window(sample)
+        session = window.session
+        view = window.block_view if window.views.currentWidget() is window.block_view else window.section_view
+        result = session.result
+        solver = LPSolver(result.tolerances)
+        window.player.set_animate(False)
+        checked = 0
+        for step in (result.joint_steps // 2, result.joint_steps):
+            window.player.go_to(step)
+            for block in result.alive_after(step)[:8]:
+                session.select(block=block.id)
+                dashed = view.dashed_faces()
+                expected = solver.redundant_faces(block.faces, block.measures)  # Eq. 8 by LP, anew
+                assert [face for b, face in dashed if b == block.id] == list(np.flatnonzero(expected))
+                assert (
+                    view.picked_marks.summary == f"{len(block.faces)} faces, {int(expected.sum())} redundant"
+                )
+                checked += int(expected.sum())
+        assert checked > 0, f"{sample}: no redundant face to check"
+        window.options.set(redundant_faces="all")
+        assert {b for b, _ in view.dashed_faces()} <= {b.id for b in result.alive_after(session.step)}
+        window.options.set(redundant_faces="off")
+        assert view.dashed_faces() == []

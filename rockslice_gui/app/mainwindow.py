@@ -7,7 +7,7 @@ The window only lays out widgets and actions; every one of them reads and edits 
 from __future__ import annotations
 
 from PySide6.QtCore import QSize, Qt
-from PySide6.QtGui import QAction, QCloseEvent, QIcon, QKeySequence
+from PySide6.QtGui import QAction, QActionGroup, QCloseEvent, QIcon, QKeySequence
 from PySide6.QtWidgets import (
     QDockWidget,
     QMainWindow,
@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (
 
 from ..bundled import explain, glossary, resource
 from ..ui.block_info import BlockInfo
+from ..ui.inspector import LPInspector
 from ..ui.modebar import ModeBar
 from ..ui.panels import JointSetsPanel, JointsPanel
 from ..ui.player import StepPlayer
@@ -104,6 +105,10 @@ class MainWindow(QMainWindow):
         self.joints_dock = self._dock("Joints", self.joints_panel, left, "joints")
         self.stereonet_dock = self._dock("Stereonet", self.stereonet, right, "stereonet")
         self.block_dock = self._dock("Block", self.block_info, right, "block")
+        self.inspector = LPInspector(self.session)
+        self.inspector_dock = self._dock("LP inspector", self.inspector, right, "inspector")
+        self.tabifyDockWidget(self.block_dock, self.inspector_dock)
+        self.block_dock.raise_()
         self.resizeDocks([self.sets_dock, self.joints_dock], [420, 300], Qt.Orientation.Vertical)
         self.resizeDocks([self.stereonet_dock, self.block_dock], [460, 300], Qt.Orientation.Vertical)
         self.resizeDocks([self.sets_dock, self.stereonet_dock], [560, 400], Qt.Orientation.Horizontal)
@@ -175,8 +180,25 @@ class MainWindow(QMainWindow):
             toggle.setChecked(getattr(self.options, option))
             toggle.setStatusTip(tip)
             toggle.toggled.connect(lambda on, name=option: self.options.set(**{name: on}))
+        toggle = view_menu.addAction("Inscribed and bounding &spheres of the picked block (Fig. 17)")
+        toggle.setCheckable(True)
+        toggle.toggled.connect(lambda on: self.options.set(show_block_spheres=on))
+        redundant = view_menu.addMenu("&Redundant faces (Eq. 8), dashed")
+        choices = QActionGroup(self)
+        for value, text in (("selected", "Of the picked block"), ("all", "Of every block"), ("off", "None")):
+            choice = redundant.addAction(text)
+            choice.setCheckable(True)
+            choice.setChecked(self.options.redundant_faces == value)
+            choice.triggered.connect(lambda _=False, v=value: self.options.set(redundant_faces=v))
+            choices.addAction(choice)
         view_menu.addSeparator()
-        for dock in (self.sets_dock, self.joints_dock, self.stereonet_dock, self.block_dock):
+        for dock in (
+            self.sets_dock,
+            self.joints_dock,
+            self.stereonet_dock,
+            self.block_dock,
+            self.inspector_dock,
+        ):
             view_menu.addAction(dock.toggleViewAction())
         help_menu = bar.addMenu("&Help")
         help_menu.addAction("&Glossary", self.show_glossary)

@@ -25,6 +25,7 @@ from ..core.replay import REFUSAL_WORDS
 from ..viz.colours import MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, viridis
 from ..viz.frame import Frame, bounding_sphere
 from ..viz.meshes import drawn_joints, joint_segments_2d
+from ..viz.selection import BlockMarks, face_chord
 from .view_options import ViewOptions
 
 __all__ = ["SectionView"]
@@ -61,12 +62,14 @@ class SectionView(QWidget):
         self._press: QPointF | None = None
         self._dragged = False
         self._polygons: dict[int, QPolygonF] = {}
+        self.picked_marks: BlockMarks | None = None  # the picked block's, while it is alive
+        self.picked: BlockMarks | None = None  # the picked block's, even when it is not alive (just cut)
         self.setMinimumSize(320, 240)
         self.setMouseTracking(True)
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         session.outcome_changed.connect(self._new_outcome)
         session.step_changed.connect(lambda _: self.refresh())
-        session.selection_changed.connect(self.update)
+        session.selection_changed.connect(self.refresh)
         session.document_replaced.connect(self.fit)
         options.changed.connect(self.refresh)
         if player is not None:
@@ -96,7 +99,18 @@ class SectionView(QWidget):
                 transition,
                 self.options.show_marks,
             )
+        self._pick_marks()
         self.update()
+
+    def _pick_marks(self) -> None:
+        """The picked block's marks (``viz.selection.BlockMarks``): its redundant faces, spheres and
+        the LP witness point (shown even while the block itself is not alive, e.g. just cut)."""
+        session, picked = self.session, self.session.selection.block
+        self.picked = None
+        if self.frame is not None and picked is not None:
+            self.picked = BlockMarks.of(session.result, session.shapes, session.step, picked)
+        alive = self.frame is not None and picked in set(self.frame.moment.ids.tolist())
+        self.picked_marks = self.picked if alive else None
 
     def fit(self) -> None:
         """Show the whole domain."""
@@ -160,6 +174,9 @@ class SectionView(QWidget):
                 self._paint_spheres(painter)
         self._paint_domain(painter)
         self._paint_selection(painter)
+        if self.frame is not None:
+            self._paint_redundant(painter)
+            self._paint_picked(painter)
         painter.resetTransform()
         self._paint_scale(painter, transform)
         if self.frame is not None:
@@ -295,6 +312,54 @@ class SectionView(QWidget):
                 joint.extent.radius,
             )
 
+    def marked_blocks(self) -> list[int]:
+        """The blocks whose redundant faces are drawn dashed (``ViewOptions.redundant_faces``)."""
+        choice, frame = self.options.redundant_faces, self.frame
+        if frame is None or choice == "off":
+            return []
+        if choice == "all":
+            return [b for b in frame.moment.ids.tolist() if b not in frame.hidden]
+        picked = self.session.selection.block
+        return [picked] if picked is not None and picked in set(frame.moment.ids.tolist()) else []
+
+    def dashed_faces(self) -> list[tuple[int, int]]:
+        """``(block, face)`` for every redundant face drawn dashed (Eq. 8, Fig. 9)."""
+        shapes = self.session.shapes
+        return [(b, int(f)) for b in self.marked_blocks() for f in np.flatnonzero(shapes.redundant_faces(b))]
+
+    def _paint_redundant(self, painter: QPainter) -> None:
+        """Each redundant face as its line across the block's neighbourhood, dashed (Fig. 9)."""
+        result, shapes = self.session.result, self.session.shapes
+        pen = self._pen(QColor("#111111"), 2.2, Qt.PenStyle.CustomDashLine)
+        pen.setDashPattern([5.0, 3.5])
+        painter.setPen(pen)
+        for block, face in self.dashed_faces():
+            sphere = bounding_sphere(result, shapes, block)
+            faces = result.blocks[block].faces
+            offset = self.frame.offsets.get(block, np.zeros(2))[:2]
+            a, b = face_chord(sphere, faces.normals[face], float(faces.offsets[face])) + offset
+            painter.drawLine(QPointF(*a), QPointF(*b))
+
+    def _paint_picked(self, painter: QPainter) -> None:
+        """The picked block's LP witness point and, on demand, its spheres (Fig. 17)."""
+        marks, alive = self.picked, self.picked_marks is not None
+        if marks is None:
+            return
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        if self.options.show_block_spheres and alive:
+            for sphere, colour in ((marks.inscribed, "#1b9e77"), (marks.bounding, "#7570b3")):
+                if sphere is not None:
+                    centre, radius = sphere
+                    painter.setPen(self._pen(QColor(colour), 2.0))
+                    painter.drawEllipse(QPointF(float(centre[0]), float(centre[1])), radius, radius)
+        if marks.witness is not None:
+            scale = abs(painter.transform().m11()) or 1.0
+            size = 7.0 / scale
+            x, y = float(marks.witness[0]), float(marks.witness[1])
+            painter.setPen(self._pen(QColor(MARKS["witness"]), 2.5))
+            painter.drawLine(QPointF(x - size, y - size), QPointF(x + size, y + size))
+            painter.drawLine(QPointF(x - size, y + size), QPointF(x + size, y - size))
+
     def _paint_domain(self, painter: QPainter) -> None:
         project = self.session.project
         lower, upper = project.domain_lower, project.domain_upper
@@ -316,9 +381,16 @@ class SectionView(QWidget):
         return font
 
     def _paint_labels(self, painter: QPainter, transform: QTransform) -> None:
-        """A refused cut's reason beside its block, and during the animation across the top."""
+        """A refused cut's reason beside its block, during the animation across the top, and the
+        picked block's face count ("7 faces, 3 redundant")."""
         frame = self.frame
         painter.setFont(self._font())
+        marks = self.picked_marks
+        if marks is not None:
+            geometry = self.session.shapes.geometry(marks.block)
+            at = transform.map(QPointF(*geometry.vertices[:, :2].max(axis=0)))
+            painter.setPen(QColor("#111111"))
+            painter.drawText(at + QPointF(6, -4), marks.summary)
         for refusal in frame.story.refusals if frame.roles else ():
             geometry = self.session.shapes.geometry(refusal.block)
             if geometry is None:

@@ -24,6 +24,7 @@ from ..viz.dashes import dashed_polydata
 from ..viz.frame import Frame, bounding_sphere
 from ..viz.meshes import drawn_joints, joint_polydata
 from ..viz.overlays import sphere_circles, step_joint
+from ..viz.selection import BlockMarks, face_circle
 from .view_options import ViewOptions
 
 __all__ = ["BlockView3D"]
@@ -33,6 +34,7 @@ _CLIP_NORMALS = {"north": (1.0, 0.0, 0.0), "east": (0.0, 1.0, 0.0), "depth": (0.
 _SELECTED = MARKS["selected"]
 _CONSTRUCTION = "#d62728"
 _MOST_SPHERES = 600  # beyond this many, Fig. 18's spheres hide more than they show
+_MOST_MARKED = 400  # blocks whose redundant faces "all" draws in 3-D
 
 
 class BlockView3D(QWidget):
@@ -44,6 +46,7 @@ class BlockView3D(QWidget):
         self.options = options
         self.player = player
         self.frame: Frame | None = None
+        self.picked_marks: BlockMarks | None = None
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         self.plotter = QtInteractor(self, auto_update=False)
@@ -71,7 +74,7 @@ class BlockView3D(QWidget):
         self.plotter.interactor.installEventFilter(self)
         session.outcome_changed.connect(self._new_outcome)
         session.step_changed.connect(lambda _: self.refresh())
-        session.selection_changed.connect(self._draw_selection)
+        session.selection_changed.connect(self.refresh)
         session.document_replaced.connect(self._new_document)
         options.changed.connect(self._options_changed)
         if player is not None:
@@ -151,6 +154,7 @@ class BlockView3D(QWidget):
         self._draw_marks(centre)
         self._draw_step_joint()
         self._draw_spheres()
+        self._draw_picked()
         self._apply_clip()
         self._draw_selection(render=False)
         if not self._camera_set:
@@ -257,6 +261,67 @@ class BlockView3D(QWidget):
         self._draw_over("step-joint", mesh, colour, opacity=0.3 * strength)
         edges = mesh.extract_feature_edges(boundary_edges=True, feature_edges=False, manifold_edges=False)
         self._draw_over("step-joint-edge", edges, colour, self._line_width(3), strength)
+
+    def marked_blocks(self) -> list[int]:
+        """The blocks whose redundant faces are drawn dashed (``ViewOptions.redundant_faces``; in
+        "all", the first ``_MOST_MARKED``)."""
+        choice, frame = self.options.redundant_faces, self.frame
+        if frame is None or choice == "off":
+            return []
+        alive = [b for b in frame.moment.ids.tolist() if b not in frame.hidden]
+        if choice == "all":
+            return alive[:_MOST_MARKED]
+        picked = self.session.selection.block
+        return [picked] if picked is not None and picked in set(alive) else []
+
+    def dashed_faces(self) -> list[tuple[int, int]]:
+        """``(block, face)`` for every redundant face drawn dashed (Eq. 8)."""
+        shapes = self.session.shapes
+        return [(b, int(f)) for b in self.marked_blocks() for f in np.flatnonzero(shapes.redundant_faces(b))]
+
+    def _draw_picked(self) -> None:
+        """Dashed redundant faces (each its plane's circle in the block's neighbourhood), and for the
+        picked block its LP witness point, its spheres (Fig. 17) and "7 faces, 3 redundant"."""
+        result, shapes = self.session.result, self.session.shapes
+        dash = (
+            float(np.linalg.norm(self.session.project.domain_upper - self.session.project.domain_lower)) / 150
+        )
+        loops = []
+        for block, face in self.dashed_faces():
+            faces = result.blocks[block].faces
+            sphere = bounding_sphere(result, shapes, block)
+            loop = face_circle(sphere, faces.normals[face], float(faces.offsets[face]))
+            offset = self.frame.offsets.get(block)
+            loops.append(loop if offset is None else loop + offset)
+        self._draw_over(
+            "redundant", dashed_polydata(loops, dash, 0.7 * dash) if loops else None, "#222222", 2.0
+        )
+        picked = self.session.selection.block
+        marks = None if picked is None else BlockMarks.of(result, shapes, self.session.step, picked)
+        alive = picked is not None and picked in set(self.moment.ids.tolist())
+        self.picked_marks = marks if alive else None
+        self.plotter.remove_actor("picked-label", render=False)
+        witness = spheres = None
+        if marks is not None and marks.witness is not None:
+            witness = pv.Sphere(radius=dash * 0.6, center=marks.witness)
+        if marks is not None and alive:
+            if self.options.show_block_spheres:
+                shown = [s for s in (marks.inscribed, marks.bounding) if s is not None]
+                spheres = sphere_circles([c for c, _ in shown], [r for _, r in shown])
+            corner = shapes.geometry(picked).vertices.max(axis=0)
+            self.plotter.add_point_labels(
+                corner[None, :],
+                [marks.summary],
+                name="picked-label",
+                font_size=14,
+                point_size=1,
+                shape_opacity=0.7,
+                always_visible=True,
+                render=False,
+                reset_camera=False,
+            )
+        self._draw_over("witness", witness, MARKS["witness"])
+        self._draw_over("block-spheres", spheres, "#1b9e77", self._line_width(1.5))
 
     def _draw_spheres(self) -> None:
         """Fig. 18: the bounding spheres of the blocks the joint was tested on (blue), culled (grey)."""

@@ -10,7 +10,10 @@ from PySide6.QtCore import QObject, Signal
 
 from ..viz.colours import SCHEMES
 
-__all__ = ["CLIP_AXES", "ViewOptions"]
+__all__ = ["CLIP_AXES", "REDUNDANT_FACES", "ViewOptions"]
+
+REDUNDANT_FACES = ("selected", "all", "off")
+"""Whose redundant faces (Eq. 8) the views draw dashed: the picked block's, every block's, none."""
 
 CLIP_AXES = ("off", "north", "east", "depth")
 """The 3-D view's section clip: off, or keep the blocks south of / west of / above a plane."""
@@ -19,7 +22,8 @@ CLIP_AXES = ("off", "north", "east", "depth")
 class ViewOptions(QObject):
     """``colour_by`` (one of ``SCHEMES``), ``show_joints``, ``explode`` (0-1), ``clip_axis`` and
     ``clip_at`` (0-1); for the step player ``show_marks`` (the step's marks), ``show_spheres``
-    (Fig. 18's bounding spheres) and ``line_scale`` (presentation mode's thicker lines)."""
+    (Fig. 18's bounding spheres), ``line_scale`` (presentation mode's thicker lines),
+    ``redundant_faces`` (``REDUNDANT_FACES``) and ``show_block_spheres`` (Fig. 17)."""
 
     changed = Signal()
 
@@ -31,6 +35,8 @@ class ViewOptions(QObject):
         self.clip_axis = "off"
         self.clip_at = 0.5
         self.show_marks = True  # the step's cut, tested, refused and culled blocks
+        self.redundant_faces = "selected"  # dashed redundant faces (Eq. 8): "selected", "all", "off"
+        self.show_block_spheres = False  # the picked block's inscribed and bounding spheres (Fig. 17)
         self.show_spheres = False  # bounding circles / spheres of the blocks the joint was tested on
         self.line_scale = 1.0  # thicker lines for presentation mode
 
@@ -41,6 +47,10 @@ class ViewOptions(QObject):
                 raise AttributeError(f"no view option {name!r}")
             if name == "colour_by" and value not in SCHEMES:
                 raise ValueError(f"unknown colour scheme {value!r}; expected one of {', '.join(SCHEMES)}")
+            if name == "redundant_faces" and value not in REDUNDANT_FACES:
+                raise ValueError(
+                    f"unknown redundant faces {value!r}; expected one of {', '.join(REDUNDANT_FACES)}"
+                )
             if name == "clip_axis" and value not in CLIP_AXES:
                 raise ValueError(f"unknown clip {value!r}; expected one of {', '.join(CLIP_AXES)}")
             setattr(self, name, value)
