@@ -216,3 +216,31 @@ def test_the_dashed_faces_of_a_block_are_the_faces_eq_8_calls_redundant(open_win
         assert {b for b, _ in view.dashed_faces()} <= {b.id for b in result.alive_after(session.step)}
         window.options.set(redundant_faces="off")
         assert view.dashed_faces() == []
+
+
+def test_presentation_mode_shows_the_view_and_the_step_bar_large_then_gives_the_window_back(
+    open_window, qtbot
+):
+    window = open_window("classroom-2d")
+    docks = [d for d in (window.sets_dock, window.joints_dock, window.stereonet_dock, window.block_dock)]
+    caption_size = window.step_bar.caption.font().pointSizeF()
+    before = _view_image(window)
+    window.presentation_action.trigger()  # F11
+    qtbot.waitUntil(lambda: window.isFullScreen())
+    assert not any(d.isVisible() for d in docks) and not window.menuBar().isVisible()
+    assert window.step_bar.isVisible() and window.step_bar.caption.isVisible()
+    assert window.step_bar.caption.font().pointSizeF() > 1.5 * caption_size
+    assert window.options.line_scale == 2.0
+    thick = _view_image(window)
+    assert thick.shape != before.shape or np.mean(np.any(thick != before, axis=-1)) > 0.01
+    window.activateWindow()
+    qtbot.waitUntil(window.isActiveWindow)
+    window.player.set_animate(False)
+    step = window.session.step
+    window.player.first()
+    qtbot.keyClick(window.section_view, Qt.Key.Key_PageDown)  # the clicker still steps
+    assert window.session.step == 1 != step
+    window.cancel_action.trigger()  # Esc leaves it
+    qtbot.waitUntil(lambda: not window.isFullScreen())
+    assert all(d.isVisible() for d in docks) and window.menuBar().isVisible()
+    assert window.options.line_scale == 1.0 and window.step_bar.caption.font().pointSizeF() == caption_size

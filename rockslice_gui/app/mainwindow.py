@@ -44,6 +44,8 @@ class MainWindow(QMainWindow):
     def __init__(self, session: Session | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.session = session or Session(parent=self)
+        self._saved_layout = None
+        self._was_maximised = False
         self.session.setParent(self)
         self.setWindowIcon(QIcon(str(resource("icons", "rockslice.svg"))))
         self.options = ViewOptions(self)
@@ -126,8 +128,8 @@ class MainWindow(QMainWindow):
         self.reslice_action.triggered.connect(lambda: self.session.reslice())
         self.cancel_action = QAction("Cancel slicing", self)
         self.cancel_action.setShortcut("Esc")
-        self.cancel_action.triggered.connect(self.session.cancel)
-        files = self.addToolBar("File")
+        self.cancel_action.triggered.connect(self._escape)
+        files = self.file_bar = self.addToolBar("File")
         files.setObjectName("file")
         files.setIconSize(QSize(20, 20))
         style = self.style()
@@ -192,6 +194,14 @@ class MainWindow(QMainWindow):
             choice.triggered.connect(lambda _=False, v=value: self.options.set(redundant_faces=v))
             choices.addAction(choice)
         view_menu.addSeparator()
+        self.presentation_action = view_menu.addAction("&Presentation mode")
+        self.presentation_action.setCheckable(True)
+        self.presentation_action.setShortcut("F11")
+        self.presentation_action.setStatusTip(
+            "Full screen, large text and thick lines, only the view and the step bar"
+        )
+        self.presentation_action.toggled.connect(self.set_presentation)
+        view_menu.addSeparator()
         for dock in (
             self.sets_dock,
             self.joints_dock,
@@ -235,6 +245,46 @@ class MainWindow(QMainWindow):
             self.section_view.fit()
         elif self.block_view is not None:
             getattr(self.block_view, f"view_{name}")()
+
+    # ---- presentation mode ----------------------------------------------------------------------
+    @property
+    def presenting(self) -> bool:
+        return self._saved_layout is not None
+
+    def set_presentation(self, on: bool) -> None:
+        """Full screen with only the view, the step bar and its caption, large and thick (F11)."""
+        if on == self.presenting:
+            return
+        chrome = [self.menuBar(), self.view_bar, self.mode_bar, self.file_bar, self.statusBar()]
+        if on:
+            self._saved_layout = self.saveState()
+            self._was_maximised = self.isMaximized()
+            for dock in self.findChildren(QDockWidget):
+                dock.hide()
+            for widget in chrome:
+                widget.hide()
+            self.options.set(line_scale=2.0)
+            self.step_bar.set_text_scale(1.8)
+            self.showFullScreen()
+        else:
+            self.restoreState(self._saved_layout)
+            self._saved_layout = None
+            for widget in chrome:
+                widget.show()
+            self.options.set(line_scale=1.0)
+            self.step_bar.set_text_scale(1.0)
+            if self._was_maximised:
+                self.showMaximized()
+            else:
+                self.showNormal()
+        self.presentation_action.setChecked(on)
+
+    def _escape(self) -> None:
+        """Esc cancels a running slice, else leaves presentation mode."""
+        if self.session.busy:
+            self.session.cancel()
+        elif self.presenting:
+            self.set_presentation(False)
 
     # ---- help ---------------------------------------------------------------------------------
     def show_glossary(self) -> None:

@@ -163,6 +163,14 @@ class StepBar(QWidget):
         player.playing_changed.connect(lambda playing: self.play.setIcon(self._icons[bool(playing)]))
         self._new_result()
 
+    def set_text_scale(self, scale: float) -> None:
+        """Larger caption and explanation (presentation mode), the explanation keeping four lines."""
+        for label, base in ((self.caption, 11.0), (self.explanation, 9.5)):
+            font = label.font()
+            font.setPointSizeF(base * scale)
+            label.setFont(font)
+        self.explanation.setFixedHeight(4 * self.explanation.fontMetrics().lineSpacing() + 4)
+
     def add_shortcuts(self, area: QWidget, window: QWidget) -> None:
         """Left / Right / Space / Home / End while ``area`` has the focus; Page Up / Down anywhere."""
         local = Qt.ShortcutContext.WidgetWithChildrenShortcut
