@@ -1,9 +1,10 @@
 """Make the window's screenshots in docs/screenshots/ (run under Xvfb on a machine without a screen).
 
-    xvfb-run -a -s "-screen 0 1920x1200x24" .venv/bin/python docs/make_screenshots.py
+    xvfb-run -a -s "-screen 0 1920x1200x24" .venv/bin/python docs/make_screenshots.py [NAME ...]
 
-Each picture is the real window, driven as a lecturer would: a sample opened, a block picked,
-a view chosen; the last one is taken while a long slice runs, with its progress bar and Cancel.
+Each picture is the real window, driven as a lecturer would: a sample opened, a step chosen, a
+block picked, a view or a mode chosen; one is taken while a long slice runs, one in the middle
+of a cut's animation. With names, only those pictures are made.
 """
 
 from __future__ import annotations
@@ -20,65 +21,77 @@ from rockslice_gui.app.session import Session
 from rockslice_gui.bundled import bundled_folder
 from rockslice_gui.core import edits
 from rockslice_gui.core.document import ProjectDocument
+from rockslice_gui.core.replay import StepStory, next_step
 
 OUT = Path(__file__).resolve().parent / "screenshots"
 SIZE = (1600, 1000)
 
 
-def _window(sample: str) -> MainWindow:
+def _window(sample: str, mode: str | None = None, **settings: object) -> MainWindow:
     document = ProjectDocument.open(bundled_folder("samples") / f"{sample}.rockslice.json", read_only=True)
     window = MainWindow(Session(document))
     window.resize(*SIZE)
     window.show()
-    window.session.reslice()
-    wait_for_slicing(window.session)
+    session = window.session
+    if mode is not None:
+        session.edit(edits.set_setting(session.document, "mode", mode))
+    for name, value in settings.items():
+        session.edit(edits.set_setting(session.document, name, value))
+    session.reslice()
+    wait_for_slicing(session)
+    window.player.set_animate(False)
     return window
 
 
-def _save(window: MainWindow, name: str) -> None:
+def _settle(window: MainWindow) -> None:
     for _ in range(5):
         QCoreApplication.processEvents()
     if window.block_view is not None:
         window.block_view.plotter.render()
+
+
+def _save(window: MainWindow, name: str) -> None:
+    _settle(window)
     window.grab().save(str(OUT / name))
     print(f"wrote {OUT / name}")
 
 
-def _pick_largest(window: MainWindow) -> None:
+def _largest(window: MainWindow, step: int | None = None) -> int:
     session = window.session
-    final = session.result.final_blocks()
-    largest = max(final, key=lambda block: session.shapes.geometry(block.id).volume)
-    session.select(block=largest.id)
+    step = session.step if step is None else step
+    blocks = [b for b in session.result.alive_after(step) if not b.boundary]
+    return max(blocks, key=lambda block: session.shapes.geometry(block.id).volume).id
 
 
 def hudson() -> None:
+    """Issue 6: the whole window on Hudson's limestone, in plan (Fig. 19e), a block picked."""
     window = _window("hudson-limestone-3d")
     window.session.select(joint_set=1)
-    _pick_largest(window)
+    window.session.select(block=_largest(window))
     window.block_view.view_plan()
     _save(window, "window-hudson-3d.png")
     window.close_discarding()
 
 
 def vajont() -> None:
-    window = _window("vajont-2d")
-    window.session.edit(edits.set_setting(window.session.document, "mode", "non-persistent"))
-    wait_for_slicing(window.session)
-    window.view_bar.colour_by.setCurrentIndex(1)  # by cluster: the concave blocks of Fig. 24c
+    """Issue 6: the whole window on the Vajont slope, non-persistent, coloured by cluster (Fig. 24c)."""
+    window = _window("vajont-2d", mode="non-persistent")
+    window.view_bar.colour_by.setCurrentIndex(1)
     window.session.select(joint_set=0)
-    _pick_largest(window)
+    window.session.select(block=_largest(window))
     _save(window, "window-vajont-2d.png")
     window.close_discarding()
 
 
 def long_slice() -> None:
+    """Issue 6: the window while Table 3 slices in persistent mode, with its progress and Cancel."""
     window = _window("table3-box")
     window.session.edit(edits.set_setting(window.session.document, "mode", "persistent"))
-    deadline = time.monotonic() + 20
+    deadline = time.monotonic() + 30
     while time.monotonic() < deadline:
         QCoreApplication.processEvents()
         progress = window.session.last_progress
-        if progress is not None and progress.blocks > 8000:
+        if progress is not None and progress.blocks > 20000:
             break
         time.sleep(0.02)
     _save(window, "window-long-slice.png")
@@ -87,13 +100,86 @@ def long_slice() -> None:
     window.close_discarding()
 
 
-def main() -> int:
+def step_2d() -> None:
+    """Issue 7: a 2-D step with the picked block's redundant faces dashed and the LP inspector."""
+    window = _window("classroom-2d")
+    result = window.session.result
+    step = next(k for k in range(1, result.joint_steps + 1) if len(StepStory.of(result, k).cuts) >= 3)
+    window.player.go_to(step)
+    story = StepStory.of(result, step)
+    window.session.select(block=story.cuts[-1].children[0])
+    window.inspector_dock.raise_()
+    _save(window, "step-2d-inspector.png")
+    window.close_discarding()
+
+
+def animation_3d() -> None:
+    """Issue 7: Hudson's limestone in the middle of a cut's animation."""
+    window = _window("hudson-limestone-3d")
+    result = window.session.result
+    step = next(k for k in range(20, result.joint_steps + 1) if len(StepStory.of(result, k).cuts) >= 1)
+    window.player.go_to(step - 1)
+    window.player.set_animate(True)
+    window.player.set_speed(0.25)
+    window.player.forward()
+    while window.player.transition is not None and window.player.transition.phase < 0.5:
+        QCoreApplication.processEvents()
+        time.sleep(0.005)
+    _save(window, "step-3d-animation.png")
+    window.player.finish_transition()
+    window.close_discarding()
+
+
+def refused() -> None:
+    """Issue 7: a refused cut in minimum-size mode, its would-be halves snapping back, the reason."""
+    window = _window("kim-2d", mode="min-size")
+    result = window.session.result
+    step = next_step(result, 0, "refusal")
+    window.player.go_to(step - 1)
+    window.player.set_animate(True)
+    window.player.set_speed(0.25)
+    window.player.forward()
+    while window.player.transition is not None and window.player.transition.phase < 0.2:
+        QCoreApplication.processEvents()
+        time.sleep(0.005)
+    _save(window, "step-refused.png")
+    window.player.finish_transition()
+    window.close_discarding()
+
+
+def presentation() -> None:
+    """Issue 7: presentation mode on Kim's section, at a step that cuts."""
+    window = _window("kim-2d")
+    result = window.session.result
+    step = next(k for k in range(10, result.joint_steps + 1) if len(StepStory.of(result, k).cuts) >= 2)
+    window.player.go_to(step)
+    window.set_presentation(True)
+    deadline = time.monotonic() + 3
+    while time.monotonic() < deadline:
+        QCoreApplication.processEvents()
+    _save(window, "presentation.png")
+    window.set_presentation(False)
+    window.close_discarding()
+
+
+PICTURES = {
+    "hudson": hudson,
+    "vajont": vajont,
+    "long": long_slice,
+    "step2d": step_2d,
+    "animation": animation_3d,
+    "refused": refused,
+    "presentation": presentation,
+}
+
+
+def main(names: list[str]) -> int:
     OUT.mkdir(parents=True, exist_ok=True)
     application()
-    for make in (hudson, vajont, long_slice):
-        make()
+    for name in names or list(PICTURES):
+        PICTURES[name]()
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

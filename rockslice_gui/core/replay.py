@@ -192,30 +192,25 @@ class StepStory:
                 "blocks are redundant; they are drawn dashed."
             )
         joint = self._joint_words(names, set_names)
-        lp = (
-            "Eq. 7 (its whole plane)"
-            if self.persistent
-            else "Eq. 16 (its plane limited by its polygon's edges)"
-        )
-        parts = [f"Joint {joint[len('joint ') :]} is tested against the {self.candidates} blocks alive."]
+        lp = "Eq. 7, its whole plane" if self.persistent else "Eq. 16, its plane within its polygon's edges"
+        parts = [f"Joint {joint[len('joint ') :]} meets the {self.candidates} blocks alive."]
         if self.culled:
-            parts.append(
-                f"{self.culled} of them are too far away to reach (their bounding spheres, Fig. 18): "
-                "no LP is needed."
-            )
+            parts.append(f"{self.culled} are too far to reach (bounding spheres, Fig. 18): no LP.")
         if self.tested:
             parts.append(
-                f"For the other {len(self.tested)} an LP, {lp}, looks for a point of the joint "
-                "inside the block."
+                f"For {len(self.tested)} an LP ({lp}) looks for a point of the joint inside the block."
             )
+        reached = len(self.cuts) + sum(1 for r in self.refusals if r.reason != "lp-not-optimal")
         if self.cuts:
             parts.append(
-                f"It finds one (s < 0) in {_plural(len(self.cuts), 'block')}: each is cut in two along the "
-                "joint's plane, and both halves get the joint as a new face."
+                f"It finds one (s < 0) in {_plural(reached, 'block')}: {_plural(len(self.cuts), 'block')} "
+                "cut in two along the plane, each half with the joint as a new face."
             )
+        elif reached:
+            parts.append(f"It finds one (s < 0) in {_plural(reached, 'block')}.")
         elif self.tested:
             parts.append(
-                "It finds none (s ≥ 0 everywhere): the joint misses every block, or only touches one."
+                "It finds none (s ≥ 0): the joint misses every block, or only touches one (Fig. 10a)."
             )
         for reason in sorted({r.reason for r in self.refusals}):
             count = sum(1 for r in self.refusals if r.reason == reason)

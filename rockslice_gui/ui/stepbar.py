@@ -141,8 +141,7 @@ class StepBar(QWidget):
         self.explanation.setObjectName("explanation")
         self.explanation.setWordWrap(True)
         self.explanation.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
-        # a fixed height: a longer explanation must not shrink the view at every step
-        self.explanation.setFixedHeight(4 * self.explanation.fontMetrics().lineSpacing() + 4)
+        self._fix_explanation_height()
         controls = QHBoxLayout()
         controls.setContentsMargins(4, 2, 4, 0)
         for widget in (self.first, self.back, self.play, self.forward, self.last):
@@ -164,12 +163,18 @@ class StepBar(QWidget):
         self._new_result()
 
     def set_text_scale(self, scale: float) -> None:
-        """Larger caption and explanation (presentation mode), the explanation keeping four lines."""
+        """Larger caption and explanation (presentation mode), the explanation keeping five lines."""
         for label, base in ((self.caption, 11.0), (self.explanation, 9.5)):
             font = label.font()
             font.setPointSizeF(base * scale)
             label.setFont(font)
-        self.explanation.setFixedHeight(4 * self.explanation.fontMetrics().lineSpacing() + 4)
+        for button in (self.first, self.back, self.play, self.forward, self.last):
+            button.setIconSize(QSize(round(22 * scale), round(22 * scale)))
+        self._fix_explanation_height()
+
+    def _fix_explanation_height(self) -> None:
+        """Five lines, always: a longer explanation must not shrink the view at every step."""
+        self.explanation.setFixedHeight(5 * self.explanation.fontMetrics().lineSpacing() + 4)
 
     def add_shortcuts(self, area: QWidget, window: QWidget) -> None:
         """Left / Right / Space / Home / End while ``area`` has the focus; Page Up / Down anywhere."""

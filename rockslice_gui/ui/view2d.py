@@ -22,9 +22,9 @@ from PySide6.QtWidgets import QWidget
 from ..core.geometry import BlockGeometry
 from ..core.joint import FaceKind
 from ..core.replay import REFUSAL_WORDS
-from ..viz.colours import MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, viridis
+from ..viz.colours import MARKS, faded, hex_rgb, joint_colour, step_joint_colour, viridis
 from ..viz.frame import Frame, bounding_sphere
-from ..viz.meshes import drawn_joints, joint_segments_2d
+from ..viz.meshes import drawn_joint, drawn_joints, joint_segments_2d
 from ..viz.selection import BlockMarks, face_chord
 from .view_options import ViewOptions
 
@@ -256,19 +256,14 @@ class SectionView(QWidget):
         story = self.frame.story
         if story.kind != "joint" or not self.options.show_marks or self.frame.story.step == 0:
             return
-        joint = story.joint
-        if story.persistent:
-            from dataclasses import replace
-
-            joint = replace(joint, extent=None)
         project = self.session.project
+        colour = QColor(step_joint_colour(project, story.joint))
+        joint = drawn_joint(story.joint, story.persistent)
         painter.setOpacity(self.frame.joint_opacity)
         for _, (a, b) in joint_segments_2d([joint], project.domain_lower, project.domain_upper):
             painter.setPen(self._pen(QColor("white"), 6.0))
             painter.drawLine(QPointF(*a), QPointF(*b))
-            painter.setPen(
-                self._pen(QColor(STEP_JOINT) if joint.joint_set is None else self._set_colour(joint), 3.5)
-            )
+            painter.setPen(self._pen(colour, 3.5))
             painter.drawLine(QPointF(*a), QPointF(*b))
         painter.setOpacity(1.0)
 
@@ -388,9 +383,11 @@ class SectionView(QWidget):
         marks = self.picked_marks
         if marks is not None:
             geometry = self.session.shapes.geometry(marks.block)
-            at = transform.map(QPointF(*geometry.vertices[:, :2].max(axis=0)))
+            at = transform.map(QPointF(*geometry.centroid[:2]))
+            box = QRectF(at.x() - 90, at.y() - 12, 180, 24)
+            painter.fillRect(box, QColor(255, 255, 255, 200))
             painter.setPen(QColor("#111111"))
-            painter.drawText(at + QPointF(6, -4), marks.summary)
+            painter.drawText(box, Qt.AlignmentFlag.AlignCenter, marks.summary)
         for refusal in frame.story.refusals if frame.roles else ():
             geometry = self.session.shapes.geometry(refusal.block)
             if geometry is None:

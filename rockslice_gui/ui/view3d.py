@@ -19,7 +19,7 @@ from pyvistaqt import QtInteractor
 
 from ..core.joint import FaceKind
 from ..viz.blockmesh import BlockSurfaces, geometry_arrays
-from ..viz.colours import MARKS, STEP_JOINT, faded, hex_rgb, joint_colour
+from ..viz.colours import MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, step_joint_colour
 from ..viz.dashes import dashed_polydata
 from ..viz.frame import Frame, bounding_sphere
 from ..viz.meshes import drawn_joints, joint_polydata
@@ -253,10 +253,7 @@ class BlockView3D(QWidget):
             return
         project = self.session.project
         mesh = step_joint(story.joint, story.persistent, project.domain_lower, project.domain_upper)
-        joint = story.joint
-        sets = project.joint_sets
-        known = joint.joint_set is not None and joint.joint_set < len(sets)
-        colour = self._joint_colour(joint.index) if known else STEP_JOINT
+        colour = step_joint_colour(project, story.joint)
         strength = self.frame.joint_opacity
         self._draw_over("step-joint", mesh, colour, opacity=0.3 * strength)
         edges = mesh.extract_feature_edges(boundary_edges=True, feature_edges=False, manifold_edges=False)
@@ -308,9 +305,9 @@ class BlockView3D(QWidget):
             if self.options.show_block_spheres:
                 shown = [s for s in (marks.inscribed, marks.bounding) if s is not None]
                 spheres = sphere_circles([c for c, _ in shown], [r for _, r in shown])
-            corner = shapes.geometry(picked).vertices.max(axis=0)
+            centroid = shapes.geometry(picked).centroid
             self.plotter.add_point_labels(
-                corner[None, :],
+                centroid[None, :],
                 [marks.summary],
                 name="picked-label",
                 font_size=14,

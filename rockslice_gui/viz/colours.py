@@ -26,6 +26,7 @@ __all__ = [
     "faded",
     "hex_rgb",
     "joint_colour",
+    "step_joint_colour",
     "viridis",
     "volume_colours",
     "volume_range",
@@ -88,6 +89,14 @@ def joint_colour(project, joint) -> str:
     if joint.joint_set is not None and joint.joint_set < len(sets):
         return sets[joint.joint_set].colour
     return _NO_SET
+
+
+def step_joint_colour(project, joint) -> str:
+    """How the step player draws the step's joint: its set's colour, or a colour that stands out
+    when its set has none of its own (``STEP_JOINT``)."""
+    if joint.joint_set is not None and joint.joint_set < len(project.joint_sets):
+        return project.joint_sets[joint.joint_set].colour
+    return STEP_JOINT
 
 
 def faded(colours: np.ndarray, amount: float = 0.65) -> np.ndarray:

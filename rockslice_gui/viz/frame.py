@@ -34,8 +34,10 @@ from .scene import Moment
 
 __all__ = ["Frame", "Transition", "bounding_sphere", "bump", "snap"]
 
-_PART = 0.22
-"""How far apart a cut block's children move, as a fraction of the block's half-diagonal."""
+_PART = 0.15
+"""How far apart a cut block's children move, as a fraction of the block's half-diagonal..."""
+_PART_MOST = 0.04
+"""...but never more than this fraction of the domain's diagonal (a long slab would fly off)."""
 
 
 def bump(phase: float) -> float:
@@ -139,7 +141,7 @@ class Frame:
         normal = self.story.joint.normal
         apart = bump(phase)
         for cut in self.story.cuts:
-            reach = _PART * _half_diagonal(shapes.geometry(cut.parent))
+            reach = self._reach(result, shapes.geometry(cut.parent))
             for child, side in zip(cut.children, (-1.0, 1.0), strict=True):  # children[0]: n . x <= d
                 self.offsets[child] = side * apart * reach * normal
         parted = snap(phase)
@@ -149,12 +151,16 @@ class Frame:
             halves = shapes.halves(refusal.block, self.story.joint)
             if any(half is None for half in halves):
                 continue
-            reach = _PART * _half_diagonal(shapes.geometry(refusal.block))
+            reach = self._reach(result, shapes.geometry(refusal.block))
             self.hidden.add(refusal.block)
             for half, side in zip(halves, (-1.0, 1.0), strict=True):
                 self.ghosts.append((half, side * parted * reach * normal))
         if self.story.refusals:
             self.reason = self.story.refusals[0].detail
+
+    @staticmethod
+    def _reach(result: SliceResult, geometry: BlockGeometry | None) -> float:
+        return min(_PART * _half_diagonal(geometry), _PART_MOST * result.tolerances.length)
 
     def _blend(self, phase: float) -> None:
         """Clustered blocks turn from their own colour into their cluster's."""

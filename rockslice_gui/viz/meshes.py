@@ -23,6 +23,7 @@ from ..core.result import SliceResult
 __all__ = [
     "block_mesh",
     "blocks_grid",
+    "drawn_joint",
     "drawn_joints",
     "faces_polydata",
     "joint_polydata",
@@ -207,6 +208,11 @@ def joint_segments_2d(
         if len(shape) >= 2 and shape_measure(shape) > touching:
             drawn.append((joint, np.asarray(shape[:2], dtype=float)))
     return drawn
+
+
+def drawn_joint(joint: Joint, persistent: bool) -> Joint:
+    """The joint as a step draws it: its whole plane when it acts as persistent (Eq. 7)."""
+    return replace(joint, extent=None) if persistent else joint
 
 
 def drawn_joints(result: SliceResult) -> tuple[Joint, ...]:

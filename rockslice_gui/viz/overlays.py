@@ -8,13 +8,12 @@ light symbol that does not hide the blocks inside it.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import replace
 
 import numpy as np
 import pyvista as pv
 
 from ..core.joint import Joint
-from .meshes import joint_polydata
+from .meshes import drawn_joint, joint_polydata
 
 __all__ = ["sphere_circles", "step_joint"]
 
@@ -23,8 +22,7 @@ _CIRCLE_POINTS = 48
 
 def step_joint(joint: Joint, persistent: bool, lower: np.ndarray, upper: np.ndarray) -> pv.PolyData:
     """The joint a step introduces, as drawn: its polygon, or its whole plane in the domain."""
-    drawn = replace(joint, extent=None) if persistent else joint
-    return joint_polydata([drawn], lower, upper)
+    return joint_polydata([drawn_joint(joint, persistent)], lower, upper)
 
 
 def sphere_circles(centres: Sequence[np.ndarray], radii: Sequence[float]) -> pv.PolyData:
