@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from .commands import TreePath, get_value
+from .errors import InputError
 from .jsonfile import read_json, write_json_atomic
 from .project import FORMAT, VERSION, Project, parse_project
 
@@ -67,6 +68,22 @@ class ProjectDocument:
     def open(cls, path: str | os.PathLike[str], read_only: bool = False) -> ProjectDocument:
         """Read and validate a project file; a bad file raises the loader's ``InputError``."""
         return cls(read_json(path), path, read_only)
+
+    @classmethod
+    def restored(
+        cls, tree: dict[str, Any], path: str | os.PathLike[str] | None, read_only: bool = False
+    ) -> ProjectDocument:
+        """A document with unsaved changes brought back (``tree``, e.g. from a recovery file) for
+        the file at ``path``: it is marked modified against the file as it is on disk."""
+        document = cls(tree, path, read_only)
+        on_disk: dict[str, Any] = {}
+        if document.path is not None and document.path.is_file():
+            try:
+                on_disk = read_json(document.path)
+            except InputError:
+                on_disk = {}
+        document._saved = on_disk
+        return document
 
     @classmethod
     def new(cls, dimension: int) -> ProjectDocument:
