@@ -24,6 +24,12 @@ def qapp_args() -> list[str]:
 
 
 @pytest.fixture(autouse=True)
+def _private_data_folder(monkeypatch, tmp_path_factory) -> None:
+    """The window's log and recovery files go to a folder of the test's own (``crashguard``)."""
+    monkeypatch.setenv("ROCKSLICE_DATA_DIR", str(tmp_path_factory.mktemp("data")))
+
+
+@pytest.fixture(autouse=True)
 def _private_settings(request, tmp_path_factory) -> None:
     """Keep QSettings (recent files) of the tests away from the user's."""
     if "qapp" not in request.fixturenames and "qtbot" not in request.fixturenames:

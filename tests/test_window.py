@@ -48,6 +48,7 @@ def _image(widget) -> np.ndarray:
 
 def _view_image(window) -> np.ndarray:
     if window.block_view is not None and window.views.currentWidget() is window.block_view:
+        window.block_view.flush()
         window.block_view.plotter.render()
         return np.asarray(window.block_view.plotter.screenshot(None, return_img=True))
     return _image(window.section_view)

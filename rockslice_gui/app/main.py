@@ -25,7 +25,9 @@ from ..core import edits
 from ..core.document import ProjectDocument
 from ..core.errors import InputError
 from ..core.settings import MODES
+from .crashguard import install
 from .mainwindow import APP_NAME, MainWindow
+from .recovery import offer_leftovers
 from .session import Session
 
 __all__ = ["application", "build_parser", "main", "wait_for_slicing"]
@@ -111,19 +113,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     app = application([PROGRAM])
     session = Session(document)
     window = MainWindow(session)
+    guard = install(window)  # an uncaught exception is logged and shown, never fatal
     window.resize(*args.size)
     window.show()
-    if args.mode and args.mode != session.project.settings.mode:
-        session.edit(edits.set_setting(session.document, "mode", args.mode))  # slices
-    else:
-        session.reslice()
+    restored = not args.screenshot and offer_leftovers(window)  # slices the restored project
+    if not restored:
+        if args.mode and args.mode != session.project.settings.mode:
+            session.edit(edits.set_setting(session.document, "mode", args.mode))  # slices
+        else:
+            session.reslice()
     if args.step is not None or args.screenshot:
         wait_for_slicing(session)
         if args.step is not None:
             session.set_step(args.step)
     if args.screenshot:
         return _screenshot(app, window, Path(args.screenshot))
-    return app.exec()
+    status = app.exec()
+    guard.uninstall()
+    return status
 
 
 def _screenshot(app: QApplication, window: MainWindow, path: Path) -> int:

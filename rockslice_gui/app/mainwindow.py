@@ -31,6 +31,7 @@ from ..ui.view2d import SectionView
 from ..ui.view_options import ViewOptions
 from ..ui.viewbar import ViewBar
 from .files import FileActions
+from .recovery import Autosave
 from .session import Session
 
 __all__ = ["MainWindow"]
@@ -50,6 +51,7 @@ class MainWindow(QMainWindow):
         self.setWindowIcon(QIcon(str(resource("icons", "rockslice.svg"))))
         self.options = ViewOptions(self)
         self.files = FileActions(self.session, self)
+        self.autosave = Autosave(self.session)
         self._build_views()
         self._build_docks()
         self._build_toolbars()
@@ -316,6 +318,7 @@ class MainWindow(QMainWindow):
             return
         self.session.cancel()
         self.session.runner.wait(5.0)
+        self.autosave.discard()  # closed on purpose: nothing to recover
         if self.block_view is not None:
             self.block_view.close_view()
         event.accept()

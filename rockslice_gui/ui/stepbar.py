@@ -9,6 +9,8 @@ anywhere in the window.
 
 from __future__ import annotations
 
+import html
+
 from PySide6.QtCore import QRect, QSize, Qt
 from PySide6.QtGui import QColor, QIcon, QKeySequence, QPainter, QShortcut
 from PySide6.QtWidgets import (
@@ -26,6 +28,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from ..bundled import explain
 from ..core.replay import StepStory, joint_names
 from ..core.steplog import JointStep
 from .player import SPEEDS, StepPlayer
@@ -131,6 +134,13 @@ class StepBar(QWidget):
             menu.addAction(f"Next step that {title}", lambda w=what: player.jump(w))
             menu.addAction(f"Previous step that {title}", lambda w=what: player.jump(w, backwards=True))
         self.jumps.setMenu(menu)
+        self.badge = QLabel(self)
+        self.badge.setObjectName("badge")
+        self.badge.setStyleSheet(
+            "QLabel#badge { background: #cb181d; color: white; padding: 1px 8px; border-radius: 8px; }"
+        )
+        self.badge.setToolTip(explain("warnings"))
+        self.badge.hide()
         self.caption = QLabel(self)
         self.caption.setObjectName("caption")
         self.caption.setSizePolicy(
@@ -153,7 +163,10 @@ class StepBar(QWidget):
         layout.setContentsMargins(0, 0, 0, 4)
         layout.setSpacing(2)
         layout.addLayout(controls)
-        layout.addWidget(self.caption)
+        heading = QHBoxLayout()
+        heading.addWidget(self.badge)
+        heading.addWidget(self.caption, 1)
+        layout.addLayout(heading)
         layout.addWidget(self.explanation)
         self._names: list[str] = []
         session.outcome_changed.connect(self._new_result)
@@ -227,6 +240,12 @@ class StepBar(QWidget):
             self._names if len(self._names) == len(session.project.joints) else joint_names(session.project)
         )
         self.caption.setText(story.caption(names, sets))
+        failed = sum(1 for r in story.refusals if r.reason == "lp-not-optimal")
+        if story.warnings:
+            what = f"{failed} LP not optimal" if failed else f"{len(story.warnings)} warning"
+            self.badge.setText(f"⚠ {what}")
+            self.badge.setToolTip("<br>".join(html.escape(w, quote=False) for w in story.warnings))
+        self.badge.setVisible(bool(story.warnings))
         self.explanation.setText(story.explanation(names, sets))
         self.back.setEnabled(step > 0)
         self.first.setEnabled(step > 0)

@@ -23,9 +23,10 @@ from ..core.geometry import BlockGeometry
 from ..core.joint import FaceKind
 from ..core.replay import REFUSAL_WORDS
 from ..viz.colours import MARKS, faded, hex_rgb, joint_colour, step_joint_colour, viridis
-from ..viz.frame import Frame, bounding_sphere
+from ..viz.frame import bounding_sphere
 from ..viz.meshes import drawn_joint, drawn_joints, joint_segments_2d
-from ..viz.selection import BlockMarks, face_chord
+from ..viz.selection import face_chord
+from .framed import FramedView
 from .view_options import ViewOptions
 
 __all__ = ["SectionView"]
@@ -46,24 +47,23 @@ def _polygon_of(geometry: BlockGeometry, offset: np.ndarray | None = None) -> QP
     return QPolygonF([QPointF(float(x), float(y)) for x, y in corners])
 
 
-class SectionView(QWidget):
+class SectionView(FramedView, QWidget):
     """The session's blocks at the player's step, in a 2-D section."""
 
     rendered = Signal()
+    dimension = 2
 
     def __init__(self, session, options: ViewOptions, player=None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.session = session
         self.options = options
         self.player = player
-        self.frame: Frame | None = None
+        self._init_frames()
         self._zoom = 1.0
         self._pan = QPointF(0.0, 0.0)
         self._press: QPointF | None = None
         self._dragged = False
         self._polygons: dict[int, QPolygonF] = {}
-        self.picked_marks: BlockMarks | None = None  # the picked block's, while it is alive
-        self.picked: BlockMarks | None = None  # the picked block's, even when it is not alive (just cut)
         self.setMinimumSize(320, 240)
         self.setMouseTracking(True)
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
@@ -75,42 +75,13 @@ class SectionView(QWidget):
         if player is not None:
             player.frame_changed.connect(self.refresh)
 
-    @property
-    def moment(self):
-        """The blocks drawn (``viz.scene.Moment``), or ``None``."""
-        return None if self.frame is None else self.frame.moment
-
     # ---- state -----------------------------------------------------------------------------
     def _new_outcome(self) -> None:
         self._polygons = {}
         self.refresh()
 
-    def refresh(self) -> None:
-        session = self.session
-        if session.result is None or session.shapes is None or session.result.dimension != 2:
-            self.frame = None
-        else:
-            transition = None if self.player is None else self.player.transition
-            self.frame = Frame.of(
-                session.result,
-                session.shapes,
-                session.step,
-                self.options.colour_by,
-                transition,
-                self.options.show_marks,
-            )
-        self._pick_marks()
+    def _draw(self) -> None:
         self.update()
-
-    def _pick_marks(self) -> None:
-        """The picked block's marks (``viz.selection.BlockMarks``): its redundant faces, spheres and
-        the LP witness point (shown even while the block itself is not alive, e.g. just cut)."""
-        session, picked = self.session, self.session.selection.block
-        self.picked = None
-        if self.frame is not None and picked is not None:
-            self.picked = BlockMarks.of(session.result, session.shapes, session.step, picked)
-        alive = self.frame is not None and picked in set(self.frame.moment.ids.tolist())
-        self.picked_marks = self.picked if alive else None
 
     def fit(self) -> None:
         """Show the whole domain."""

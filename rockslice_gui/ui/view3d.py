@@ -21,10 +21,11 @@ from ..core.joint import FaceKind
 from ..viz.blockmesh import BlockSurfaces, geometry_arrays
 from ..viz.colours import MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, step_joint_colour
 from ..viz.dashes import dashed_polydata
-from ..viz.frame import Frame, bounding_sphere
+from ..viz.frame import bounding_sphere
 from ..viz.meshes import drawn_joints, joint_polydata
 from ..viz.overlays import sphere_circles, step_joint
-from ..viz.selection import BlockMarks, face_circle
+from ..viz.selection import face_circle
+from .framed import FramedView
 from .view_options import ViewOptions
 
 __all__ = ["BlockView3D"]
@@ -37,16 +38,17 @@ _MOST_SPHERES = 600  # beyond this many, Fig. 18's spheres hide more than they s
 _MOST_MARKED = 400  # blocks whose redundant faces "all" draws in 3-D
 
 
-class BlockView3D(QWidget):
+class BlockView3D(FramedView, QWidget):
     """The session's blocks at its current step, in 3-D."""
+
+    dimension = 3
 
     def __init__(self, session, options: ViewOptions, player=None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.session = session
         self.options = options
         self.player = player
-        self.frame: Frame | None = None
-        self.picked_marks: BlockMarks | None = None
+        self._init_frames()
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         self.plotter = QtInteractor(self, auto_update=False)
@@ -55,7 +57,6 @@ class BlockView3D(QWidget):
         self.plotter.set_background("white")
         self.plotter.add_axes(xlabel="N", ylabel="E", zlabel="Down", line_width=3)
         self.blocks_mesh = pv.PolyData()
-        self.moment = None  # the blocks drawn (viz.scene.Moment)
         self._surfaces: BlockSurfaces | None = None
         self._blocks_actor = None
         self._scheme_shown: str | None = None
@@ -117,24 +118,18 @@ class BlockView3D(QWidget):
         died = store.died[:count]
         return not np.any(store.removed[:count] & (died >= 0) & (died <= session.step))
 
-    def refresh(self) -> None:
-        """Redraw the player's frame (the blocks at the session's step, or the animation under way)
+    def _draw(self) -> None:
+        """Draw the player's frame (the blocks at the session's step, or the animation under way)
         with the view options, then render once."""
         session = self.session
         project = session.project
         plotter = self.plotter
-        if session.result is None or self._surfaces is None or session.result.dimension != 3:
-            self.frame = self.moment = None
+        frame = self.frame
+        if frame is None or self._surfaces is None:
             self._show_blocks(pv.PolyData())
             plotter.render()
             return
         options = self.options
-        transition = None if self.player is None else self.player.transition
-        self.frame = Frame.of(
-            session.result, session.shapes, session.step, options.colour_by, transition, options.show_marks
-        )
-        self.moment = self.frame.moment
-        frame = self.frame
         centre = (project.domain_lower + project.domain_upper) / 2.0
         shown = [b for b in self.moment.ids.tolist() if b not in frame.hidden and b not in frame.fading]
         arrays = self._surfaces.arrays(shown, options.explode, centre, self.shell_only(), frame.offsets)
@@ -294,9 +289,7 @@ class BlockView3D(QWidget):
             "redundant", dashed_polydata(loops, dash, 0.7 * dash) if loops else None, "#222222", 2.0
         )
         picked = self.session.selection.block
-        marks = None if picked is None else BlockMarks.of(result, shapes, self.session.step, picked)
-        alive = picked is not None and picked in set(self.moment.ids.tolist())
-        self.picked_marks = marks if alive else None
+        marks, alive = self.picked, self.picked_marks is not None
         self.plotter.remove_actor("picked-label", render=False)
         witness = spheres = None
         if marks is not None and marks.witness is not None:
