@@ -150,3 +150,30 @@ def test_the_screenshot_option_writes_the_window_and_exits(tmp_path):
     assert refused.returncode == 2
     assert refused.stderr.strip().splitlines() == [f"rockslice-gui: {bad}: dimension: 4 is not one of 2, 3"]
     assert load_project(SAMPLES / "classroom-3d.rockslice.json").dimension == 3
+
+
+def test_a_failed_save_keeps_the_old_file_and_says_so(open_window, qtbot, monkeypatch, tmp_path):
+    import errno
+
+    import rockslice_gui.core.jsonfile as jsonfile
+
+    path = tmp_path / "mine.rockslice.json"
+    path.write_text((SAMPLES / "classroom-2d.rockslice.json").read_text())
+    before = path.read_bytes()
+    window = open_window(path)
+    session = window.session
+    session.edit(edits.set_joint_field(session.document, 0, "angle", 7))
+    real_replace = jsonfile.os.replace
+
+    def disk_full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    shown: list[str] = []
+    monkeypatch.setattr(jsonfile.os, "replace", disk_full)
+    monkeypatch.setattr(QMessageBox, "critical", lambda parent, title, text: shown.append(text))
+    assert not window.files.save_project()
+    assert shown == [f"{path}: cannot write (No space left on device). The file on disk is unchanged."]
+    assert path.read_bytes() == before and session.document.modified and window.isWindowModified()
+    assert not list(tmp_path.glob(".mine.rockslice.json.*"))  # no temporary file left behind
+    monkeypatch.setattr(jsonfile.os, "replace", real_replace)
+    assert window.files.save_project() and json.loads(path.read_text())["joints"][0]["angle"] == 7
