@@ -25,7 +25,6 @@ import os
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -167,8 +166,10 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--lp-backend",
         metavar="NAME",
-        default=DEFAULT_LP_BACKEND,
-        help=f"who solves the LPs: {', '.join(LP_BACKENDS)} (default {DEFAULT_LP_BACKEND}; the same blocks)",
+        help=(
+            f"who solves the LPs: {', '.join(LP_BACKENDS)} (default: the project's"
+            f" settings.lp_backend, else {DEFAULT_LP_BACKEND}; the same blocks)"
+        ),
     )
     parser.add_argument("--out", metavar="BLOCKS.json", help="write the blocks (rockslice-blocks format)")
     parser.add_argument(
@@ -184,9 +185,7 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def _check_scheduler(args: argparse.Namespace) -> None:
-    """``--scheduler`` and ``--lp-backend``, checked before any slicing is done."""
-    if args.lp_backend not in LP_BACKENDS:
-        raise InputError("", "--lp-backend", args.lp_backend, f"is not one of {', '.join(LP_BACKENDS)}")
+    """``--scheduler``, checked before any slicing is done."""
     if args.scheduler is None:
         return
     if args.workers != 1:
@@ -209,6 +208,7 @@ def _slice_overrides(args: argparse.Namespace) -> dict[str, Any]:
         "max_aspect": ("--max-aspect", args.max_aspect),
         "bounding_spheres": ("--no-bounding-spheres", False if args.no_bounding_spheres else None),
         "seed": ("--seed", args.seed),
+        "lp_backend": ("--lp-backend", args.lp_backend),
     }
     overrides = {
         name: check_setting(name, value, path=option)
@@ -260,7 +260,6 @@ def _run_slice(args: argparse.Namespace) -> int:
     project = load_project(args.project)
     if overrides:
         project = with_settings(project, overrides)
-    project = replace(project, settings=replace(project.settings, lp_backend=args.lp_backend))
     progress = ProgressLine(sys.stderr) if sys.stderr.isatty() and not args.quiet else None
     monitor = UNWATCHED if progress is None else SliceMonitor(progress)
     try:

@@ -472,3 +472,19 @@ def test_the_project_is_independent_of_the_document_it_was_parsed_from():
     project = parse_project(data, "p")
     data["joints"][0]["dip"] = 80
     assert project.raw["joints"][0]["dip"] == 30
+
+
+def test_the_lp_backend_is_a_project_setting_that_changes_the_time_not_the_blocks():
+    project = load_project(SAMPLE_3D)
+    assert project.settings.lp_backend == "batched"
+    by_scipy = with_settings(project, {"lp_backend": "scipy"})
+    assert by_scipy.settings.lp_backend == "scipy"
+    batched, scipy = run_project(project), run_project(by_scipy)
+    assert len(batched.blocks) > 10
+    assert [(b.id, b.faces.joints.tolist()) for b in scipy.blocks] == [
+        (b.id, b.faces.joints.tolist()) for b in batched.blocks
+    ]
+    with pytest.raises(
+        InputError, match=r'settings\.lp_backend: "glpk" is not one of batched, highs, scipy$'
+    ):
+        with_settings(project, {"lp_backend": "glpk"})

@@ -43,7 +43,7 @@ from .jointsets import DEFAULT_MAX_JOINTS, JointSet, generate_joints, parse_join
 from .jsonfile import read_json, write_json_atomic
 from .progress import UNWATCHED, SliceMonitor
 from .sequence import SEQUENCES, order_joints
-from .settings import MODES, REDUNDANCY, SliceSettings
+from .settings import LP_BACKENDS, MODES, REDUNDANCY, SliceSettings
 from .slicer import SliceResult, slice_blocks
 from .validate import Field, Interval
 
@@ -98,6 +98,7 @@ _SETTING_READERS = {
     "end_at_earlier_sets": lambda f: f.boolean(),
     "max_blocks": lambda f: f.integer(Interval(low=1.0)),
     "max_joints": lambda f: f.integer(Interval(low=1.0)),
+    "lp_backend": lambda f: f.choice(LP_BACKENDS),
 }
 SETTING_NAMES = tuple(_SETTING_READERS)
 _PROJECT_SETTINGS = ("sequence", "end_at_earlier_sets", "seed", "max_joints")
