@@ -69,6 +69,9 @@ def test_editing_a_dip_in_the_table_changes_the_project_and_the_blocks(open_wind
     model = window.sets_panel.model
     _edit_cell(qtbot, window.sets_panel.table, 0, model.column("dip"), "0")
     assert session.project.joint_sets[0].orientation["dip"] == 0
+    net = window.stereonet.net.content()
+    assert net.sets[0].orientation[0] == 0  # the mean pole moved to the centre of the net
+    assert np.all(net.joint_orientations[net.joint_sets == 0, 0] == 0)
     wait_for_result(qtbot, window)
     after = len(session.result.final_blocks())
     fresh = len(run_project(session.project).final_blocks())
