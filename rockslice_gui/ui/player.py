@@ -157,6 +157,23 @@ class StepPlayer(QObject):
         self.transition = None
         self.frame_changed.emit()
 
+    def hold(self, step: int, progress: float = 1.0) -> None:
+        """Show the animation into ``step`` (from the step before it) ``progress`` of the way
+        through, eased as when it plays, and stay there: no animation runs. ``progress`` 1, or step
+        0, is the rest frame of ``step``. For exports that draw the in-between frames one by one."""
+        self.pause()
+        self._animation.stop()
+        step = max(0, min(int(step), self.last_step))
+        if step > 0 and progress < 1.0:
+            eased = self._animation.easingCurve().valueForProgress(max(0.0, progress))
+            self.transition = Transition(step - 1, step, eased)
+        else:
+            self.transition = None
+        if step != self.session.step:
+            self.session.set_step(step)  # the views redraw, with the transition
+        else:
+            self.frame_changed.emit()
+
     def _advance(self, value: float) -> None:
         if self.transition is not None:
             self.transition = Transition(self.transition.start, self.transition.end, float(value))
