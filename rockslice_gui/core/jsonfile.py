@@ -19,7 +19,7 @@ from typing import Any, TextIO
 
 from .errors import MISSING, InputError, show_value
 
-__all__ = ["atomic_text_file", "read_json", "write_json_atomic"]
+__all__ = ["atomic_path", "atomic_text_file", "read_json", "write_json_atomic"]
 
 
 class _DuplicateKeyError(ValueError):
@@ -84,22 +84,28 @@ def _fsync_directory(directory: Path) -> None:
 
 
 @contextlib.contextmanager
-def atomic_text_file(path: str | os.PathLike[str]) -> Iterator[TextIO]:
-    """A UTF-8 text stream that replaces ``path`` only once everything was written and flushed.
+def atomic_path(path: str | os.PathLike[str], suffix: str = ".tmp") -> Iterator[Path]:
+    """A temporary path to write a file at, which replaces ``path`` only if the block ends normally.
 
-    The stream writes a temporary file in the target's directory; leaving the block normally
-    fsyncs it, gives it the old file's permissions and renames it over ``path``. Any failure
-    (an exception in the block, a full disk) removes the temporary file and leaves the old one.
+    The temporary file is in the target's directory; its name ends in ``suffix`` (a writer that
+    picks the format by the name, as imageio does, needs ``".tmp.gif"``). Leaving the block
+    normally fsyncs it, gives it the old file's permissions and renames it over ``path``; any
+    failure, or an exception raised to stop (a cancelled export), removes it and leaves the old
+    file.
     """
     target = Path(path)
     directory = target.parent
     mode = target.stat().st_mode & 0o7777 if target.exists() else _new_file_mode()
-    fd, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=directory)
+    os.close(fd)
+    temporary = Path(name)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as stream:
-            yield stream
-            stream.flush()
-            os.fsync(stream.fileno())
+        yield temporary
+        fd = os.open(temporary, os.O_RDWR)  # Windows fsyncs only a file open for writing
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
         os.chmod(temporary, mode)
         os.replace(temporary, target)
     except BaseException:
@@ -107,6 +113,14 @@ def atomic_text_file(path: str | os.PathLike[str]) -> Iterator[TextIO]:
             os.unlink(temporary)
         raise
     _fsync_directory(directory)
+
+
+@contextlib.contextmanager
+def atomic_text_file(path: str | os.PathLike[str]) -> Iterator[TextIO]:
+    """A UTF-8 text stream that replaces ``path`` only once everything was written and flushed
+    (``atomic_path``): any failure (an exception in the block, a full disk) leaves the old file."""
+    with atomic_path(path) as temporary, open(temporary, "w", encoding="utf-8", newline="\n") as stream:
+        yield stream
 
 
 def write_json_atomic(path: str | os.PathLike[str], document: Any) -> None:
