@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import os
+from collections.abc import Callable
 from pathlib import Path
 
 from PySide6.QtCore import QObject, QSettings, Signal
@@ -173,19 +174,21 @@ class FileActions(QObject):
         return True
 
     # ---- exporting ----------------------------------------------------------------------------
-    def _export_path(self, title: str, suffix: str, filter_text: str) -> Path | None:
+    def export_path(self, title: str, suffix: str, filter_text: str, name: str = "blocks") -> Path | None:
+        """Ask where to export (suggesting ``PROJECT-name.suffix``); ``None`` if the user declined or
+        there is nothing to export yet (which the user is told)."""
         if self.session.result is None:
             QMessageBox.information(
                 self.window, title, "There are no blocks yet: wait for the slicing to finish."
             )
             return None
         stem = self.session.document.source.removesuffix(".json").removesuffix(".rockslice")
-        start = str(Path(self._folder()) / f"{stem}-blocks{suffix}")
+        start = str(Path(self._folder()) / f"{stem}-{name}{suffix}")
         path, _ = QFileDialog.getSaveFileName(self.window, title, start, filter_text)
         return Path(path) if path else None
 
     def export_blocks_json(self) -> None:
-        path = self._export_path("Export the blocks", ".json", "rockslice blocks (*.json)")
+        path = self.export_path("Export the blocks", ".json", "rockslice blocks (*.json)")
         if path is not None:
             self.write_blocks_json(path)
 
@@ -200,10 +203,10 @@ class FileActions(QObject):
     def write_blocks_json(self, path: Path) -> None:
         run = self.session.outcome.run  # the project as sliced, which the blocks belong to
         document = blocks_document(run.result, run.project, self._final_geometries())
-        self._write(path, lambda: write_blocks(path, document))
+        self.write(path, lambda: write_blocks(path, document))
 
     def export_vtk_file(self) -> None:
-        path = self._export_path("Export for ParaView", ".vtm", "VTK multiblock (*.vtm);;VTK grid (*.vtu)")
+        path = self.export_path("Export for ParaView", ".vtm", "VTK multiblock (*.vtm);;VTK grid (*.vtu)")
         if path is not None:
             self.write_vtk_file(path)
 
@@ -211,10 +214,10 @@ class FileActions(QObject):
         if path.suffix.lower() not in (".vtm", ".vtu"):
             path = path.with_suffix(".vtm")
         run = self.session.outcome.run
-        self._write(path, lambda: write_result_vtk(path, run.project, run.result, self._final_geometries()))
+        self.write(path, lambda: write_result_vtk(path, run.project, run.result, self._final_geometries()))
 
     def export_blocks_csv(self) -> None:
-        path = self._export_path("Export the block table", ".csv", "CSV tables (*.csv)")
+        path = self.export_path("Export the block table", ".csv", "CSV tables (*.csv)")
         if path is not None:
             self.write_blocks_csv(path)
 
@@ -227,17 +230,22 @@ class FileActions(QObject):
                 writer.writeheader()
                 writer.writerows(rows)
 
-        self._write(path, write)
+        self.write(path, write)
 
-    def _write(self, path: Path, write) -> None:
+    def write(self, path: Path, write: Callable[[], object]) -> bool:
+        """Run ``write`` and say in the status bar that ``path`` was written, or in a dialog why it
+        could not be; False if it could not, or if ``write`` returned False (it stopped)."""
         try:
-            write()
+            written = write()
         except OSError as error:
             QMessageBox.critical(
                 self.window, "Cannot export", f"{path}: cannot write ({error.strerror or error})"
             )
-            return
+            return False
+        if written is False:
+            return False
         self.window.statusBar().showMessage(f"Wrote {path}", 5000)
+        return True
 
     # ---- recent files -------------------------------------------------------------------------
     def recent_files(self) -> list[str]:

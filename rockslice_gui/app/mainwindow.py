@@ -29,6 +29,7 @@ from ..ui.stereonet_panel import StereonetPanel
 from ..ui.view2d import SectionView
 from ..ui.view_options import ViewOptions
 from ..ui.viewbar import ViewBar
+from .exports import ViewExports
 from .files import FileActions
 from .session import Session
 
@@ -147,6 +148,9 @@ class MainWindow(QMainWindow):
         file_menu.addActions([self.files.save, self.files.save_as])
         export = file_menu.addMenu("&Export")
         export.addActions([self.files.export_json, self.files.export_csv, self.files.export_vtk])
+        export.addSeparator()
+        self.view_exports = ViewExports(self.files, self.player, self.views.currentWidget, self)
+        export.addActions([self.view_exports.picture, self.view_exports.animation])
         file_menu.addSeparator()
         quit_action = file_menu.addAction("&Quit")
         quit_action.setShortcut(QKeySequence.StandardKey.Quit)

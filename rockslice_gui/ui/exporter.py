@@ -1,0 +1,237 @@
+"""Pictures and animations of a block view, written to files (no dialogs: the window's File ▸ Export
+and scripts both use this).
+
+* ``view_picture(view, scale)``: the view exactly as it is on screen (zoom, camera, marks),
+  ``scale`` times its size in pixels. The 2-D view paints itself into an image of that many device
+  pixels per widget pixel, so lines and labels keep their proportions; the 3-D view renders
+  ``scale``\\ × larger through VTK (``plotter.screenshot(scale=...)``).
+* ``animation_frames(first, last, per_step)``: which frames an animation of steps ``first`` to
+  ``last`` holds: ``per_step`` frames for each step, the animation into it (the player's
+  ``Transition``) at ``1/per_step, 2/per_step, …, 1``; the last is the step at rest.
+* ``view_frame(view, size)``: the view as drawn now, laid out for a frame of ``size`` pixels.
+* ``record_animation(player, view, frames, path, size, fps)``: moves the ``player`` to each
+  frame (``StepPlayer.hold``, so the in-between frames are the ones the player animates), takes
+  the ``view``'s ``view_frame`` and writes an animated GIF (Pillow through imageio) or an MP4
+  (ffmpeg through imageio-ffmpeg), chosen by the file's suffix. Between two frames the Qt
+  event loop runs, so the window stays responsive; ``progress`` can stop the recording, and a
+  stopped or failed recording leaves no file (a temporary file is renamed into place at the end,
+  ``core.jsonfile.atomic_path``). The player is back on the step it was on when it ends.
+
+A GIF is Pillow's: it holds every frame (one byte a pixel) until the file is written, and merges
+a frame identical to the one before it into that frame, lengthening it, so the animation's timing
+is kept but it may hold fewer frames than were drawn (MP4 keeps them all).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+import imageio.v2 as imageio_v2
+import imageio.v3 as imageio
+import numpy as np
+from PySide6.QtCore import QCoreApplication
+from PySide6.QtGui import QColor, QImage
+from PySide6.QtWidgets import QWidget
+
+from ..core.jsonfile import atomic_path
+from .player import StepPlayer
+
+__all__ = [
+    "ANIMATION_SUFFIXES",
+    "FrameAt",
+    "animation_frames",
+    "even_size",
+    "image_array",
+    "record_animation",
+    "view_frame",
+    "view_picture",
+    "write_picture",
+]
+
+ANIMATION_SUFFIXES = (".gif", ".mp4")
+
+
+@dataclass(frozen=True)
+class FrameAt:
+    """One frame of an animation: ``progress`` of the way through the animation into ``step``
+    (1: the step at rest)."""
+
+    step: int
+    progress: float = 1.0
+
+
+def animation_frames(first: int, last: int, per_step: int = 1) -> list[FrameAt]:
+    """``per_step`` frames for each of the steps ``first`` to ``last``: the animation into the step at
+    ``1/per_step, 2/per_step, …, 1`` (step 0, the domain, has no animation: it is held)."""
+    if per_step < 1:
+        raise ValueError(f"an animation needs at least one frame a step, not {per_step}")
+    if last < first:
+        raise ValueError(f"the last step ({last}) is before the first ({first})")
+    return [FrameAt(step, i / per_step) for step in range(first, last + 1) for i in range(1, per_step + 1)]
+
+
+# ---- pictures ----------------------------------------------------------------------------------
+def image_array(image: QImage) -> np.ndarray:
+    """A QImage as an (h, w, 3) ``uint8`` RGB array (a copy: the image's buffer dies with it)."""
+    image = image.convertToFormat(QImage.Format.Format_RGB888)
+    rows = np.frombuffer(bytes(image.constBits()), dtype=np.uint8).reshape(image.height(), -1)
+    return rows[:, : image.width() * 3].reshape(image.height(), image.width(), 3).copy()
+
+
+def _painted(widget: QWidget, scale: float) -> np.ndarray:
+    """A QPainter widget painted at ``scale`` device pixels per widget pixel."""
+    image = QImage(round(widget.width() * scale), round(widget.height() * scale), QImage.Format.Format_RGB32)
+    image.setDevicePixelRatio(scale)
+    image.fill(QColor("white"))
+    widget.render(image)
+    return image_array(image)
+
+
+def view_picture(view: QWidget, scale: int = 1) -> np.ndarray:
+    """The 2-D or 3-D block view as drawn now, ``scale`` times its size in pixels (RGB array)."""
+    if scale < 1:
+        raise ValueError(f"a picture's scale is a whole number from 1, not {scale}")
+    plotter = getattr(view, "plotter", None)
+    if plotter is None:
+        return _painted(view, scale)
+    plotter.render()
+    return np.asarray(plotter.screenshot(None, return_img=True, scale=int(scale)))[..., :3].copy()
+
+
+def write_picture(path: str | Path, picture: np.ndarray) -> None:
+    """Write an RGB array as a PNG, atomically (the old file survives a failure)."""
+    path = Path(path)
+    with atomic_path(path, suffix=".tmp.png") as temporary:
+        imageio.imwrite(temporary, picture, extension=".png")
+
+
+def view_frame(view: QWidget, size: tuple[int, int]) -> np.ndarray:
+    """The 2-D or 3-D block view as drawn now, at ``size`` (width, height) pixels: what it shows (its
+    zoom or camera, the marks) laid out for a frame of that size, as if the view had that size.
+
+    The 3-D view renders once at that size through VTK (``screenshot(window_size=...)``) and
+    returns to its own. The 2-D view is given the frame's size for the moment it paints and its
+    own back at once, before the screen is redrawn.
+    """
+    width, height = int(size[0]), int(size[1])
+    plotter = getattr(view, "plotter", None)
+    if plotter is not None:
+        image = plotter.screenshot(None, return_img=True, window_size=(width, height))
+        return np.asarray(image)[..., :3].copy()
+    shown = view.size()
+    view.resize(width, height)
+    try:
+        return _painted(view, 1.0)
+    finally:
+        view.resize(shown)
+
+
+# ---- animations ---------------------------------------------------------------------------------
+class _Stopped(Exception):
+    """``progress`` asked the recording to stop."""
+
+
+@contextmanager
+def _frame_writer(path: Path, suffix: str, fps: float) -> Iterator[Callable[[np.ndarray], None]]:
+    """A function that appends a frame to the GIF or MP4 at ``path``; the file is finished on leaving
+    (in a thread while the event loop runs: Pillow encodes the whole GIF only then)."""
+    if suffix == ".gif":
+        handle = imageio.imopen(path, "w", extension=".gif", plugin="pillow")
+
+        def append(frame: np.ndarray) -> None:
+            # quantized at once to a palette of 256 colours: a frame is then kept in one byte a pixel
+            handle.write(frame, duration=1000.0 / fps, loop=0, bits=8)
+
+    else:
+        # H.264 in yuv420p plays everywhere (browsers, PowerPoint); it needs even sizes, which the
+        # caller gives (macro_block_size=2 keeps imageio from resizing the frames).
+        handle = imageio_v2.get_writer(
+            path,
+            format="FFMPEG",
+            mode="I",
+            fps=fps,
+            codec="libx264",
+            pixelformat="yuv420p",
+            quality=8,
+            macro_block_size=2,
+            ffmpeg_log_level="error",
+        )
+        append = handle.append_data
+    finished = False
+    try:
+        yield append
+        finished = True
+    finally:
+        if finished:
+            _in_background(handle.close)
+        else:
+            handle.close()
+
+
+def _in_background(work: Callable[[], None]) -> None:
+    """Run ``work`` in a thread while the Qt event loop runs here; re-raise what it raised."""
+    failure: list[BaseException] = []
+
+    def run() -> None:
+        try:
+            work()
+        except BaseException as error:  # handed to the caller's thread below
+            failure.append(error)
+
+    thread = threading.Thread(target=run, name="export-finish", daemon=True)
+    thread.start()
+    while thread.is_alive():
+        QCoreApplication.processEvents()
+        thread.join(0.02)
+    if failure:
+        raise failure[0]
+
+
+def even_size(width: int, height: int) -> tuple[int, int]:
+    """The size rounded down to even numbers of pixels (H.264's 4:2:0 colour needs them)."""
+    return max(2, int(width) // 2 * 2), max(2, int(height) // 2 * 2)
+
+
+def record_animation(
+    player: StepPlayer,
+    view: QWidget,
+    frames: Sequence[FrameAt],
+    path: str | Path,
+    size: tuple[int, int],
+    fps: float,
+    progress: Callable[[int, int], bool] | None = None,
+) -> bool:
+    """Draw ``frames`` of the ``player``'s ``view`` at ``size`` (``view_frame``) and write them to
+    ``path`` (``.gif`` or ``.mp4``) at ``fps`` frames a second; see the module docstring. An MP4's
+    size is rounded down to even numbers (``even_size``). ``progress(done, total)`` is called after each frame
+    and may return False to stop: then no file is written (an existing one is left as it was) and
+    the result is False. The player ends on the step it was on."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in ANIMATION_SUFFIXES:
+        raise ValueError(f"{path.name}: an animation is a .gif or an .mp4 file")
+    if fps <= 0:
+        raise ValueError(f"the frame rate must be positive, not {fps}")
+    if suffix == ".mp4":
+        size = even_size(*size)
+    back_to = player.session.step
+    try:
+        with (
+            atomic_path(path, suffix=f".tmp{suffix}") as temporary,
+            _frame_writer(temporary, suffix, fps) as append,
+        ):
+            for done, frame in enumerate(frames, start=1):
+                player.hold(frame.step, frame.progress)
+                append(view_frame(view, size))
+                if progress is not None and not progress(done, len(frames)):
+                    raise _Stopped
+                QCoreApplication.processEvents()
+    except _Stopped:
+        return False
+    finally:
+        player.hold(back_to)
+    return True
