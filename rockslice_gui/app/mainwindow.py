@@ -29,6 +29,7 @@ from ..ui.stereonet_panel import StereonetPanel
 from ..ui.view2d import SectionView
 from ..ui.view_options import ViewOptions
 from ..ui.viewbar import ViewBar
+from .compare import ModeComparison
 from .exports import ViewExports
 from .files import FileActions
 from .session import Session
@@ -48,6 +49,7 @@ class MainWindow(QMainWindow):
         self.setWindowIcon(QIcon(str(resource("icons", "rockslice.svg"))))
         self.options = ViewOptions(self)
         self.files = FileActions(self.session, self)
+        self.comparison: ModeComparison | None = None  # View > Compare modes, while open
         self._build_views()
         self._build_docks()
         self._build_toolbars()
@@ -180,6 +182,12 @@ class MainWindow(QMainWindow):
             toggle.setStatusTip(tip)
             toggle.toggled.connect(lambda on, name=option: self.options.set(**{name: on}))
         view_menu.addSeparator()
+        self.compare_action = view_menu.addAction("&Compare modes…", self.compare_modes)
+        self.compare_action.setShortcut("Ctrl+Shift+M")
+        self.compare_action.setStatusTip(
+            "The project persistent, non-persistent and with a minimum size, side by side (Fig. 23)"
+        )
+        view_menu.addSeparator()
         for dock in (self.sets_dock, self.joints_dock, self.stereonet_dock, self.block_dock):
             view_menu.addAction(dock.toggleViewAction())
         help_menu = bar.addMenu("&Help")
@@ -218,6 +226,17 @@ class MainWindow(QMainWindow):
         elif self.block_view is not None:
             getattr(self.block_view, f"view_{name}")()
 
+    def compare_modes(self) -> None:
+        """Open the three-mode comparison on the project as it is now (replacing one already open)."""
+        if self.comparison is not None:
+            self.comparison.close()
+        self.comparison = ModeComparison(self.session.document, self.session.outcome, self)
+        self.comparison.closed.connect(self._comparison_closed)
+        self.comparison.show()
+
+    def _comparison_closed(self) -> None:
+        self.comparison = None
+
     # ---- help ---------------------------------------------------------------------------------
     def show_glossary(self) -> None:
         rows = "".join(f"<p>{explain(term)}</p>" for term in glossary())
@@ -248,6 +267,8 @@ class MainWindow(QMainWindow):
             return
         self.session.cancel()
         self.session.runner.wait(5.0)
+        if self.comparison is not None:
+            self.comparison.close()
         if self.block_view is not None:
             self.block_view.close_view()
         event.accept()
