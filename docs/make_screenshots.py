@@ -2,8 +2,12 @@
 
     xvfb-run -a -s "-screen 0 1920x1200x24" .venv/bin/python docs/make_screenshots.py
 
+    xvfb-run -a -s "-screen 0 1920x1200x24" .venv/bin/python docs/make_screenshots.py modes_compared
+
 Each picture is the real window, driven as a lecturer would: a sample opened, a block picked,
-a view chosen; the last one is taken while a long slice runs, with its progress bar and Cancel.
+a view chosen; one is taken while a long slice runs, with its progress bar and Cancel; the
+last two are View ▸ Compare modes on Kim's section (Fig. 23), at the end and at a step. Name
+some of the functions below to make only their pictures.
 """
 
 from __future__ import annotations
@@ -87,13 +91,39 @@ def long_slice() -> None:
     window.close_discarding()
 
 
-def main() -> int:
+def modes_compared() -> None:
+    """Fig. 23 a-c: Kim's section in the three modes, finished, then at a step whose joint cuts
+    three blocks persistent, one non-persistent and none (a refusal) with a minimum size."""
+    window = _window("kim-2d")
+    window.compare_modes()
+    comparison = window.comparison
+    comparison.resize(1800, 700)
+    while comparison.step_bar is None:
+        QCoreApplication.processEvents()
+        time.sleep(0.02)
+    for _ in range(5):
+        QCoreApplication.processEvents()
+    comparison.grab().save(str(OUT / "compare-modes-kim-2d.png"))
+    print(f"wrote {OUT / 'compare-modes-kim-2d.png'}")
+    comparison.leader.player.go_to(10)
+    for _ in range(5):
+        QCoreApplication.processEvents()
+    comparison.grab().save(str(OUT / "compare-modes-kim-2d-step10.png"))
+    print(f"wrote {OUT / 'compare-modes-kim-2d-step10.png'}")
+    window.close_discarding()
+
+
+PICTURES = (hudson, vajont, long_slice, modes_compared)
+
+
+def main(names: list[str]) -> int:
     OUT.mkdir(parents=True, exist_ok=True)
     application()
-    for make in (hudson, vajont, long_slice):
+    chosen = [make for make in PICTURES if not names or make.__name__ in names]
+    for make in chosen:
         make()
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))
