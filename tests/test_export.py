@@ -3,12 +3,14 @@ from the window's File ▸ Export, read back and compared with what the view sho
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import imageio.v2 as imageio_v2
 import imageio.v3 as imageio
 import numpy as np
 import pytest
 from PySide6.QtCore import Qt, QTimer
-from PySide6.QtWidgets import QPushButton
+from PySide6.QtWidgets import QDialog, QFileDialog, QInputDialog, QPushButton
 from test_window import _view_image
 
 from rockslice_gui.app.exports import Animation, AnimationDialog
@@ -183,10 +185,30 @@ def test_the_animation_dialog_reads_back_what_was_typed(open_window, qtbot):
     assert dialog.last.minimum() == 2
 
 
-def test_the_file_menu_offers_the_picture_and_the_animation(open_window):
+def test_the_file_menu_asks_the_size_and_the_path_and_writes_them(open_window, tmp_path, monkeypatch):
     window = open_window("classroom-2d")
     file_menu = next(a.menu() for a in window.menuBar().actions() if a.text() == "&File")
     export = next(a.menu() for a in file_menu.actions() if a.text() == "&Export")
-    texts = [a.text() for a in export.actions() if not a.isSeparator()]
-    assert texts[-2:] == ["&Picture of the view (PNG)…", "&Animation of the steps (GIF/MP4)…"]
-    assert "Blocks as &CSV table…" in texts
+    actions = {a.text(): a for a in export.actions() if not a.isSeparator()}
+    assert "Blocks as &CSV table…" in actions  # the block table is the existing CSV export
+    asked: list[str] = []
+
+    def save_as(parent, title, start, filters):
+        asked.append(Path(start).name)
+        return str(tmp_path / Path(start).name), filters.split(";;")[0]
+
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", save_as)
+    monkeypatch.setattr(QInputDialog, "getItem", lambda parent, title, label, items, *rest: (items[2], True))
+    actions["&Picture of the view (PNG)…"].trigger()
+    step = window.session.step
+    assert asked == [f"classroom-2d-step{step}.png"]
+    view = window.section_view
+    assert imageio.imread(tmp_path / asked[0]).shape == (3 * view.height(), 3 * view.width(), 3)
+    monkeypatch.setattr(AnimationDialog, "exec", lambda dialog: QDialog.DialogCode.Accepted)
+    actions["&Animation of the steps (GIF/MP4)…"].trigger()
+    assert asked[1] == f"classroom-2d-steps0-{step}.gif"
+    frames = imageio.imread(tmp_path / asked[1], index=None)
+    assert frames.shape[1:] == (800, 1280, 3)  # the dialog's defaults: all the steps, 6 frames each
+    total = sum(imageio.immeta(tmp_path / asked[1], index=i)["duration"] for i in range(len(frames)))
+    # a GIF counts time in hundredths of a second: each stored frame may lose up to 10 ms
+    assert 0 <= 1000 * Animation(0, step).seconds - total <= 10 * len(frames)
