@@ -4,7 +4,8 @@
 
 Each picture is the real window, driven as a lecturer would: a sample opened, a step chosen, a
 block picked, a view or a mode chosen; one is taken while a long slice runs, one in the middle
-of a cut's animation. With names, only those pictures are made.
+of a cut's animation, two of View ▸ Compare modes on Kim's section (Fig. 23). With names
+(keys of ``PICTURES``), only those pictures are made.
 """
 
 from __future__ import annotations
@@ -162,6 +163,28 @@ def presentation() -> None:
     window.close_discarding()
 
 
+def modes_compared() -> None:
+    """Fig. 23 a-c: Kim's section in the three modes, finished, then at a step whose joint cuts
+    three blocks persistent, one non-persistent and none (a refusal) with a minimum size."""
+    window = _window("kim-2d")
+    window.compare_modes()
+    comparison = window.comparison
+    comparison.resize(1800, 700)
+    while comparison.step_bar is None:
+        QCoreApplication.processEvents()
+        time.sleep(0.02)
+    for _ in range(5):
+        QCoreApplication.processEvents()
+    comparison.grab().save(str(OUT / "compare-modes-kim-2d.png"))
+    print(f"wrote {OUT / 'compare-modes-kim-2d.png'}")
+    comparison.leader.player.go_to(10)
+    for _ in range(5):
+        QCoreApplication.processEvents()
+    comparison.grab().save(str(OUT / "compare-modes-kim-2d-step10.png"))
+    print(f"wrote {OUT / 'compare-modes-kim-2d-step10.png'}")
+    window.close_discarding()
+
+
 PICTURES = {
     "hudson": hudson,
     "vajont": vajont,
@@ -170,6 +193,7 @@ PICTURES = {
     "animation": animation_3d,
     "refused": refused,
     "presentation": presentation,
+    "compare": modes_compared,
 }
 
 

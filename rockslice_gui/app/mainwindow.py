@@ -30,6 +30,8 @@ from ..ui.stereonet_panel import StereonetPanel
 from ..ui.view2d import SectionView
 from ..ui.view_options import ViewOptions
 from ..ui.viewbar import ViewBar
+from .compare import ModeComparison
+from .exports import ViewExports
 from .files import FileActions
 from .recovery import Autosave
 from .session import Session
@@ -52,6 +54,7 @@ class MainWindow(QMainWindow):
         self.options = ViewOptions(self)
         self.files = FileActions(self.session, self)
         self.autosave = Autosave(self.session)
+        self.comparison: ModeComparison | None = None  # View > Compare modes, while open
         self._build_views()
         self._build_docks()
         self._build_toolbars()
@@ -156,6 +159,9 @@ class MainWindow(QMainWindow):
         file_menu.addActions([self.files.save, self.files.save_as])
         export = file_menu.addMenu("&Export")
         export.addActions([self.files.export_json, self.files.export_csv, self.files.export_vtk])
+        export.addSeparator()
+        self.view_exports = ViewExports(self.files, self.player, self.views.currentWidget, self)
+        export.addActions([self.view_exports.picture, self.view_exports.animation])
         file_menu.addSeparator()
         quit_action = file_menu.addAction("&Quit")
         quit_action.setShortcut(QKeySequence.StandardKey.Quit)
@@ -203,6 +209,11 @@ class MainWindow(QMainWindow):
             "Full screen, large text and thick lines, only the view and the step bar"
         )
         self.presentation_action.toggled.connect(self.set_presentation)
+        self.compare_action = view_menu.addAction("&Compare modes…", self.compare_modes)
+        self.compare_action.setShortcut("Ctrl+Shift+M")
+        self.compare_action.setStatusTip(
+            "The project persistent, non-persistent and with a minimum size, side by side (Fig. 23)"
+        )
         view_menu.addSeparator()
         for dock in (
             self.sets_dock,
@@ -288,6 +299,17 @@ class MainWindow(QMainWindow):
         elif self.presenting:
             self.set_presentation(False)
 
+    def compare_modes(self) -> None:
+        """Open the three-mode comparison on the project as it is now (replacing one already open)."""
+        if self.comparison is not None:
+            self.comparison.close()
+        self.comparison = ModeComparison(self.session.document, self.session.outcome, self)
+        self.comparison.closed.connect(self._comparison_closed)
+        self.comparison.show()
+
+    def _comparison_closed(self) -> None:
+        self.comparison = None
+
     # ---- help ---------------------------------------------------------------------------------
     def show_glossary(self) -> None:
         rows = "".join(f"<p>{explain(term)}</p>" for term in glossary())
@@ -319,6 +341,8 @@ class MainWindow(QMainWindow):
         self.session.cancel()
         self.session.runner.wait(5.0)
         self.autosave.discard()  # closed on purpose: nothing to recover
+        if self.comparison is not None:
+            self.comparison.close()
         if self.block_view is not None:
             self.block_view.close_view()
         event.accept()
