@@ -65,11 +65,17 @@ def _is_held(joint: Joint) -> bool:
     return joint.extent is not None and joint.kind != FaceKind.CONSTRUCTION
 
 
-def _compartment(blocks: Sequence[Block], point: np.ndarray) -> Block:
-    """The block that holds ``point``: the one it lies deepest in (least greatest face slack), so a
-    point on a face between two blocks goes to the first of them in id order."""
-    slacks = [float(np.max(block.faces.normals @ point - block.faces.offsets)) for block in blocks]
-    return blocks[int(np.argmin(slacks))]
+def _compartments(blocks: Sequence[Block], points: np.ndarray) -> np.ndarray:
+    """For each point (a row of ``points``), the index in ``blocks`` of the block that holds it:
+    the one it lies deepest in (least greatest face slack), so a point on a face between two
+    blocks goes to the first of them in id order. All points at once, each block's faces read
+    once: a stereonet drag re-holds a whole set for every mouse move."""
+    faces = [block.faces for block in blocks]
+    normals = np.vstack([f.normals for f in faces])
+    offsets = np.concatenate([f.offsets for f in faces])
+    firsts = np.cumsum([0] + [len(f.offsets) for f in faces[:-1]])
+    slacks = points @ normals.T - offsets  # (points, faces of every block)
+    return np.argmin(np.maximum.reduceat(slacks, firsts, axis=1), axis=1)
 
 
 def held_to_compartment(joint: Joint, compartment: Faces) -> Joint:
@@ -151,10 +157,11 @@ def slice_ending_at_earlier_sets(
         done = max(done, start)
         compartments = result.alive_after(start)
         group = joints[start].joint_set
-        for position in range(start, len(joints)):
-            joint = joints[position]
-            if joint.joint_set == group and _is_held(joint):
-                joints[position] = held_to_compartment(joint, _compartment(compartments, joint.centre).faces)
+        held = [k for k in range(start, len(joints)) if joints[k].joint_set == group and _is_held(joints[k])]
+        if held:
+            holders = _compartments(compartments, np.array([joints[k].centre for k in held]))
+            for position, holder in zip(held, holders, strict=True):
+                joints[position] = held_to_compartment(joints[position], compartments[holder].faces)
     else:
         if result is None:
             result = slice_blocks(
