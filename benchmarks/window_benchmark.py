@@ -22,7 +22,7 @@ import argparse
 import statistics
 import time
 
-from PySide6.QtCore import QCoreApplication, QElapsedTimer, QPoint, Qt
+from PySide6.QtCore import QCoreApplication, QElapsedTimer, QEventLoop, QPoint, Qt, QTimer
 from PySide6.QtTest import QTest
 
 from rockslice_gui.app.main import application, wait_for_slicing
@@ -141,15 +141,24 @@ def pole_drag(seconds: float) -> list[tuple[str, str]]:
     QTest.mousePress(net, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, pixel(0.0))
     clock = QElapsedTimer()
     clock.start()
-    moves = 0
-    began = time.perf_counter()
-    while clock.elapsed() < seconds * 1000:
+    moves = [0]
+    loop = QEventLoop()  # the window's own event loop, idle between events, as in the app
+    mouse = QTimer(interval=1000 // 60)
+
+    def move() -> None:
+        if clock.elapsed() >= seconds * 1000:
+            mouse.stop()
+            loop.quit()
+            return
         QTest.mouseMove(net, pixel(clock.elapsed() / (seconds * 1000)))
-        moves += 1
-        next_move = time.perf_counter() + 1 / 60
-        while time.perf_counter() < next_move:
-            QCoreApplication.processEvents()
+        moves[0] += 1
+
+    mouse.timeout.connect(move)
+    began = time.perf_counter()
+    mouse.start()
+    loop.exec()
     stopped = time.perf_counter()
+    moves = moves[0]
     QTest.mouseRelease(net, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, pixel(1.0))
     wait_for_slicing(session)
     while session.stale:

@@ -190,6 +190,32 @@ def test_a_continuous_pole_drag_ends_with_views_tables_and_blocks_in_step(open_w
     assert window.undo_action.text() == "Undo drag pole of set 3"
 
 
+def test_a_drag_edits_only_the_positions_a_slice_can_show(open_window, qtbot):
+    """Mouse moves while a slice runs are not each an edit: the latest becomes one when it ends."""
+    window = open_window("hudson-limestone-3d")
+    session, net = window.session, window.stereonet.net
+    edited: list[dict] = []
+    session.project_changed.connect(lambda: edited.append(dict(session.project.joint_sets[2].orientation)))
+    sliced: list[int] = []
+    session.outcome_changed.connect(lambda: sliced.append(1))
+
+    def pixel(dip: float, direction: float) -> QPoint:
+        return net.net_to_widget(*pole_xy(dip, direction, net.projection())).toPoint()
+
+    qtbot.mousePress(net, Qt.MouseButton.LeftButton, pos=pixel(82, 50))
+    qtbot.mouseMove(net, pixel(80, 52))
+    assert session.busy and len(edited) == 1  # the first move is an edit at once
+    for k in range(1, 11):
+        qtbot.mouseMove(net, pixel(80 - k, 52 + k))
+    assert len(edited) <= len(sliced) + 1  # one edit for each slice that ended, not one a move
+    qtbot.waitUntil(lambda: not session.busy, timeout=10_000)
+    assert (edited[-1]["dip"], edited[-1]["dip_direction"]) == pytest.approx((70, 62), abs=0.3)
+    qtbot.mouseRelease(net, Qt.MouseButton.LeftButton, pos=pixel(70, 62))
+    wait_for_result(qtbot, window)
+    assert len(session.result.final_blocks()) == len(run_project(session.project).final_blocks())
+    assert window.undo_action.text() == "Undo drag pole of set 3"
+
+
 def _dense(session, sized: bool) -> None:
     size = {"distribution": "fixed", "value": 0.6} if sized else None
     for name, dip, direction in (("flat", 0, 0), ("north", 90, 0), ("east", 90, 90)):

@@ -2,8 +2,10 @@
 
 A click on a set's pole or great circle selects that set (and the reverse: a set selected in the
 table is emphasised here). Dragging a set's mean pole edits its dip and dip direction (2-D: its
-angle) live: each mouse move is an edit that re-slices from the first step it changes, without
-cancelling the slice under way; the whole drag is one undo step ("drag pole of set B").
+angle) live: the latest position is an edit that re-slices from the first step it changes, made
+as soon as no slice is under way (so positions the engine could not have shown are never parsed
+and validated, which would only take the GUI thread from the slicing); the whole drag is one undo
+step ("drag pole of set B").
 """
 
 from __future__ import annotations
@@ -60,6 +62,9 @@ class StereonetPanel(QWidget):
         self.net.set_dragged.connect(self._dragged)
         self.net.drag_finished.connect(self._drag_finished)
         self._dragging = False
+        self._pending: tuple[int, dict[str, float]] | None = None  # the drag's latest position
+        for ended in (session.outcome_changed, session.slicing_cancelled, session.slicing_failed):
+            ended.connect(self._apply_pending)
         session.project_changed.connect(self.show_project)
         session.document_replaced.connect(self.show_project)
         session.selection_changed.connect(lambda: self.net.set_selected_set(session.selection.joint_set))
@@ -85,16 +90,27 @@ class StereonetPanel(QWidget):
             angles = {"angle": round(first, 1) % 180.0}
         else:
             angles = {"dip": min(90.0, max(0.0, round(first, 1))), "dip_direction": round(second, 1) % 360.0}
+        self._dragging = True
+        self._pending = (index, angles)
+        if not self.session.busy:
+            self._apply_pending()
+
+    def _apply_pending(self, *_ended) -> None:
+        """Make the drag's latest position an edit, unless it is the project's already."""
+        if self._pending is None:
+            return
+        index, angles = self._pending
+        self._pending = None
         current = self.session.project.joint_sets[index].orientation
         if all(current.get(key) == value for key, value in angles.items()):
             return
         command = edits.set_orientation(self.session.document, index, angles, merge_key=("drag", index))
-        self._dragging = True
         if not self.session.edit(command, supersede=False):
             self._dragging = False
             self.show_project()  # refused (the loader says why): the pole snaps back
 
     def _drag_finished(self, _index: int) -> None:
+        self._apply_pending()
         self._dragging = False
         self.session.end_gesture()
         self.show_project()
