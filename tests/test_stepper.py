@@ -77,6 +77,7 @@ def test_an_animation_ends_on_the_steps_picture_and_back_restores_the_one_before
     for sample in ("classroom-2d", "classroom-3d"):
         window = open_window(sample)
         player = window.player
+        window.step_bar.speed.setCurrentIndex(0)  # the longest animation, so a busy machine sees its middle
         cut = next(k for k in range(1, 6) if StepStory.of(window.session.result, k).cuts)
         player.set_animate(False)
         player.go_to(cut - 1)
