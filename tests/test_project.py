@@ -156,7 +156,7 @@ BAD_INPUTS = [
     ),
     extent({"shape": "rectangle", "length": 2}, "width", "is missing"),
     extent({"shape": "rectangle", "length": 2, "width": -1}, "width", "-1 must be > 0"),
-    extent({"shape": "polygon", "sides": 2, "radius": 1}, "sides", "2 must be >= 3"),
+    extent({"shape": "polygon", "sides": 2, "radius": 1}, "sides", "2 is not in [3, 360]"),
     extent({"shape": "polygon", "sides": 4.5, "radius": 1}, "sides", "4.5 must be a whole number"),
     extent({"shape": "polygon", "sides": 6, "radius": NAN}, "radius", "NaN must be a finite number"),
     joint("kind", "fault", '"fault" is not one of joint, boundary, construction'),
@@ -225,7 +225,7 @@ def test_a_future_version_is_turned_away_before_its_new_keys_are_looked_at(tmp_p
         ('{"format" "rockslice-project"}', "line 1, column 11: is not valid JSON (Expecting ':' delimiter)"),
         ("[1, 2]", "must contain a JSON object {...} at the top level"),
         ('{"format": "rockslice-project", "format": "x"}', 'has the key "format" twice in one object'),
-        ("", "line 1, column 1: is not valid JSON (Expecting value)"),
+        ("", "is empty"),
     ],
 )  # fmt: skip
 def test_unreadable_files_are_named_with_the_place_of_the_problem(tmp_path, text, message):

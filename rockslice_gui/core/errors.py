@@ -9,6 +9,7 @@ long.
 
 from __future__ import annotations
 
+import itertools
 import json
 from typing import Any
 
@@ -27,10 +28,25 @@ class _Missing:
 MISSING: Any = _Missing()
 
 
+def _beginning(value: Any, depth: int = 0) -> Any:
+    """As much of ``value`` as its shown text can hold: a list of a million numbers, or a thousand
+    levels of lists, is never turned into text whole (each element takes at least a character)."""
+    if depth >= _SHOWN_CHARACTERS:
+        return None
+    if isinstance(value, list):
+        return [_beginning(element, depth + 1) for element in value[:_SHOWN_CHARACTERS]]
+    if isinstance(value, dict):
+        items = itertools.islice(value.items(), _SHOWN_CHARACTERS)
+        return {key: _beginning(element, depth + 1) for key, element in items}
+    if isinstance(value, str):
+        return value[: _SHOWN_CHARACTERS + 1]
+    return value
+
+
 def show_value(value: Any) -> str:
     """A value as the user wrote it in JSON (``95``, ``"fast"``, ``true``, ``NaN``), cut to one line."""
     try:
-        text = json.dumps(value, ensure_ascii=False)
+        text = json.dumps(_beginning(value), ensure_ascii=False)
     except (TypeError, ValueError):
         text = repr(value)
     if len(text) > _SHOWN_CHARACTERS:

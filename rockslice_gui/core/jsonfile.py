@@ -1,25 +1,38 @@
 """Reading and atomically writing the JSON files of the project (project files, blocks files).
 
 Reading turns every way a file can be unreadable into an ``InputError`` naming the file (and the
-line and column for a JSON syntax error). Writing goes to a temporary file in the target's
-directory, is flushed to disk, then renamed over the target, so a failure at any point leaves
-the old file as it was. The layout is fixed (two-space indent, keys in the order given, UTF-8,
-one final newline), so writing what was read gives the same bytes.
+line and column for a JSON syntax error), and refuses what could block it, recurse without end or
+exhaust memory (a FIFO, a file over its size limit, nesting deeper than ``limits.MAX_DEPTH``)
+before doing the work; the command line and the window both read through ``read_json``.
+
+Writing goes to a temporary file in the target's directory, is flushed to disk, then renamed over
+the target, so a failure at any point leaves the old file as it was. The layout is fixed
+(two-space indent, keys in the order given, UTF-8, one final newline), so writing what was read
+gives the same bytes.
 """
 
 from __future__ import annotations
 
+import codecs
 import contextlib
 import json
 import os
+import re
+import stat
+import sys
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, NoReturn, TextIO
 
 from .errors import MISSING, InputError, show_value
+from .limits import MAX_DEPTH, MAX_PROJECT_BYTES
 
 __all__ = ["atomic_path", "atomic_text_file", "read_json", "write_json_atomic"]
+
+_TOO_DEEP = f"is nested more than {MAX_DEPTH} levels deep (lists and objects within each other)"
+_SURROGATE = re.compile("[\ud800-\udfff]")
+_SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F]")  # how a lone surrogate can get into JSON text
 
 
 class _DuplicateKeyError(ValueError):
@@ -38,32 +51,134 @@ def _refuse_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return result
 
 
-def _read_text(path: Path, source: str) -> str:
+def _refuse(source: str, problem: str) -> NoReturn:
+    """Raise the ``InputError`` for the file as a whole (hiding the exception being handled)."""
+    raise InputError(source, "", MISSING, problem) from None
+
+
+def _megabytes(size: int) -> str:
+    """``50 MB``, ``62.9 MB``: decimal megabytes, as file managers show them."""
+    return f"{size / 1_000_000:,.1f}".removesuffix(".0") + " MB"
+
+
+def _not_a_file(mode: int) -> str | None:
+    """Why a file of this ``st_mode`` cannot be read as a document (``None`` for a regular file)."""
+    if stat.S_ISREG(mode):
+        return None
+    if stat.S_ISDIR(mode):
+        return "is a directory, not a file"
+    if stat.S_ISFIFO(mode):
+        return "is a named pipe (FIFO), not a file"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "is a device, not a file"
+    return "is not a regular file"
+
+
+def _read_bytes(path: Path, source: str, max_bytes: int, what: str) -> bytes:
+    """The file's bytes, refused before it is opened if it is not a regular file or is too large.
+
+    A FIFO or a device reports size 0 and could block an ``open`` or a ``read`` forever, so the
+    kind is checked with ``stat`` first, and the file is opened non-blocking and checked again
+    (it may have been replaced in between); at most ``max_bytes + 1`` bytes are ever read.
+    """
+    too_large = f"is larger than the {_megabytes(max_bytes)} limit for {what}"
     try:
-        return path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(source, "", MISSING, "no such file") from None
-    except IsADirectoryError:
-        raise InputError(source, "", MISSING, "is a directory, not a file") from None
-    except UnicodeDecodeError as error:
-        raise InputError(source, "", MISSING, f"is not UTF-8 text (byte {error.start})") from None
+        info = os.stat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        _refuse(source, "no such file")
     except OSError as error:
-        raise InputError(source, "", MISSING, f"cannot be read ({error.strerror})") from None
-
-
-def read_json(path: str | os.PathLike[str]) -> Any:
-    """The parsed content of a JSON file; ``InputError`` (file named as given) if it cannot be had."""
-    source = str(path)
-    text = _read_text(Path(path), source)
+        _refuse(source, f"cannot be read ({error.strerror or error})")
+    if (problem := _not_a_file(info.st_mode)) is not None:
+        _refuse(source, problem)
+    if info.st_size > max_bytes:
+        _refuse(source, f"{too_large} ({_megabytes(info.st_size)})")
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0)
     try:
-        return json.loads(text, object_pairs_hook=_refuse_duplicate_keys)
+        descriptor = os.open(path, flags)
+    except OSError as error:
+        _refuse(source, f"cannot be read ({error.strerror or error})")
+    with os.fdopen(descriptor, "rb") as stream:
+        if (problem := _not_a_file(os.fstat(descriptor).st_mode)) is not None:
+            _refuse(source, problem)
+        try:
+            data = stream.read(max_bytes + 1)
+        except OSError as error:
+            _refuse(source, f"cannot be read ({error.strerror or error})")
+    if len(data) > max_bytes:
+        _refuse(source, too_large)
+    return data
+
+
+def _decode(data: bytes, source: str) -> str:
+    """UTF-8 text, a leading byte-order mark (which Windows editors write) dropped; a decoding
+    error names the offset of the first bad byte in the file and its value."""
+    if data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+        _refuse(source, "is UTF-16 text, not UTF-8 (save it as UTF-8)")
+    start = len(codecs.BOM_UTF8) if data.startswith(codecs.BOM_UTF8) else 0
+    try:
+        return data[start:].decode("utf-8")
+    except UnicodeDecodeError as error:
+        offset = start + error.start
+        _refuse(source, f"is not UTF-8 text (byte {offset} is 0x{data[offset]:02x})")
+
+
+def _nesting_problem(document: Any, check_strings: bool) -> str | None:
+    """What is wrong with the parsed document's shape, if anything: lists and objects nested more
+    than ``MAX_DEPTH`` deep, or (``check_strings``) a string holding an unpaired surrogate, which
+    no file can be written with. Walks level by level, never recursively."""
+    level = [document]
+    depth = 0
+    while level:
+        depth += 1
+        if depth > MAX_DEPTH:
+            return _TOO_DEEP
+        inner = []
+        for value in level:
+            children = list(value.values()) if isinstance(value, dict) else value
+            if check_strings:
+                strings = [*value, *children] if isinstance(value, dict) else children
+                for text in strings:
+                    if isinstance(text, str) and (found := _SURROGATE.search(text)):
+                        code = ord(found.group())
+                        return f"has an unpaired surrogate \\u{code:04x} in a string (not a character)"
+            inner.extend(child for child in children if isinstance(child, dict | list))
+        level = inner
+    return None
+
+
+def read_json(
+    path: str | os.PathLike[str], *, max_bytes: int = MAX_PROJECT_BYTES, what: str = "a project file"
+) -> Any:
+    """The parsed content of a JSON file; ``InputError`` (file named as given) if it cannot be had.
+
+    Nothing in the file can make this block, recurse without end or take memory out of proportion
+    to ``max_bytes``: a file that is not a regular one (a directory, a FIFO, a device), is larger
+    than ``max_bytes`` (``what`` names the kind of file in the message), is not UTF-8, is empty,
+    is not JSON, repeats a key, has a number too long to read, nests deeper than ``MAX_DEPTH`` or
+    holds a string that is not text is refused with one line saying so. A UTF-8 byte-order mark
+    is accepted. ``NaN`` and ``Infinity`` are read (as Python's ``json`` does) and left to the
+    validators, which refuse them with the field's path (``validate``).
+    """
+    source = str(path)
+    text = _decode(_read_bytes(Path(path), source, max_bytes, what), source)
+    if not text.strip():
+        _refuse(source, "is empty")
+    try:
+        document = json.loads(text, object_pairs_hook=_refuse_duplicate_keys)
     except json.JSONDecodeError as error:
         where = f"line {error.lineno}, column {error.colno}"
         raise InputError(source, where, MISSING, f"is not valid JSON ({error.msg})") from None
     except _DuplicateKeyError as error:
-        raise InputError(
-            source, "", MISSING, f"has the key {show_value(error.key)} twice in one object"
-        ) from None
+        _refuse(source, f"has the key {show_value(error.key)} twice in one object")
+    except RecursionError:
+        _refuse(source, _TOO_DEEP)
+    except ValueError:  # an integer longer than sys.get_int_max_str_digits()
+        _refuse(source, f"has a number too long to read (more than {sys.get_int_max_str_digits()} digits)")
+    if isinstance(document, dict | list):
+        problem = _nesting_problem(document, check_strings=_SURROGATE_ESCAPE.search(text) is not None)
+        if problem is not None:
+            _refuse(source, problem)
+    return document
 
 
 def _new_file_mode() -> int:

@@ -1,0 +1,46 @@
+"""The limits that keep a hostile or mistaken file from hanging the program or exhausting memory.
+
+Loading never executes anything from a file; these bound the work and memory a file can ask for.
+Each is checked before the work it bounds is done, and a file past one is refused with one line
+naming the file, the field and the limit (``InputError``). They are documented in docs/files.md.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "MAX_BLOCKS_BYTES",
+    "MAX_DEPTH",
+    "MAX_EXCAVATIONS",
+    "MAX_JOINTS_CEILING",
+    "MAX_JOINT_SETS",
+    "MAX_POLYGON_SIDES",
+    "MAX_PROJECT_BYTES",
+    "MAX_ZONE_VERTICES",
+]
+
+MAX_PROJECT_BYTES = 50_000_000
+"""The largest project file read (50 MB, checked before reading): 200,000 explicit joints, the
+default ``max_joints``, take about 20 MB."""
+
+MAX_BLOCKS_BYTES = 500_000_000
+"""The largest blocks file ``rockslice stats`` reads (500 MB): 100,000 blocks, the default
+``max_blocks``, take about 350 MB."""
+
+MAX_DEPTH = 100
+"""How deeply lists and objects may nest in a file; the program's own files nest 6 deep."""
+
+MAX_JOINTS_CEILING = 1_000_000
+"""The largest ``settings.max_joints`` a file may set: a file cannot lift its own safety limit
+past what loads in minutes and a few gigabytes (a joint takes about 0.5 ms and 3 kB to make)."""
+
+MAX_JOINT_SETS = 1_000
+"""The most entries ``joint_sets`` may have."""
+
+MAX_EXCAVATIONS = 1_000
+"""The most zones ``excavations`` may have."""
+
+MAX_ZONE_VERTICES = 10_000
+"""The most ``vertices`` one convex excavation zone may have."""
+
+MAX_POLYGON_SIDES = 360
+"""The most sides a polygonal joint may have (``sides``)."""
