@@ -460,6 +460,40 @@ def test_too_many_joints_are_refused_before_any_is_drawn(sets, settings, path, m
     assert str(caught.value) == f"{SOURCE}: {path}: {message}"
 
 
+def test_explicit_joints_count_towards_max_joints_before_the_sets_are_drawn():
+    explicit = [{"dip": 10, "dip_direction": 0, "point": [5, 5, 5]}] * 4
+    document = {**project(3, set_3d("A", placement=poisson(count=7)), max_joints=10), "joints": explicit}
+    with pytest.raises(InputError) as caught:
+        parse_project(document, SOURCE)
+    assert str(caught.value) == (
+        f"{SOURCE}: joint_sets[0].placement.count: 7 would generate 7 joints (11 with the explicit joints"
+        " before it), more than settings.max_joints (10); lower the count or raise settings.max_joints"
+    )
+    too_many = {**project(3, max_joints=3), "joints": explicit}
+    with pytest.raises(InputError) as caught:
+        parse_project(too_many, SOURCE)
+    assert str(caught.value) == (
+        f"{SOURCE}: joints: has 4 joints, more than settings.max_joints (3);"
+        " remove joints or raise settings.max_joints"
+    )
+
+
+def test_an_absurd_joint_count_is_shown_in_a_few_digits_not_hundreds():
+    with pytest.raises(InputError) as caught:
+        parse_project(project(3, set_3d(dip=0, placement=spacing(1e-300))), SOURCE)
+    assert str(caught.value) == (
+        f"{SOURCE}: joint_sets[0].placement.spacing: 1e-300 would generate about 1e+301 joints, more than"
+        " settings.max_joints (200000); raise the spacing or raise settings.max_joints"
+    )
+
+
+def test_more_than_a_thousand_joint_sets_are_refused_before_one_is_read():
+    sets = [set_3d(f"S{i}", placement=poisson(count=0)) for i in range(1001)]
+    with pytest.raises(InputError) as caught:
+        parse_project(project(3, *sets), SOURCE)
+    assert str(caught.value) == f"{SOURCE}: joint_sets: has 1,001 joint sets, more than the 1,000 a file may have"
+
+
 def test_exactly_max_joints_is_allowed():
     document = project(3, set_3d("A", placement=poisson(count=6)), set_3d("B", placement=poisson(count=4)))
     assert len(generated({**document, "settings": {"max_joints": 10}})) == 10
@@ -579,7 +613,7 @@ def test_each_bad_joint_set_field_gives_its_one_line(dimension, field, value, pa
     ("joint_set", "path", "message"),
     [
         ({**set_3d(), "shape": "rectangle", "aspect": 0}, "joint_sets[0].aspect", "0 must be > 0"),
-        ({**set_3d(), "shape": "polygon", "sides": 2}, "joint_sets[0].sides", "2 must be >= 3"),
+        ({**set_3d(), "shape": "polygon", "sides": 2}, "joint_sets[0].sides", "2 is not in [3, 360]"),
         ({**set_3d(), "kind": "boundary", "boundary_side": "left"}, "joint_sets[0].boundary_side",
          '"left" is not one of below, above'),
     ],
@@ -596,9 +630,12 @@ def test_two_sets_may_not_share_a_name():
     assert str(caught.value) == f'{SOURCE}: joint_sets[2].name: "A" is also the name of joint_sets[0]'
 
 
-def test_max_joints_is_a_positive_whole_number():
-    with pytest.raises(InputError, match=r"settings\.max_joints: 0 must be >= 1$"):
+def test_max_joints_is_a_positive_whole_number_a_file_cannot_raise_past_a_million():
+    with pytest.raises(InputError, match=r"settings\.max_joints: 0 is not in \[1, 1000000\]$"):
         parse_project(project(3, max_joints=0), SOURCE)
+    with pytest.raises(InputError, match=r"settings\.max_joints: 1000001 is not in \[1, 1000000\]$"):
+        parse_project(project(3, max_joints=1_000_001), SOURCE)
+    parse_project(project(3, max_joints=1_000_000), SOURCE)  # the ceiling itself is allowed
 
 
 # --- files ---------------------------------------------------------------------------------------------

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from .joint import FaceKind, Joint, joint_2d, joint_3d
+from .limits import MAX_POLYGON_SIDES
 from .orientation import normal_from_angle, normal_from_dip
 from .validate import Field, Interval
 
@@ -44,7 +45,7 @@ DIP = Interval(0.0, 90.0)
 DIP_DIRECTION = Interval(0.0, 360.0, high_closed=False)
 ANGLE = Interval(0.0, 180.0, high_closed=False)
 FRICTION = Interval(0.0, 90.0, high_closed=False)
-POLYGON_SIDES = Interval(low=3.0)
+POLYGON_SIDES = Interval(3.0, MAX_POLYGON_SIDES)
 KINDS = tuple(kind.label for kind in FaceKind if kind != FaceKind.DOMAIN)  # joint, boundary, construction
 SIDES = ("below", "above")
 

@@ -49,8 +49,9 @@ joints on planes. Editing one set never changes the joints of another, and the s
 gives the same joints.
 
 **Safety limit.** Before anything is drawn, the expected number of joints is added up set by set
-(``expected_joint_count``); past ``settings.max_joints`` (default 200,000) the file is refused
-with the count it would have made.
+(``expected_joint_count``), after the project's explicit joints; past ``settings.max_joints``
+(default 200,000, at most ``limits.MAX_JOINTS_CEILING``) the file is refused with the count it
+would have made. At most ``limits.MAX_JOINT_SETS`` sets are read.
 
 Kind, face properties and the set's index reach every joint (``Joint.joint_set``); so the
 ``by-set``, ``alternating`` and ``largest-first`` sequences of section 2.5 apply to generated
@@ -91,6 +92,7 @@ from .jointfields import (
     orientation,
     refuse_other_dimension,
 )
+from .limits import MAX_JOINT_SETS
 from .orientation import dip_from_normal
 from .tolerance import Tolerances
 from .validate import Field
@@ -300,11 +302,21 @@ def expected_joint_count(joint_set: JointSet, lower: np.ndarray, upper: np.ndarr
     return expected_plane_count(joint_set.mean_normal, placement.value, lower, upper)
 
 
-def _refuse_too_many(field: Field, placement: Placement, count: float, before: float, limit: int) -> NoReturn:
+def _count_text(count: float) -> str:
+    """``1,000,000`` for a count a file could mean; ``1.2e+301`` (not 301 digits) past that."""
+    return f"{count:,.0f}" if count < 1e15 else f"{count:.3g}"
+
+
+def _refuse_too_many(
+    field: Field, placement: Placement, count: float, before: float, explicit: int, limit: int
+) -> NoReturn:
     about = "" if placement.key == "count" else "about "
-    made = f"would generate {about}{count:,.0f} joints"
+    made = f"would generate {about}{_count_text(count)} joints"
     if before > 0:
-        made += f" ({count + before:,.0f} with the sets before it)"
+        earlier = " and the ".join(
+            what for what, present in (("explicit joints", explicit), ("sets", before > explicit)) if present
+        )
+        made += f" ({_count_text(count + before)} with the {earlier} before it)"
     advice = f"{_ADVICE[placement.key]} or raise settings.max_joints"
     field.child("placement").child(placement.key).fail(
         f"{made}, more than settings.max_joints ({limit}); {advice}"
@@ -312,20 +324,26 @@ def _refuse_too_many(field: Field, placement: Placement, count: float, before: f
 
 
 def parse_joint_sets(
-    field: Field, lower: np.ndarray, upper: np.ndarray, max_joints: int = DEFAULT_MAX_JOINTS
+    field: Field,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    max_joints: int = DEFAULT_MAX_JOINTS,
+    explicit_count: int = 0,
 ) -> list[JointSet]:
-    """Validate ``joint_sets`` for the domain box; refuse more than ``max_joints`` expected joints."""
+    """Validate ``joint_sets`` for the domain box; refuse more than ``max_joints`` expected joints,
+    counting the project's ``explicit_count`` explicit joints first, and more than
+    ``MAX_JOINT_SETS`` sets, before any set is read."""
     dimension = len(lower)
     joint_sets: list[JointSet] = []
-    expected = 0.0
-    for index, entry in enumerate(field.items(default=[])):
+    expected = float(explicit_count)
+    for index, entry in enumerate(field.items(default=[], maximum=MAX_JOINT_SETS, what="joint sets")):
         joint_set = _joint_set(entry, index, dimension)
         for other in joint_sets:
             if other.name == joint_set.name:
                 entry.child("name").fail(f"is also the name of joint_sets[{other.index}]")
         count = expected_joint_count(joint_set, lower, upper)
         if expected + count > max_joints:
-            _refuse_too_many(entry, joint_set.placement, count, expected, max_joints)
+            _refuse_too_many(entry, joint_set.placement, count, expected, explicit_count, max_joints)
         expected += count
         joint_sets.append(joint_set)
     return joint_sets

@@ -41,6 +41,7 @@ from .jointfields import (
 )
 from .jointsets import DEFAULT_MAX_JOINTS, JointSet, generate_joints, parse_joint_sets
 from .jsonfile import read_json, write_json_atomic
+from .limits import MAX_EXCAVATIONS, MAX_JOINTS_CEILING, MAX_ZONE_VERTICES
 from .progress import UNWATCHED, SliceMonitor
 from .sequence import SEQUENCES, order_joints
 from .settings import LP_BACKENDS, MODES, REDUNDANCY, SliceSettings
@@ -97,7 +98,7 @@ _SETTING_READERS = {
     "seed": lambda f: f.integer(NON_NEGATIVE, nullable=True),
     "end_at_earlier_sets": lambda f: f.boolean(),
     "max_blocks": lambda f: f.integer(Interval(low=1.0)),
-    "max_joints": lambda f: f.integer(Interval(low=1.0)),
+    "max_joints": lambda f: f.integer(Interval(1.0, MAX_JOINTS_CEILING)),
     "lp_backend": lambda f: f.choice(LP_BACKENDS),
 }
 SETTING_NAMES = tuple(_SETTING_READERS)
@@ -247,13 +248,26 @@ def _joints(
 ) -> tuple[list[Joint], dict[int, int | str]]:
     """The explicit joints, ``index`` = position, and the label each set index they use was given
     by; set labels are resolved across all of them first."""
-    entries = field.items(default=[])
+    entries = field.items(default=[])  # parse_project has checked their number
     for entry in entries:
         entry.mapping()
     labels = [_set_label(entry.child("set")) for entry in entries]
     sets = _set_indices(labels, set_names)
     joints = [_joint(entry, i, sets[i], lower, upper) for i, entry in enumerate(entries)]
     return joints, {index: label for index, label in zip(sets, labels, strict=True) if index is not None}
+
+
+def _explicit_count(field: Field, max_joints: int) -> int:
+    """How many explicit joints ``joints`` lists; more than ``max_joints`` are refused before any
+    is read (they count towards the same limit as the generated ones)."""
+    count = len(field.value) if isinstance(field.value, list) else 0
+    if count > max_joints:
+        field.fail(
+            f"has {count:,} joints, more than settings.max_joints ({max_joints});"
+            " remove joints or raise settings.max_joints",
+            show_value=False,
+        )
+    return count
 
 
 def _zone_faces(normals: np.ndarray, offsets: np.ndarray) -> Faces:
@@ -273,7 +287,9 @@ def _hull(field: Field, dimension: int) -> Faces:
     """The convex hull of ``{"vertices": [[...], ...]}`` as unit-normal half-spaces."""
     field.only_keys(("vertices",))
     vertices_field = field.child("vertices")
-    corners = vertices_field.items(minimum=dimension + 1, what=f"points ({dimension}-D)")
+    corners = vertices_field.items(
+        minimum=dimension + 1, maximum=MAX_ZONE_VERTICES, what=f"points ({dimension}-D)"
+    )
     points = np.array([corner.vector(dimension, what=f"the project is {dimension}-D") for corner in corners])
     try:
         hull = ConvexHull(points)
@@ -307,10 +323,13 @@ def parse_project(data: Any, source: str) -> Project:
     lower, upper = _box(root.child("domain"), dimension)
     given = _settings(root.child("settings"))
     max_joints = given.get("max_joints", DEFAULT_MAX_JOINTS)
-    joint_sets = parse_joint_sets(root.child("joint_sets"), lower, upper, max_joints)
+    joints_field = root.child("joints")
+    explicit_count = _explicit_count(joints_field, max_joints)
+    joint_sets = parse_joint_sets(root.child("joint_sets"), lower, upper, max_joints, explicit_count)
     set_names = [joint_set.name for joint_set in joint_sets]
-    explicit, explicit_labels = _joints(root.child("joints"), set_names, lower, upper)
-    excavations = [_excavation(entry, dimension) for entry in root.child("excavations").items(default=[])]
+    explicit, explicit_labels = _joints(joints_field, set_names, lower, upper)
+    zones = root.child("excavations").items(default=[], maximum=MAX_EXCAVATIONS, what="zones")
+    excavations = [_excavation(entry, dimension) for entry in zones]
     seed = given.get("seed")
     generated = generate_joints(joint_sets, lower, upper, seed, first_index=len(explicit))  # all valid now
     return Project(

@@ -105,14 +105,21 @@ class Field:
                 hint = f'did you mean "{close[0]}"?' if close else "known keys: " + ", ".join(allowed)
                 self.child(key).fail(f"is not a known key ({hint})", show_value=False)
 
-    def items(self, *, minimum: int = 0, what: str = "items", default: Any = MISSING) -> list[Field]:
-        """The elements of this JSON list, at least ``minimum`` of them."""
+    def items(
+        self, *, minimum: int = 0, maximum: int | None = None, what: str = "items", default: Any = MISSING
+    ) -> list[Field]:
+        """The elements of this JSON list, at least ``minimum`` and at most ``maximum`` of them
+        (a list that is too long is refused before any element is looked at)."""
         if self._absent(default):
             return default
         if not isinstance(self.value, list):
             self.fail("must be a list [...]")
         if len(self.value) < minimum:
             self.fail(f"must have at least {minimum} {what}")
+        if maximum is not None and len(self.value) > maximum:
+            self.fail(
+                f"has {len(self.value):,} {what}, more than the {maximum:,} a file may have", show_value=False
+            )
         return [Field(self.source, f"{self.path}[{i}]", value) for i, value in enumerate(self.value)]
 
     # --- scalars --------------------------------------------------------------------------
@@ -172,12 +179,12 @@ class Field:
         return self.value
 
     def vector(self, length: int, *, what: str = "") -> np.ndarray:
-        """A list of exactly ``length`` finite numbers, as a float array."""
-        elements = self.items()
-        if len(elements) != length:
+        """A list of exactly ``length`` finite numbers, as a float array (a list of another length
+        is refused before its elements are looked at)."""
+        if isinstance(self.value, list) and len(self.value) != length:
             suffix = f" ({what})" if what else ""
             self.fail(f"must have {length} numbers{suffix}")
-        return np.array([element.number() for element in elements], dtype=float)
+        return np.array([element.number() for element in self.items()], dtype=float)
 
     def finite_everywhere(self) -> None:
         """Check every number nested in this value is finite (for parts not validated in detail)."""
