@@ -491,7 +491,9 @@ def test_more_than_a_thousand_joint_sets_are_refused_before_one_is_read():
     sets = [set_3d(f"S{i}", placement=poisson(count=0)) for i in range(1001)]
     with pytest.raises(InputError) as caught:
         parse_project(project(3, *sets), SOURCE)
-    assert str(caught.value) == f"{SOURCE}: joint_sets: has 1,001 joint sets, more than the 1,000 a file may have"
+    assert str(caught.value) == (
+        f"{SOURCE}: joint_sets: has 1,001 joint sets, more than the 1,000 a file may have"
+    )
 
 
 def test_exactly_max_joints_is_allowed():

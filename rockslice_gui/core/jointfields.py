@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from .joint import FaceKind, Joint, joint_2d, joint_3d
-from .limits import MAX_POLYGON_SIDES
+from .limits import MAX_LENGTH, MAX_POLYGON_SIDES
 from .orientation import normal_from_angle, normal_from_dip
 from .validate import Field, Interval
 
@@ -34,6 +34,7 @@ __all__ = [
     "SIDES",
     "build_joint",
     "face_properties",
+    "length",
     "normal_of",
     "orientation",
     "refuse_other_dimension",
@@ -41,6 +42,7 @@ __all__ = [
 
 NON_NEGATIVE = Interval(low=0.0)
 POSITIVE = Interval(low=0.0, low_closed=False)
+_NOT_TOO_LONG = Interval(high=MAX_LENGTH)
 DIP = Interval(0.0, 90.0)
 DIP_DIRECTION = Interval(0.0, 360.0, high_closed=False)
 ANGLE = Interval(0.0, 180.0, high_closed=False)
@@ -68,6 +70,14 @@ def orientation(field: Field, dimension: int) -> dict[str, float]:
             "dip_direction": field.child("dip_direction").number(DIP_DIRECTION),
         }
     return {"angle": field.child("angle").number(ANGLE)}
+
+
+def length(field: Field) -> float:
+    """A joint's size (a length, a width, a radius): > 0 and at most ``limits.MAX_LENGTH``."""
+    value = field.number(POSITIVE)
+    if value not in _NOT_TOO_LONG:
+        field.fail(_NOT_TOO_LONG.problem)
+    return value
 
 
 def face_properties(field: Field) -> dict[str, Any]:

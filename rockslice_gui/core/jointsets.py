@@ -92,10 +92,10 @@ from .jointfields import (
     orientation,
     refuse_other_dimension,
 )
-from .limits import MAX_JOINT_SETS
+from .limits import MAX_JOINT_SETS, MAX_LENGTH
 from .orientation import dip_from_normal
 from .tolerance import Tolerances
-from .validate import Field
+from .validate import ANY_NUMBER, Field, Interval
 
 __all__ = [
     "DEFAULT_MAX_JOINTS",
@@ -137,6 +137,8 @@ _ADVICE = {
     "density": "lower the density",
     "count": "lower the count",
 }
+_SIZE_PARAMETER = {key: Interval(high=MAX_LENGTH) for key in ("value", "mean", "sd", "min", "max")}
+"""Bounds on the size parameters that are lengths (beyond the checks of ``distributions``)."""
 _COLOUR = re.compile(r"#[0-9a-fA-F]{6}")
 _DISTRIBUTION_PROBLEM = re.compile(r"'(?P<key>\w+)' (?P<problem>.*?)(?:, got .*)?")
 
@@ -249,7 +251,10 @@ def _size(field: Field) -> dict[str, Any] | None:
     distribution = field.child("distribution").choice(tuple(SIZE_DISTRIBUTIONS))
     keys = SIZE_DISTRIBUTIONS[distribution][1]
     field.only_keys(("distribution", *keys))
-    spec = {"distribution": distribution, **{key: field.child(key).number() for key in keys}}
+    spec = {
+        "distribution": distribution,
+        **{key: field.child(key).number(_SIZE_PARAMETER.get(key, ANY_NUMBER)) for key in keys},
+    }
     try:
         sample_sizes(spec, 0, np.random.default_rng(0))  # asking for no sizes runs the checks alone
     except ValueError as error:

@@ -13,6 +13,7 @@ __all__ = [
     "MAX_EXCAVATIONS",
     "MAX_JOINTS_CEILING",
     "MAX_JOINT_SETS",
+    "MAX_LENGTH",
     "MAX_POLYGON_SIDES",
     "MAX_PROJECT_BYTES",
     "MAX_ZONE_VERTICES",
@@ -44,3 +45,7 @@ MAX_ZONE_VERTICES = 10_000
 
 MAX_POLYGON_SIDES = 360
 """The most sides a polygonal joint may have (``sides``)."""
+
+MAX_LENGTH = 1e12
+"""The largest length a joint's size may have (``length``, ``width``, ``radius`` and a set's size
+parameters): areas and volumes of such sizes stay far from overflowing a float."""

@@ -33,9 +33,9 @@ from .joint import FaceKind, Joint
 from .jointfields import (
     NON_NEGATIVE,
     POLYGON_SIDES,
-    POSITIVE,
     build_joint,
     face_properties,
+    length,
     orientation,
     refuse_other_dimension,
 )
@@ -190,14 +190,14 @@ def _extent_3d(field: Field) -> dict[str, Any]:
         if key == "sides":
             extent[key] = field.child(key).integer(POLYGON_SIDES)
         else:
-            extent[key] = field.child(key).number(POSITIVE)
+            extent[key] = length(field.child(key))
     return extent
 
 
 def _extent_2d(field: Field) -> dict[str, float]:
     """A 2-D joint's trace length."""
     field.only_keys(("length",))
-    return {"length": field.child("length").number(POSITIVE)}
+    return {"length": length(field.child("length"))}
 
 
 def _set_label(field: Field) -> int | str | None:

@@ -23,7 +23,9 @@ __all__ = ["ANY_NUMBER", "Field", "Interval"]
 
 
 def _number_text(value: float) -> str:
-    """``90`` rather than ``90.0`` in messages."""
+    """``90`` rather than ``90.0`` in messages; ``1e+12`` rather than thirteen digits."""
+    if abs(value) >= 1e7:
+        return f"{value:g}"
     return str(int(value)) if float(value).is_integer() else repr(float(value))
 
 
@@ -53,6 +55,8 @@ class Interval:
     def problem(self) -> str:
         if self.low is not None and self.high is None:
             return f"must be {'>=' if self.low_closed else '>'} {_number_text(self.low)}"
+        if self.low is None and self.high is not None:
+            return f"must be {'<=' if self.high_closed else '<'} {_number_text(self.high)}"
         return f"is not in {self}"
 
 
