@@ -142,6 +142,17 @@ def test_unsaved_changes_come_back_after_the_window_is_killed(open_window, qtbot
     assert leftovers() == []  # the dead window's copy is gone; this window keeps its own
 
 
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_hostile_recovery_files_are_dropped_at_start_not_a_crash(tmp_path):
+    finished = subprocess.Popen([sys.executable, "-c", "pass"])
+    finished.wait()
+    for number, text in enumerate(["[" * 100_000 + "]" * 100_000, "[1, 2]", "", '{"format": 1'], 1):
+        (tmp_path / f"recovery-{finished.pid}-{number}.json").write_text(text, encoding="utf-8")
+    os.mkfifo(tmp_path / f"recovery-{finished.pid}-fifo.json")
+    assert leftovers(tmp_path) == []
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_stepping_500_times_a_second_leaves_everything_in_step(open_window, qtbot):
     """Steps asked for far faster than frames can be drawn: each is honoured, the skipped pictures
     are only those no one could have seen, and what is shown at the end is the step asked for."""
@@ -281,3 +292,23 @@ def test_an_lp_that_did_not_end_optimal_is_seen_in_the_window(open_window, qtbot
     assert "1 warnings" in window.status.warnings.text() or "⚠ 1" in window.status.warnings.text()
     player.go_to(step + 1 if step < result.last_step else step - 1)
     assert not badge.isVisible()
+
+
+def test_a_hostile_file_opened_in_the_window_gets_a_dialog_and_the_project_stays(
+    open_window, qtbot, monkeypatch, tmp_path
+):
+    from hostile import HOSTILE
+
+    window = open_window("classroom-2d")
+    before, title = window.session.document, window.windowTitle()
+    shown: list[tuple[str, str]] = []
+    monkeypatch.setattr(QMessageBox, "warning", lambda parent, title, text: shown.append((title, text)))
+    for number, (case, (write, problem)) in enumerate(HOSTILE.items()):
+        if case == "a FIFO" and not hasattr(os, "mkfifo"):
+            continue
+        path = tmp_path / f"{number}.rockslice.json"
+        write(path)
+        assert not window.files.open_path(path), case
+        assert shown.pop() == ("Cannot open the project", f"{path}: {problem}"), case
+        assert window.session.document is before and window.windowTitle() == title, case
+    assert not shown

@@ -14,7 +14,6 @@ A recovery file is ``{"format": "rockslice-recovery", "version": 1, "path": ...,
 from __future__ import annotations
 
 import datetime
-import json
 import os
 import uuid
 from dataclasses import dataclass
@@ -24,7 +23,8 @@ from typing import Any
 from PySide6.QtCore import QObject, QTimer
 from PySide6.QtWidgets import QMessageBox
 
-from ..core.jsonfile import write_json_atomic
+from ..core.errors import InputError
+from ..core.jsonfile import read_json, write_json_atomic
 from .crashguard import data_folder
 
 __all__ = ["IDLE_MS", "Autosave", "Leftover", "leftovers", "offer_leftovers"]
@@ -75,8 +75,12 @@ def leftovers(folder: Path | None = None) -> list[Leftover]:
         if _alive(pid):
             continue
         try:
-            data = json.loads(file.read_text(encoding="utf-8"))
-            if data.get("format") != FORMAT or not isinstance(data.get("tree"), dict):
+            data = read_json(file, what="a recovery file")  # the loader's checks: it cannot hurt either
+            if (
+                not isinstance(data, dict)
+                or data.get("format") != FORMAT
+                or not isinstance(data.get("tree"), dict)
+            ):
                 raise ValueError("not a recovery file")
             found.append(
                 Leftover(
@@ -87,7 +91,7 @@ def leftovers(folder: Path | None = None) -> list[Leftover]:
                     data["tree"],
                 )
             )
-        except (OSError, ValueError):
+        except (InputError, OSError, ValueError):
             file.unlink(missing_ok=True)  # half a file from a crash mid-write cannot be restored
     return sorted(found, key=lambda leftover: leftover.written, reverse=True)
 
@@ -141,7 +145,6 @@ def offer_leftovers(window, folder: Path | None = None) -> bool:
     """At start: offer to restore the unsaved changes a window that died left behind (the newest
     one; older ones are offered the next time). True if a project was restored."""
     from ..core.document import ProjectDocument
-    from ..core.errors import InputError
 
     found = leftovers(folder)
     if not found:
