@@ -35,7 +35,7 @@ from .core.errors import InputError
 from .core.jointsets import generation_seed
 from .core.jointsfile import joints_document
 from .core.jsonfile import read_json, write_json_atomic
-from .core.limits import MAX_BLOCKS_BYTES
+from .core.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_VALUES
 from .core.progress import UNWATCHED, Progress, SliceMonitor
 from .core.project import check_setting, load_project, run_project, with_settings
 from .core.result import SliceResult
@@ -332,7 +332,9 @@ def _add_stats_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def _run_stats(args: argparse.Namespace) -> int:
-    document = read_json(args.blocks, max_bytes=MAX_BLOCKS_BYTES, what="a blocks file")
+    document = read_json(
+        args.blocks, max_bytes=MAX_BLOCKS_BYTES, max_values=MAX_BLOCKS_VALUES, what="a blocks file"
+    )
     statistics = block_statistics(document, args.blocks)
     print(f"{args.blocks}: {format_statistics(statistics)}")
     return 0

@@ -77,6 +77,10 @@ HOSTILE: dict[str, tuple[Callable[[Path], None], str]] = {
         _text('{"format": "rockslice-project", "title": ' + "[" * 500 + "]" * 500 + "}"),
         "is nested more than 100 levels deep (lists and objects within each other)",
     ),
+    "millions of empty lists": (
+        _text("[" + "[]," * 5_000_000 + "[]]"),
+        "holds more than 5,000,000 values (numbers, strings, lists, objects), the limit for a project file",
+    ),
     "a huge list of joints": (
         _document(joints=[{"dip": 10, "dip_direction": 0, "point": [5, 5, 5]}] * 200_001),
         "joints: has 200,001 joints, more than settings.max_joints (200000);"

@@ -47,7 +47,10 @@ def test_the_command_line_refuses_a_hostile_file_with_exit_2_and_one_line(tmp_pa
     assert (status, captured.out, captured.err) == (2, "", f"rockslice: {path}: {HOSTILE[case][1]}\n")
 
 
-@pytest.mark.parametrize("case", ["deep nesting", "a FIFO", "an unpaired surrogate", "empty"])
+@pytest.mark.parametrize(
+    "case",
+    ["deep nesting", "a FIFO", "an unpaired surrogate", "empty", "a list", "a number too long to read"],
+)
 def test_stats_refuses_the_same_hostile_blocks_files(tmp_path, capsys, case):
     path = hostile_file(tmp_path, case)
     status = main(["stats", str(path)])
@@ -62,6 +65,18 @@ def test_a_blocks_file_has_its_own_larger_size_limit(tmp_path, capsys):
     assert capsys.readouterr().err == (
         f"rockslice: {path}: is larger than the 500 MB limit for a blocks file (500 MB)\n"
     )
+
+
+def test_values_are_counted_before_parsing_and_brackets_in_strings_do_not_count(tmp_path):
+    path = tmp_path / "counted.json"
+    path.write_text('{"a": [1, 2, 3], "b": "[[[[,,,,{{{{"}', encoding="utf-8")
+    assert read_json(path, max_values=6)["b"] == "[[[[,,,,{{{{"
+    with pytest.raises(
+        InputError,
+        match=r"holds more than 5 values \(numbers, strings, lists, objects\), the limit"
+        r" for a test file$",
+    ):
+        read_json(path, max_values=5, what="a test file")
 
 
 def test_a_file_exactly_at_the_size_limit_is_read(tmp_path):

@@ -25,14 +25,21 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, NoReturn, TextIO
 
+import numpy as np
+
 from .errors import MISSING, InputError, show_value
-from .limits import MAX_DEPTH, MAX_PROJECT_BYTES
+from .limits import MAX_DEPTH, MAX_PROJECT_BYTES, MAX_PROJECT_VALUES
 
 __all__ = ["atomic_path", "atomic_text_file", "read_json", "write_json_atomic"]
 
 _TOO_DEEP = f"is nested more than {MAX_DEPTH} levels deep (lists and objects within each other)"
 _SURROGATE = re.compile("[\ud800-\udfff]")
-_SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F]")  # how a lone surrogate can get into JSON text
+_SURROGATE_ESCAPE = re.compile(rb"\\u[dD][89a-fA-F]")  # how a lone surrogate can get into JSON text
+_STRING = re.compile(rb'"[^"\\]*(?:\\.[^"\\]*)*"')  # a JSON string (its bytes, in UTF-8)
+_STEP = np.zeros(256, dtype=np.int8)
+_STEP[[ord("["), ord("{")]] = 1
+_STEP[[ord("]"), ord("}")]] = -1
+_CHUNK = 1 << 20
 
 
 class _DuplicateKeyError(ValueError):
@@ -122,47 +129,62 @@ def _decode(data: bytes, source: str) -> str:
         _refuse(source, f"is not UTF-8 text (byte {offset} is 0x{data[offset]:02x})")
 
 
-def _nesting_problem(document: Any, check_strings: bool) -> str | None:
-    """What is wrong with the parsed document's shape, if anything: lists and objects nested more
-    than ``MAX_DEPTH`` deep, or (``check_strings``) a string holding an unpaired surrogate, which
-    no file can be written with. Walks level by level, never recursively."""
-    level = [document]
-    depth = 0
-    while level:
-        depth += 1
-        if depth > MAX_DEPTH:
-            return _TOO_DEEP
-        inner = []
-        for value in level:
-            children = list(value.values()) if isinstance(value, dict) else value
-            if check_strings:
-                strings = [*value, *children] if isinstance(value, dict) else children
-                for text in strings:
-                    if isinstance(text, str) and (found := _SURROGATE.search(text)):
-                        code = ord(found.group())
-                        return f"has an unpaired surrogate \\u{code:04x} in a string (not a character)"
-            inner.extend(child for child in children if isinstance(child, dict | list))
-        level = inner
-    return None
+def _shape(data: bytes) -> tuple[int, int]:
+    """How deeply lists and objects nest in JSON ``data`` and about how many values it holds (an
+    upper bound: one per comma and per opening bracket), found without parsing it, so that a file
+    nested a million deep or holding tens of millions of empty lists is refused before the parser
+    builds it. Strings are cut out, then the brackets left are counted, a megabyte at a time."""
+    structure = _STRING.sub(b"", data)
+    level = deepest = 0
+    for start in range(0, len(structure), _CHUNK):
+        chunk = np.frombuffer(
+            structure, dtype=np.uint8, count=min(_CHUNK, len(structure) - start), offset=start
+        )
+        levels = np.cumsum(_STEP[chunk], dtype=np.int64) + level
+        deepest = max(deepest, int(levels.max()))
+        level = int(levels[-1])
+    values = structure.count(b",") + structure.count(b"[") + structure.count(b"{") + 1
+    return deepest, values
+
+
+def _unpaired_surrogate(document: Any) -> str | None:
+    """The first unpaired surrogate (``\\udc80``) in the document's strings, if any: Python's
+    ``json`` reads one from an escape, but no file can be written with it."""
+    found = _SURROGATE.search(json.dumps(document, ensure_ascii=False))
+    return None if found is None else f"\\u{ord(found.group()):04x}"
 
 
 def read_json(
-    path: str | os.PathLike[str], *, max_bytes: int = MAX_PROJECT_BYTES, what: str = "a project file"
+    path: str | os.PathLike[str],
+    *,
+    max_bytes: int = MAX_PROJECT_BYTES,
+    max_values: int = MAX_PROJECT_VALUES,
+    what: str = "a project file",
 ) -> Any:
     """The parsed content of a JSON file; ``InputError`` (file named as given) if it cannot be had.
 
     Nothing in the file can make this block, recurse without end or take memory out of proportion
-    to ``max_bytes``: a file that is not a regular one (a directory, a FIFO, a device), is larger
+    to the limits: a file that is not a regular one (a directory, a FIFO, a device), is larger
     than ``max_bytes`` (``what`` names the kind of file in the message), is not UTF-8, is empty,
-    is not JSON, repeats a key, has a number too long to read, nests deeper than ``MAX_DEPTH`` or
-    holds a string that is not text is refused with one line saying so. A UTF-8 byte-order mark
+    nests deeper than ``MAX_DEPTH``, holds more than ``max_values`` values, is not JSON, repeats a
+    key, has a number too long to read or holds a string that is not text is refused with one
+    line saying so. A UTF-8 byte-order mark
     is accepted. ``NaN`` and ``Infinity`` are read (as Python's ``json`` does) and left to the
     validators, which refuse them with the field's path (``validate``).
     """
     source = str(path)
-    text = _decode(_read_bytes(Path(path), source, max_bytes, what), source)
+    data = _read_bytes(Path(path), source, max_bytes, what)
+    text = _decode(data, source)
     if not text.strip():
         _refuse(source, "is empty")
+    depth, values = _shape(data)
+    if depth > MAX_DEPTH:
+        _refuse(source, _TOO_DEEP)
+    if values > max_values:
+        _refuse(
+            source,
+            f"holds more than {max_values:,} values (numbers, strings, lists, objects), the limit for {what}",
+        )
     try:
         document = json.loads(text, object_pairs_hook=_refuse_duplicate_keys)
     except json.JSONDecodeError as error:
@@ -170,14 +192,12 @@ def read_json(
         raise InputError(source, where, MISSING, f"is not valid JSON ({error.msg})") from None
     except _DuplicateKeyError as error:
         _refuse(source, f"has the key {show_value(error.key)} twice in one object")
-    except RecursionError:
+    except RecursionError:  # not nested too deep by the count above, but not JSON either
         _refuse(source, _TOO_DEEP)
     except ValueError:  # an integer longer than sys.get_int_max_str_digits()
         _refuse(source, f"has a number too long to read (more than {sys.get_int_max_str_digits()} digits)")
-    if isinstance(document, dict | list):
-        problem = _nesting_problem(document, check_strings=_SURROGATE_ESCAPE.search(text) is not None)
-        if problem is not None:
-            _refuse(source, problem)
+    if _SURROGATE_ESCAPE.search(data) and (surrogate := _unpaired_surrogate(document)):
+        _refuse(source, f"has an unpaired surrogate {surrogate} in a string (not a character)")
     return document
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 __all__ = [
     "MAX_BLOCKS_BYTES",
+    "MAX_BLOCKS_VALUES",
     "MAX_DEPTH",
     "MAX_EXCAVATIONS",
     "MAX_JOINTS_CEILING",
@@ -16,6 +17,7 @@ __all__ = [
     "MAX_LENGTH",
     "MAX_POLYGON_SIDES",
     "MAX_PROJECT_BYTES",
+    "MAX_PROJECT_VALUES",
     "MAX_ZONE_VERTICES",
 ]
 
@@ -26,6 +28,14 @@ default ``max_joints``, take about 20 MB."""
 MAX_BLOCKS_BYTES = 500_000_000
 """The largest blocks file ``rockslice stats`` reads (500 MB): 100,000 blocks, the default
 ``max_blocks``, take about 350 MB."""
+
+MAX_PROJECT_VALUES = 5_000_000
+"""The most values (numbers, strings, lists, objects) a project file may hold, counted before it
+is parsed: 200,000 explicit joints hold about 1.4 million. This, not the size, bounds the memory
+a file can take: 50 MB of empty lists would take 1.5 GB once parsed; 5 million take about 350 MB."""
+
+MAX_BLOCKS_VALUES = 20_000_000
+"""The most values a blocks file may hold: 100,000 blocks hold about 13 million."""
 
 MAX_DEPTH = 100
 """How deeply lists and objects may nest in a file; the program's own files nest 6 deep."""
