@@ -9,6 +9,7 @@ from __future__ import annotations
 
 __all__ = [
     "MAX_BLOCKS_BYTES",
+    "MAX_BLOCKS_CEILING",
     "MAX_BLOCKS_VALUES",
     "MAX_DEPTH",
     "MAX_EXCAVATIONS",
@@ -43,6 +44,9 @@ MAX_DEPTH = 100
 MAX_JOINTS_CEILING = 1_000_000
 """The largest ``settings.max_joints`` a file may set: a file cannot lift its own safety limit
 past what loads in minutes and a few gigabytes (a joint takes about 0.5 ms and 3 kB to make)."""
+
+MAX_BLOCKS_CEILING = 1_000_000
+"""The largest ``settings.max_blocks`` a file may set, for the same reason: slicing stops there."""
 
 MAX_JOINT_SETS = 1_000
 """The most entries ``joint_sets`` may have."""

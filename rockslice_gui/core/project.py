@@ -41,7 +41,7 @@ from .jointfields import (
 )
 from .jointsets import DEFAULT_MAX_JOINTS, JointSet, generate_joints, parse_joint_sets
 from .jsonfile import read_json, write_json_atomic
-from .limits import MAX_EXCAVATIONS, MAX_JOINTS_CEILING, MAX_ZONE_VERTICES
+from .limits import MAX_BLOCKS_CEILING, MAX_EXCAVATIONS, MAX_JOINTS_CEILING, MAX_ZONE_VERTICES
 from .progress import UNWATCHED, SliceMonitor
 from .sequence import SEQUENCES, order_joints
 from .settings import LP_BACKENDS, MODES, REDUNDANCY, SliceSettings
@@ -97,7 +97,7 @@ _SETTING_READERS = {
     "sequence": lambda f: f.choice(SEQUENCES),
     "seed": lambda f: f.integer(NON_NEGATIVE, nullable=True),
     "end_at_earlier_sets": lambda f: f.boolean(),
-    "max_blocks": lambda f: f.integer(Interval(low=1.0)),
+    "max_blocks": lambda f: f.integer(Interval(1.0, MAX_BLOCKS_CEILING)),
     "max_joints": lambda f: f.integer(Interval(1.0, MAX_JOINTS_CEILING)),
     "lp_backend": lambda f: f.choice(LP_BACKENDS),
 }
