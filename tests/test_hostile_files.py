@@ -269,3 +269,26 @@ def test_a_save_into_a_read_only_folder_says_so_and_leaves_the_old_file(tmp_path
     with pytest.raises(PermissionError):
         save_project(load_project(SAMPLE), target)
     assert target.read_bytes() == before
+
+
+def test_a_full_disk_during_generate_out_exits_1_naming_the_file_and_keeps_the_old_one(
+    tmp_path, capsys, monkeypatch
+):
+    import errno
+
+    import rockslice_gui.core.jsonfile as jsonfile
+
+    target = tmp_path / "joints.json"
+    target.write_text('{"an": "older file"}\n', encoding="utf-8")
+    before = target.read_bytes()
+
+    def disk_full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(jsonfile.os, "replace", disk_full)
+    status = main(["generate", str(SAMPLE), "--out", str(target)])
+    assert (status, capsys.readouterr().err) == (
+        1,
+        f"rockslice: {target}: cannot write (No space left on device)\n",
+    )
+    assert target.read_bytes() == before and [p.name for p in tmp_path.iterdir()] == ["joints.json"]

@@ -312,3 +312,35 @@ def test_a_hostile_file_opened_in_the_window_gets_a_dialog_and_the_project_stays
         assert shown.pop() == ("Cannot open the project", f"{path}: {problem}"), case
         assert window.session.document is before and window.windowTitle() == title, case
     assert not shown
+
+
+def test_a_save_into_a_read_only_folder_says_so_and_keeps_the_old_file(open_window, monkeypatch, tmp_path):
+    import rockslice_gui.core.jsonfile as jsonfile
+
+    folder = tmp_path / "locked"
+    folder.mkdir()
+    path = folder / "mine.rockslice.json"
+    path.write_text((SAMPLES / "classroom-2d.rockslice.json").read_text())
+    before = path.read_bytes()
+    window = open_window(path)
+    session = window.session
+    session.edit(edits.set_joint_field(session.document, 0, "angle", 7))
+    if (
+        not hasattr(os, "geteuid") or os.geteuid() == 0
+    ):  # root writes anywhere: refuse where the writer meets it
+
+        def refused(*args, **kwargs):
+            raise PermissionError(13, "Permission denied")
+
+        monkeypatch.setattr(jsonfile.tempfile, "mkstemp", refused)
+    else:
+        folder.chmod(0o555)
+    shown: list[str] = []
+    monkeypatch.setattr(QMessageBox, "critical", lambda parent, title, text: shown.append(text))
+    try:
+        assert not window.files.save_project()
+    finally:
+        folder.chmod(0o755)
+    assert shown == [f"{path}: cannot write (Permission denied). The file on disk is unchanged."]
+    assert path.read_bytes() == before and session.document.modified
+    assert [p.name for p in folder.iterdir()] == ["mine.rockslice.json"]
