@@ -189,14 +189,3 @@ class Field:
             suffix = f" ({what})" if what else ""
             self.fail(f"must have {length} numbers{suffix}")
         return np.array([element.number() for element in self.items()], dtype=float)
-
-    def finite_everywhere(self) -> None:
-        """Check every number nested in this value is finite (for parts not validated in detail)."""
-        if isinstance(self.value, dict):
-            for key in self.value:
-                self.child(key).finite_everywhere()
-        elif isinstance(self.value, list):
-            for element in self.items():
-                element.finite_everywhere()
-        elif isinstance(self.value, float | int) and not isinstance(self.value, bool):
-            self.number()
