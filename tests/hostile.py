@@ -62,7 +62,9 @@ def _fifo(path: Path) -> None:
             except OSError:
                 continue
 
-    threading.Timer(20, unblock).start()
+    timer = threading.Timer(20, unblock)
+    timer.daemon = True  # never holds up the end of the test run
+    timer.start()
 
 
 _SAMPLE_TEXT = SAMPLE.read_text(encoding="utf-8")
