@@ -123,7 +123,8 @@ BAD_INPUTS = [
     setting("seed", 1.5, "1.5 must be a whole number"),
     setting("seed", True, "true must be a number"),
     setting("seed", -1, "-1 must be >= 0"),
-    setting("max_blocks", 0, "0 must be >= 1"),
+    setting("max_blocks", 0, "0 is not in [1, 1000000]"),
+    setting("max_blocks", 10**7, "10000000 is not in [1, 1000000]"),  # a file cannot lift its own limit
     setting("max_blocks", 10**400, f"1{'0' * 56}... must be a finite number"),
     # joints (3-D)
     top("joints", {"a": 1}, '{"a": 1} must be a list [...]'),
@@ -156,7 +157,7 @@ BAD_INPUTS = [
     ),
     extent({"shape": "rectangle", "length": 2}, "width", "is missing"),
     extent({"shape": "rectangle", "length": 2, "width": -1}, "width", "-1 must be > 0"),
-    extent({"shape": "polygon", "sides": 2, "radius": 1}, "sides", "2 must be >= 3"),
+    extent({"shape": "polygon", "sides": 2, "radius": 1}, "sides", "2 is not in [3, 360]"),
     extent({"shape": "polygon", "sides": 4.5, "radius": 1}, "sides", "4.5 must be a whole number"),
     extent({"shape": "polygon", "sides": 6, "radius": NAN}, "radius", "NaN must be a finite number"),
     joint("kind", "fault", '"fault" is not one of joint, boundary, construction'),
@@ -225,7 +226,7 @@ def test_a_future_version_is_turned_away_before_its_new_keys_are_looked_at(tmp_p
         ('{"format" "rockslice-project"}', "line 1, column 11: is not valid JSON (Expecting ':' delimiter)"),
         ("[1, 2]", "must contain a JSON object {...} at the top level"),
         ('{"format": "rockslice-project", "format": "x"}', 'has the key "format" twice in one object'),
-        ("", "line 1, column 1: is not valid JSON (Expecting value)"),
+        ("", "is empty"),
     ],
 )  # fmt: skip
 def test_unreadable_files_are_named_with_the_place_of_the_problem(tmp_path, text, message):
