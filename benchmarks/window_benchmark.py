@@ -60,11 +60,16 @@ def frames(repeats: int) -> list[tuple[str, str]]:
     window = _window("table3-box")
     view = window.block_view
     blocks = len(window.session.result.final_blocks())
-    view.refresh()
+
+    def redraw() -> None:
+        view.refresh()  # only marks the frame stale: the view draws at its next beat
+        view.flush()
+
+    redraw()
     rows.append(
         (
             f"3-D view, Table 3 ({blocks:,} blocks): mesh + colours + render",
-            f"{_median_ms(view.refresh, repeats):.1f} ms",
+            f"{_median_ms(redraw, repeats):.1f} ms",
         )
     )
     rows.append(
