@@ -28,7 +28,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError, cKDTree
 
 from .block import Block, Faces
-from .tolerance import Tolerances
+from .tolerance import Tolerances, centred_offsets
 
 __all__ = [
     "BlockGeometry",
@@ -79,7 +79,9 @@ def face_has_area(geometry: BlockGeometry, face_index: int) -> bool:
     return face_index in geometry.faces_with_area
 
 
-def block_geometry(faces: Faces, interior_point: np.ndarray, tol: float) -> BlockGeometry:
+def block_geometry(
+    faces: Faces, interior_point: np.ndarray, tol: float, origin: np.ndarray | None = None
+) -> BlockGeometry:
     """The vertices, face loops, volume and centroid of the block ``faces`` (section 2.4).
 
     ``interior_point`` must lie strictly inside every half-space (the caller passes the
@@ -89,15 +91,33 @@ def block_geometry(faces: Faces, interior_point: np.ndarray, tol: float) -> Bloc
     ``scale = diameter ** (dim - 2)`` (``diameter`` being the vertices' bounding-box diagonal), so
     area > tol * diameter in 3-D and length > tol in 2-D.
 
+    The volume and centroid are those of the convex hull of Qhull's corners as they are, before
+    any merging: a joint that passes a rounding error from a vertex leaves a sliver edge there,
+    and merging its ends would move the block's boundary by up to ``tol``. Siblings' volumes
+    then add up to their parent's to rounding, however close to a vertex the joint passed.
+
+    Everything is computed in coordinates centred on ``origin`` (default: the interior point)
+    and moved back only at the end, so a block 1e6 m from the global origin keeps the digits a
+    small block needs: its volume and centroid are those of the centred vertices. Blocks of one
+    run should pass one ``origin`` (``geometry_of`` passes the domain's centre): a face two
+    blocks share is then moved to the same centred plane in both, bit for bit (its normal and
+    offset are the other's negated, and ``centred_offsets`` sums in a fixed order), so their
+    volumes add up to the domain's.
+
     Raises ``ValueError`` if the point is not strictly inside or the block is unbounded, and
     ``DegenerateBlockError`` (a ``ValueError``) if the block is flat at this tolerance.
     """
     normals = np.asarray(faces.normals, dtype=float)
-    offsets = np.asarray(faces.offsets, dtype=float)
     point = np.asarray(interior_point, dtype=float)
-    _check_interior(normals, offsets, point)
-    vertices = _merge_close(_halfspace_vertices(normals, offsets, point), tol)
-    volume, centroid = _volume_and_centroid(vertices)
+    shift = point if origin is None else np.asarray(origin, dtype=float)
+    offsets = centred_offsets(normals, np.asarray(faces.offsets, dtype=float), shift)
+    local_point = point - shift
+    _check_interior(normals, offsets, local_point)
+    corners = _halfspace_vertices(normals, offsets, local_point)
+    vertices = _merge_close(corners, tol)
+    if len(vertices) < len(corners):
+        _volume_and_centroid(vertices)  # raises if the block is flat at this tolerance
+    volume, centroid = _volume_and_centroid(corners)
     diameter = float(np.linalg.norm(np.ptp(vertices, axis=0)))
     min_measure = tol * diameter ** (vertices.shape[1] - 2)
     on_face = np.abs(vertices @ normals.T - offsets) <= tol  # (V, N): vertex v lies on face i
@@ -107,9 +127,11 @@ def block_geometry(faces: Faces, interior_point: np.ndarray, tol: float) -> Bloc
         loop = _face_loop(vertices, np.flatnonzero(on_face[:, index]), normals[index], min_measure)
         if loop:
             loops.append((int(index), loop))
+    polygon = _angular_order(vertices) if vertices.shape[1] == 2 else ()
+    vertices = vertices + shift
+    centroid = centroid + shift
     vertices.setflags(write=False)
     centroid.setflags(write=False)
-    polygon = _angular_order(vertices) if vertices.shape[1] == 2 else ()
     return BlockGeometry(vertices, tuple(loops), polygon, volume, centroid)
 
 
@@ -122,9 +144,10 @@ def vertex_tolerance(tolerances: Tolerances, inscribed_radius: float) -> float:
 
 
 def geometry_of(block: Block, tolerances: Tolerances) -> BlockGeometry:
-    """The geometry of a finished block, seeded at its Chebyshev centre (Eq. 18)."""
+    """The geometry of a finished block, seeded at its Chebyshev centre (Eq. 18), computed in
+    coordinates centred on the domain (``tolerances.origin``)."""
     tol = vertex_tolerance(tolerances, block.inscribed_radius)
-    return block_geometry(block.faces, block.chebyshev_centre, tol)
+    return block_geometry(block.faces, block.chebyshev_centre, tol, np.asarray(tolerances.origin))
 
 
 def _check_interior(normals: np.ndarray, offsets: np.ndarray, point: np.ndarray) -> None:

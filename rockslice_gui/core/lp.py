@@ -33,7 +33,8 @@ import numpy as np
 
 from . import lpkernel
 from .block import BlockMeasures, Faces
-from .tolerance import Tolerances
+from .tolerance import Tolerances, centred_offsets
+from .tolerance import fixed_order_dots as _dots
 
 __all__ = [
     "BlockMeasures",
@@ -144,16 +145,7 @@ test and in the LP it replaces cannot tell the two apart."""
 def scaled_offsets(normals: np.ndarray, offsets: np.ndarray, origin: np.ndarray, scale: float) -> np.ndarray:
     """``(offsets - normals @ origin) / scale``, the offsets in centred, unit-diagonal coordinates,
     summed column by column so that one face gives the same bits in a batch as alone."""
-    return (offsets - _dots(normals, origin)) / scale
-
-
-def _dots(vectors: np.ndarray, other: np.ndarray) -> np.ndarray:
-    """Row-wise dot products summed in a fixed order (a matrix product may round differently
-    with the shape of the matrix, and the batches must not)."""
-    total = vectors[..., 0] * other[..., 0]
-    for k in range(1, vectors.shape[-1]):
-        total = total + vectors[..., k] * other[..., k]
-    return total
+    return centred_offsets(normals, offsets, origin) / scale
 
 
 def inherited_optima(faces: Faces, parent: BlockMeasures) -> tuple[bool, np.ndarray]:

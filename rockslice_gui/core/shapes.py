@@ -103,7 +103,10 @@ class BlockShapes:
                 return None
             centre, radius = chebyshev.point, chebyshev.objective
         try:
-            return block_geometry(faces, centre, vertex_tolerance(self.result.tolerances, radius))
+            tolerances = self.result.tolerances
+            return block_geometry(
+                faces, centre, vertex_tolerance(tolerances, radius), np.asarray(tolerances.origin)
+            )
         except (DegenerateBlockError, ValueError):
             return None
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Tolerances"]
+__all__ = ["Tolerances", "centred_offsets", "fixed_order_dots"]
 
 
 @dataclass(frozen=True)
@@ -53,3 +53,22 @@ class Tolerances:
     @property
     def vertex(self) -> float:
         return self.relative_vertex * self.length
+
+
+def fixed_order_dots(vectors: np.ndarray, other: np.ndarray) -> np.ndarray:
+    """Row-wise dot products summed in a fixed order, component by component.
+
+    A matrix product may round differently with the shape of the matrix; this does not, so one
+    face gives the same bits in a batch as alone, and a face and its negation (the two sides of
+    one cut) give results that are exact negatives of each other.
+    """
+    total = vectors[..., 0] * other[..., 0]
+    for k in range(1, vectors.shape[-1]):
+        total = total + vectors[..., k] * other[..., k]
+    return total
+
+
+def centred_offsets(normals: np.ndarray, offsets: np.ndarray, origin: np.ndarray) -> np.ndarray:
+    """The offsets of ``normals @ x <= offsets`` in coordinates centred on ``origin``:
+    ``offsets - normals @ origin``, summed in a fixed order (``fixed_order_dots``)."""
+    return offsets - fixed_order_dots(normals, origin)

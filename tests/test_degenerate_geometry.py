@@ -1,0 +1,85 @@
+"""Geometry that stays right when it is nearly degenerate (issue 9): hand-countable cases.
+
+Each case has an answer one can count by hand: a joint that only touches a block at a vertex or
+along an edge does not cut it (Fig. 10a; Eq. 7 gives ``s = 0`` there), the same joint twice cuts
+once, and a domain far from the origin is cut as the same domain at the origin would be.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rockslice_gui.core.block import box_faces
+from rockslice_gui.core.joint import Joint, joint_3d
+from rockslice_gui.core.slicer import SliceSettings, slice_blocks
+
+from helpers import volume
+
+MODES = ["persistent", "non-persistent", "min-size"]
+
+
+def _plane(normal, point, index: int = 0) -> Joint:
+    """A persistent joint with exactly this normal (normalised) through ``point``."""
+    normal = np.asarray(normal, dtype=float)
+    normal = normal / np.linalg.norm(normal)
+    point = np.asarray(point, dtype=float)
+    return Joint(normal=normal, offset=float(normal @ point), centre=point, index=index)
+
+
+def _slice(lower, upper, joints, mode: str = "persistent"):
+    settings = SliceSettings(mode=mode, min_size=1e-9 if mode == "min-size" else 0.0)
+    return slice_blocks(box_faces(np.asarray(lower, float), np.asarray(upper, float)), joints, settings)
+
+
+def _volumes(result) -> list[float]:
+    return sorted(volume(block, result) for block in result.final_blocks())
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_the_same_joint_twice_cuts_the_unit_cube_once(mode):
+    joints = [
+        joint_3d(90, 0, [0.5, 0.5, 0.5], index=k, extent={"shape": "square", "length": 4}) for k in (0, 1)
+    ]
+    result = _slice(np.zeros(3), np.ones(3), joints, mode)
+    assert _volumes(result) == pytest.approx([0.5, 0.5], rel=1e-12)
+    second = result.steps[1]
+    assert len(second.cuts) == 0  # the second copy lies in a face of both halves: s = 0, no cut
+
+
+@pytest.mark.parametrize("corner", [(1, 1, 1), (0, 0, 0), (1, 0, 1)])
+def test_a_joint_through_a_vertex_only_does_not_cut(corner):
+    corner = np.asarray(corner, dtype=float)
+    outward = np.where(corner > 0.5, 1.0, -1.0)
+    result = _slice(np.zeros(3), np.ones(3), [_plane(outward, corner)])
+    assert len(result.final_blocks()) == 1
+    assert result.steps[0].solves[0].s == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_joint_along_an_edge_does_not_cut():
+    result = _slice(np.zeros(3), np.ones(3), [_plane([1, 1, 0], [1, 1, 0.5])])
+    assert len(result.final_blocks()) == 1
+
+
+def test_a_2d_joint_through_a_corner_only_does_not_cut():
+    result = _slice(np.zeros(2), np.ones(2), [_plane([1, 1], [1, 1]), _plane([1, -1], [1, 0], 1)])
+    assert len(result.final_blocks()) == 1
+
+
+@pytest.mark.parametrize("size", [1.0, 1e-3])
+def test_a_domain_a_million_metres_away_is_cut_into_eighths(size):
+    lower = np.full(3, 1e6)
+    upper = lower + size
+    centre = (lower + upper) / 2
+    joints = [
+        joint_3d(0, 0, centre, index=0),
+        joint_3d(90, 0, centre, index=1),
+        joint_3d(90, 90, centre, index=2),
+    ]
+    result = _slice(lower, upper, joints)
+    volumes = _volumes(result)
+    assert len(volumes) == 8
+    domain = float(np.prod(upper - lower))
+    assert sum(volumes) == pytest.approx(domain, rel=1e-9)
+    # each plane is where the rounding of 1e6 + size / 2 put it: an eighth to that rounding
+    assert volumes == pytest.approx([domain / 8] * 8, rel=1e-6 if size < 1 else 1e-12)
