@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 
 from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import Joint, joint_3d
+from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
 from rockslice_gui.core.slicer import SliceSettings, slice_blocks
+from rockslice_gui.core.tolerance import Tolerances, coordinate_resolution
 
 from helpers import volume
 
@@ -83,3 +84,48 @@ def test_a_domain_a_million_metres_away_is_cut_into_eighths(size):
     assert sum(volumes) == pytest.approx(domain, rel=1e-9)
     # each plane is where the rounding of 1e6 + size / 2 put it: an eighth to that rounding
     assert volumes == pytest.approx([domain / 8] * 8, rel=1e-6 if size < 1 else 1e-12)
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+def test_volumes_of_a_small_far_domain_add_up_when_a_joint_grazes_a_vertex(dimension):
+    """A 1 mm domain 1e6 m away, cut through its centre along the axes and then diagonally: the
+    diagonal passes a rounding error from the axes' common vertex. The blocks' volumes add up to
+    the domain's (computed in centred coordinates, from Qhull's unmerged corners)."""
+    lower = np.full(dimension, 1e6)
+    upper = lower + 1e-3
+    for centre in (lower + 5e-4, (lower + upper) / 2, lower + 3e-4):
+        if dimension == 2:
+            joints = [
+                joint_2d(0, centre, index=0),
+                joint_2d(90, centre, index=1),
+                joint_2d(45, centre, index=2),
+            ]
+        else:
+            joints = [joint_3d(0, 0, centre, index=0), joint_3d(90, 0, centre, index=1),
+                      joint_3d(90, 90, centre, index=2), joint_3d(54.7356, 45, centre, index=3)]  # fmt: skip
+        result = _slice(lower, upper, joints)
+        assert sum(_volumes(result)) == pytest.approx(float(np.prod(upper - lower)), rel=1e-9)
+        assert all(block.inscribed_radius > result.tolerances.cut for block in result.final_blocks())
+
+
+def test_a_joint_through_a_far_vertex_does_not_cut_off_a_rounding_error():
+    """At 1e6 m a joint's offset (Eq. 4) is rounded to 1.2e-10 m, more than 1e-9 of a 1 mm
+    domain's diagonal: a joint through the domain's corner misses it by a rounding error, and
+    the tolerance (at least the coordinates' resolution) must not read that as a cut."""
+    lower = np.full(3, 1e6)
+    upper = lower + 1e-3
+    rng = np.random.default_rng(9)
+    for index in range(40):
+        outward = rng.uniform(0.05, 1.0, 3)  # supports the box at its upper corner
+        result = _slice(lower, upper, [_plane(outward, upper, index)])
+        assert len(result.final_blocks()) == 1, outward
+
+
+def test_the_cut_tolerance_is_never_finer_than_the_coordinates():
+    near = Tolerances.for_domain(np.zeros(3), np.ones(3))
+    assert near.relative_cut == 1e-9
+    far = Tolerances.for_domain(np.full(3, 1e6), np.full(3, 1e6 + 1e-3))
+    resolution = coordinate_resolution(np.full(3, 1e6), np.full(3, 1e6 + 1e-3))
+    assert resolution >= 4 * np.spacing(1e6)
+    assert far.cut == pytest.approx(resolution, rel=1e-12)  # 1e-9 of 1.7 mm is finer
+    assert far.cut == pytest.approx(far.relative_cut * far.length)

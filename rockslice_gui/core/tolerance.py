@@ -12,6 +12,11 @@ the same for a 1 m laboratory sample and a 1 km slope in map coordinates.
 * ``redundancy``: a face is redundant when, without it, the block reaches no further than
   ``d + redundancy`` along its normal (Eq. 8).
 * ``vertex``: vertices closer than this are one vertex (display geometry only).
+
+None of them is finer than what the domain's global coordinates resolve
+(``coordinate_resolution``): a few units in the last place of its largest coordinate. That
+floor only matters for a small domain far from the origin (1 mm at 1e6 m), where 1e-9 of the
+diagonal is below the rounding of the faces' own offsets.
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Tolerances", "centred_offsets", "fixed_order_dots"]
+__all__ = ["RESOLUTION_ULPS", "Tolerances", "centred_offsets", "coordinate_resolution", "fixed_order_dots"]
 
 
 @dataclass(frozen=True)
@@ -35,11 +40,19 @@ class Tolerances:
 
     @classmethod
     def for_domain(cls, lower: np.ndarray, upper: np.ndarray) -> Tolerances:
+        """The tolerances of the box ``lower..upper``: each relative threshold is the default, or
+        the domain's coordinate resolution over its diagonal if that is larger
+        (``coordinate_resolution``)."""
         lower = np.asarray(lower, dtype=float)
         upper = np.asarray(upper, dtype=float)
+        length = float(np.linalg.norm(upper - lower))
+        floor = coordinate_resolution(lower, upper) / length if length > 0 else 0.0
         return cls(
-            length=float(np.linalg.norm(upper - lower)),
+            length=length,
             origin=tuple(float(v) for v in (lower + upper) / 2.0),
+            relative_cut=max(cls.relative_cut, floor),
+            relative_redundancy=max(cls.relative_redundancy, floor),
+            relative_vertex=max(cls.relative_vertex, floor),
         )
 
     @property
@@ -53,6 +66,24 @@ class Tolerances:
     @property
     def vertex(self) -> float:
         return self.relative_vertex * self.length
+
+
+RESOLUTION_ULPS = 8
+"""How many units in the last place of the domain's largest coordinate a decision must clear."""
+
+
+def coordinate_resolution(lower: np.ndarray, upper: np.ndarray) -> float:
+    """The smallest length the domain's global coordinates resolve, with a margin:
+    ``RESOLUTION_ULPS`` units in the last place of its largest coordinate magnitude.
+
+    A face's offset ``d`` (Eq. 5-6) and a joint's (Eq. 4) are rounded to about one unit in the
+    last place of the coordinates, and so are the products that test a block's box against a
+    joint (``culling``). For a domain 1e6 m from the origin that is 1.2e-10 m, which is more
+    than 1e-9 of a 1 mm domain's diagonal: a joint meant to pass through a vertex may then miss
+    it by more than the relative tolerance, and a sliver cut there exists only in the rounding.
+    """
+    magnitude = float(np.max(np.abs(np.concatenate([np.ravel(lower), np.ravel(upper)]))))
+    return RESOLUTION_ULPS * float(np.spacing(magnitude))
 
 
 def fixed_order_dots(vectors: np.ndarray, other: np.ndarray) -> np.ndarray:
