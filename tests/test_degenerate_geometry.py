@@ -12,6 +12,7 @@ import pytest
 
 from rockslice_gui.core.block import box_faces
 from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
+from rockslice_gui.core.orientation import dip_from_normal, normal_from_dip
 from rockslice_gui.core.slicer import SliceSettings, slice_blocks
 from rockslice_gui.core.tolerance import Tolerances, coordinate_resolution
 
@@ -129,3 +130,20 @@ def test_the_cut_tolerance_is_never_finer_than_the_coordinates():
     assert resolution >= 4 * np.spacing(1e6)
     assert far.cut == pytest.approx(resolution, rel=1e-12)  # 1e-9 of 1.7 mm is finer
     assert far.cut == pytest.approx(far.relative_cut * far.length)
+
+
+@pytest.mark.parametrize("dip", [0.0, 1e-9, 1e-6, 1e-3, 45.0, 90 - 1e-6, 90.0])
+@pytest.mark.parametrize("dip_direction", [0.0, 1e-12, 90.0, 180.0, 270.0, 360.0 - 1e-9])
+def test_dip_from_normal_inverts_eq_3_near_horizontal_and_vertical(dip, dip_direction):
+    found_dip, found_direction = dip_from_normal(normal_from_dip(dip, dip_direction))
+    assert found_dip == pytest.approx(dip, rel=1e-9, abs=1e-12)
+    assert 0.0 <= found_direction < 360.0
+    if dip > 0:
+        turn = (found_direction - dip_direction + 180.0) % 360.0 - 180.0
+        assert turn == pytest.approx(0.0, abs=1e-6)
+
+
+def test_dip_direction_of_a_normal_a_rounding_error_west_of_north_is_below_360():
+    dip, dip_direction = dip_from_normal(np.array([-1.0, 1e-18, 0.0]))
+    assert dip == 90.0
+    assert 0.0 <= dip_direction < 360.0

@@ -23,6 +23,7 @@ import numpy as np
 __all__ = [
     "angle_from_normal",
     "dip_from_normal",
+    "dips_from_normals",
     "line_frame",
     "normal_from_angle",
     "normal_from_dip",
@@ -41,18 +42,27 @@ def normal_from_dip(dip: float, dip_direction: float) -> np.ndarray:
 def dip_from_normal(normal: np.ndarray) -> tuple[float, float]:
     """Dip and dip direction (degrees) of the plane with this normal; the inverse of Eq. 3.
 
-    The normal may point either way; it is first turned to point down (z >= 0).
-    A horizontal plane has dip direction 0 by convention.
+    The normal may point either way; it is first turned to point down (z >= 0). The dip is
+    ``atan2(horizontal, vertical)``, accurate to rounding at every dip: ``arccos`` of the
+    vertical component loses half the digits near horizontal planes (a dip of 1e-6 degrees came
+    back 10 % wrong, 1e-9 degrees as 0). Only an exactly vertical normal is a horizontal plane,
+    with dip direction 0 by convention; the dip direction is in [0, 360), also when the
+    normal is a rounding error west of north (``% 360`` alone can round that to 360).
     """
-    n = np.asarray(normal, dtype=float)
-    n = n / np.linalg.norm(n)
-    if n[2] < 0:
-        n = -n
-    dip = float(np.degrees(np.arccos(np.clip(n[2], -1.0, 1.0))))
-    horizontal = np.hypot(n[0], n[1])
-    if horizontal < 1e-12:
-        return 0.0, 0.0
-    dip_direction = float(np.degrees(np.arctan2(-n[1], -n[0]))) % 360.0
+    dips, directions = dips_from_normals(np.asarray(normal, dtype=float))
+    return float(dips), float(directions)
+
+
+def dips_from_normals(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``dip_from_normal`` for normals of shape ``(..., 3)``, either sign: dips and dip directions."""
+    u = np.asarray(normals, dtype=float)
+    u = u / np.linalg.norm(u, axis=-1, keepdims=True)
+    u = np.where(u[..., 2:] < 0.0, -u, u)
+    horizontal = np.hypot(u[..., 0], u[..., 1])
+    dip = np.degrees(np.arctan2(horizontal, u[..., 2]))
+    dip_direction = np.mod(np.degrees(np.arctan2(-u[..., 1], -u[..., 0])), 360.0)
+    flat = horizontal == 0.0
+    dip_direction = np.where(flat | (dip_direction >= 360.0), 0.0, dip_direction)
     return dip, dip_direction
 
 

@@ -35,7 +35,7 @@ from scipy.stats import vonmises
 
 from .distributions import orthonormal_frame
 from .jointsets import PALETTE
-from .orientation import plane_frame
+from .orientation import dips_from_normals, plane_frame
 
 if TYPE_CHECKING:
     from .project import Project
@@ -99,19 +99,11 @@ def pole_axes(dip: float | np.ndarray, dip_direction: float | np.ndarray) -> np.
 def plane_of_axes(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Dip and dip direction (degrees) of the planes normal to ``axes`` (shape ``(..., 3)``, either sign).
 
-    The vectorised ``orientation.dip_from_normal``: an axis is first turned down (``z >= 0``); a
+    ``orientation.dips_from_normals``: an axis is first turned down (``z >= 0``); a
     horizontal plane gets dip direction 0; dip direction is in [0, 360). The dip comes from
     ``arctan2``, so even a pole a nanometre from the centre of the net keeps its place.
     """
-    u = np.asarray(axes, dtype=float)
-    u = u / np.linalg.norm(u, axis=-1, keepdims=True)
-    u = np.where(u[..., 2:] < 0.0, -u, u)
-    horizontal = np.hypot(u[..., 0], u[..., 1])
-    dip = np.degrees(np.arctan2(horizontal, u[..., 2]))  # accurate near 0 and 90, unlike arccos
-    dip_direction = np.mod(np.degrees(np.arctan2(-u[..., 1], -u[..., 0])), 360.0)
-    flat = horizontal == 0.0
-    dip_direction = np.where(flat | (dip_direction >= 360.0), 0.0, dip_direction)  # mod can round to 360
-    return dip, dip_direction
+    return dips_from_normals(axes)
 
 
 def _project(u: np.ndarray, projection: str) -> tuple[np.ndarray, np.ndarray]:
