@@ -13,11 +13,13 @@ reference solver instead — HiGHS (``LPSolver``) — on the same LP:
 
 Outside the margin the kernel's decision is HiGHS's: both solve the same rows, the kernel's
 error is below ``TRUSTED_CONDITION`` x machine epsilon (well under the margin) and HiGHS's below
-its 1e-7 tolerances, so both lie on the same side of the threshold. ``tests/test_lpkernel.py``
-checks this on 100,000 random LPs of every kind. The numbers recorded (``s``, witness points,
-centres, extents) are the kernel's whenever it ended optimal and the reference, if asked,
-agreed within ``AGREEMENT``; otherwise the reference's. So every backend records the same
-numbers and takes the same decisions:
+its tolerances (``lp.FEASIBILITY_TOLERANCE``, 1e-10), so both lie on the same side of the
+threshold. ``tests/test_lpkernel.py`` checks this on 100,000 random LPs of every kind. The
+numbers recorded (``s``, witness points, centres, extents) are the kernel's whenever it ended
+optimal and the reference, if asked, agreed within ``AGREEMENT`` (and, for Eq. 7 / 16, on which
+side of ``-cut`` the slack lies: the recorded ``s`` is always the witness of the decision
+taken); otherwise the reference's. So every backend records the same numbers and takes the
+same decisions:
 
 * ``batched`` (the default): the kernel, and HiGHS for the doubtful decisions;
 * ``highs``: HiGHS solves every LP and takes every decision (the previous engine's cost);
@@ -259,13 +261,16 @@ class BatchSolver:
             model = intersection_lp(rows.faces(k), joint.normal, joint.offset, *edges)
             answer: LPResult = self._confirm(lambda model=model: self.reference.solve_intersection(model))
             cuts[k] = answer.optimal and answer.objective < -self.tolerances.cut
-            if (
+            agree = (
                 trusted[k]
                 and answer.optimal
                 and abs(answer.objective - s_global[k]) <= AGREEMENT * self._scale
-            ):
-                continue
-            self.disagreements += int(trusted[k])
+            )
+            if agree and bool(cuts[k]) == bool(s[k] < -cut):
+                continue  # the kernel's s, which witnesses the same decision
+            # Both within rounding of the threshold but on either side of it: the reference
+            # decided, so its s is recorded as the witness (not a disagreement of the solvers).
+            self.disagreements += int(trusted[k] and not agree)
             status[k], s_global[k], points[k] = answer.status, answer.objective, answer.point
         failed = np.array([st != "optimal" for st in status], dtype=bool)
         s_global[failed] = np.nan

@@ -48,6 +48,8 @@ __all__ = [
 ]
 
 _INF = highspy.kHighsInf
+FEASIBILITY_TOLERANCE = 1e-10
+"""HiGHS's primal and dual feasibility tolerances, in the centred, unit-diagonal coordinates."""
 _COLWISE = 1
 _MINIMISE = 1
 
@@ -134,6 +136,12 @@ def _quiet_highs() -> highspy.Highs:
     # 0.12 ms a cold solve here), and the simplex method is what the authors found robust.
     highs.setOptionValue("presolve", "off")
     highs.setOptionValue("solver", "simplex")
+    # HiGHS's default 1e-7 feasibility tolerances (on the centred, unit-diagonal problem) are a
+    # hundred times the cut tolerance: on a sliver 1e-8 of the domain thick HiGHS could report
+    # s = -1e-8 for a joint that misses the block by as much, and it decides exactly the LPs
+    # near the threshold. 1e-10 keeps its error below the threshold it decides.
+    highs.setOptionValue("primal_feasibility_tolerance", FEASIBILITY_TOLERANCE)
+    highs.setOptionValue("dual_feasibility_tolerance", FEASIBILITY_TOLERANCE)
     return highs
 
 
