@@ -1,4 +1,4 @@
-"""Shared helpers for the engine tests: orthogonal joint sets and block volumes."""
+"""Shared helpers for the engine tests: orthogonal joint sets, block volumes, overlaps."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ import numpy as np
 from rockslice_gui.core.block import Block
 from rockslice_gui.core.geometry import geometry_of
 from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
+from rockslice_gui.core.lp import LPSolver
 from rockslice_gui.core.result import SliceResult
 from rockslice_gui.core.steplog import JointStep
 
@@ -48,6 +49,30 @@ def volume(block: Block, result: SliceResult) -> float:
 
 def total_volume(result: SliceResult) -> float:
     return sum(volume(block, result) for block in result.final_blocks())
+
+
+def thinnest_radius(result: SliceResult) -> float:
+    """The smallest inscribed radius (Eq. 18) of the finished blocks."""
+    return min(float(block.inscribed_radius) for block in result.final_blocks())
+
+
+def overlapping_pairs(result: SliceResult, blocks: list[Block] | None = None) -> list[tuple[int, int, float]]:
+    """Pairs of blocks (default: the finished ones) whose common part holds a ball of radius
+    above the cut tolerance: ``(id, id, radius)``, radius from Eq. 18 on both blocks' faces.
+    Pairs whose bounding spheres (Eq. 17) are apart are skipped."""
+    blocks = result.final_blocks() if blocks is None else blocks
+    lp = LPSolver(result.tolerances)
+    found = []
+    for i, a in enumerate(blocks):
+        for b in blocks[i + 1 :]:
+            if a.sphere_centre is None or b.sphere_centre is None:
+                continue
+            if np.linalg.norm(a.sphere_centre - b.sphere_centre) > a.sphere_radius + b.sphere_radius:
+                continue
+            common = lp.chebyshev(a.faces.concatenate(b.faces))
+            if common.optimal and common.objective > result.tolerances.cut:
+                found.append((a.id, b.id, common.objective))
+    return found
 
 
 def orthogonal_sets(dimension: int, k: int, size: float = 10.0) -> list[Joint]:

@@ -1,4 +1,11 @@
-"""Geometry that stays right when it is nearly degenerate (issue 9): hand-countable cases.
+"""Geometry that stays right when it is nearly degenerate (issue 9).
+
+Hand-countable cases first, then the property-based suite: hypothesis builds each family of
+``degenerate`` on purpose (a joint through a block's vertex or edge, 1e-10..1e-9 rad off a
+face, the same joint twice, on a domain face, slivers 1e-6..1e-10 of the domain thick) in boxes
+1 mm to 10 km across up to 1e6 m from the origin, in 2-D and 3-D and every mode, and
+``degenerate.check`` asserts the properties. Cases the fuzz script (``benchmarks/
+fuzz_geometry.py``) once failed on are replayed from ``tests/data/degenerate-cases``.
 
 Each case has an answer one can count by hand: a joint that only touches a block at a vertex or
 along an edge does not cut it (Fig. 10a; Eq. 7 gives ``s = 0`` there), the same joint twice cuts
@@ -7,8 +14,11 @@ once, and a domain far from the origin is cut as the same domain at the origin w
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
 
 from rockslice_gui.core.block import box_faces
 from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
@@ -16,7 +26,8 @@ from rockslice_gui.core.orientation import dip_from_normal, normal_from_dip
 from rockslice_gui.core.slicer import SliceSettings, slice_blocks
 from rockslice_gui.core.tolerance import Tolerances, coordinate_resolution
 
-from helpers import volume
+from degenerate import FAMILIES, Case, cases, check
+from helpers import thinnest_radius, volume
 
 MODES = ["persistent", "non-persistent", "min-size"]
 
@@ -106,7 +117,7 @@ def test_volumes_of_a_small_far_domain_add_up_when_a_joint_grazes_a_vertex(dimen
                       joint_3d(90, 90, centre, index=2), joint_3d(54.7356, 45, centre, index=3)]  # fmt: skip
         result = _slice(lower, upper, joints)
         assert sum(_volumes(result)) == pytest.approx(float(np.prod(upper - lower)), rel=1e-9)
-        assert all(block.inscribed_radius > result.tolerances.cut for block in result.final_blocks())
+        assert thinnest_radius(result) > result.tolerances.cut
 
 
 def test_a_joint_through_a_far_vertex_does_not_cut_off_a_rounding_error():
@@ -147,3 +158,36 @@ def test_dip_direction_of_a_normal_a_rounding_error_west_of_north_is_below_360()
     dip, dip_direction = dip_from_normal(np.array([-1.0, 1e-18, 0.0]))
     assert dip == 90.0
     assert 0.0 <= dip_direction < 360.0
+
+
+# ---- properties, on configurations built to be degenerate ---------------------------------------
+
+DEGENERATE = settings(
+    max_examples=8,
+    deadline=None,
+    derandomize=True,  # the same examples on every run: CI is reproducible
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.large_base_example, HealthCheck.data_too_large],
+)
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+@pytest.mark.parametrize("family", [f for f in FAMILIES])
+def test_nearly_degenerate_joints_keep_every_property(family, dimension):
+    if family == "edge" and dimension == 2:
+        pytest.skip("a 2-D edge is a face: the parallel and domain-face families cover it")
+
+    @DEGENERATE
+    @given(case=cases(family, dimension))
+    def run(case: Case) -> None:
+        assert check(case) == [], case.to_json()
+
+    run()
+
+
+REGRESSIONS = sorted((Path(__file__).parent / "data" / "degenerate-cases").glob("*.json"))
+
+
+@pytest.mark.parametrize("path", REGRESSIONS, ids=[p.stem for p in REGRESSIONS])
+def test_a_case_the_fuzzer_once_failed_on_keeps_every_property(path):
+    assert check(Case.from_json(path.read_text())) == []

@@ -12,7 +12,7 @@ from rockslice_gui.core.joint import joint_2d, joint_3d
 from rockslice_gui.core.lp import LPSolver
 from rockslice_gui.core.slicer import SliceSettings, slice_blocks
 
-from helpers import total_volume
+from helpers import overlapping_pairs, total_volume
 
 SIZE = 10.0
 coordinate = st.floats(0.5, SIZE - 0.5)
@@ -67,14 +67,8 @@ def _check(result, dimension):
         assert _planes_covered(block.faces, sorted(geometry.faces_with_area), kept)
         touching = np.abs(geometry.vertices @ block.faces.normals[kept].T - block.faces.offsets[kept])
         assert np.all(touching.min(axis=0) <= result.tolerances.vertex)
-    for i, a in enumerate(blocks):
-        for b in blocks[i + 1 :]:
-            gap = np.linalg.norm(a.sphere_centre - b.sphere_centre)
-            if gap > a.sphere_radius + b.sphere_radius:
-                continue
-            common = lp.chebyshev(a.faces.concatenate(b.faces))
-            # no point is inside both blocks by more than the cut tolerance
-            assert not common.optimal or common.objective <= result.tolerances.cut
+    # no point is inside both blocks by more than the cut tolerance
+    assert overlapping_pairs(result, blocks) == []
 
 
 fast = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
