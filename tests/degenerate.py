@@ -208,7 +208,7 @@ def _length(choose: Chooser, size: float) -> float | None:
 
 def make_case(choose: Chooser, family: str | None = None, dimension: int | None = None) -> Case:
     """A case of ``family`` (chosen if ``None``): a box 1 mm to 10 km across at the origin or up
-    to 1e6 m away, one to four ordinary joints, then the family's degenerate joints."""
+    to 1e6 m away, one to five ordinary joints, then the family's degenerate joints (once or twice)."""
     family = family or choose.choice(FAMILIES)
     dimension = dimension or choose.choice([2, 3])
     if family == "edge" and dimension == 2:
@@ -221,12 +221,13 @@ def make_case(choose: Chooser, family: str | None = None, dimension: int | None 
     min_size = size * choose.choice([1e-9, 1e-3, 0.05]) if mode == "min-size" else 0.0
     extent = upper - lower
     joints = []
-    for _ in range(choose.integer(1, 4)):
+    for _ in range(choose.integer(1, 5)):
         point = lower + extent * np.array([choose.uniform(0.1, 0.9) for _ in range(dimension)])
         joints.append(_spec(_random_unit(choose, dimension), point, _length(choose, size)))
     case = Case(family, dimension, lower.tolist(), upper.tolist(), mode, min_size, joints)
     case.redundancy = choose.choice(["end", "end", "each-step"])
-    _add_family(choose, case, size)
+    for _ in range(choose.integer(1, 2)):  # a second degenerate joint meets the first one's blocks
+        _add_family(choose, case, size)
     return case
 
 
@@ -345,8 +346,15 @@ def check_result(result: SliceResult, domain_volume: float) -> list[str]:
             if solve.status == "optimal":
                 # the recorded slack is the witness of the decision (Eq. 7 / 16): a cut exactly
                 # when s < -cut, unless the cut was refused for another reason
-                cut = solve.s < -result.tolerances.cut
-                if (solve.block in parents) != cut and not (cut and solve.block in refused_blocks):
+                # (at the threshold itself, within rounding of the scaling, either way is right)
+                tolerance = result.tolerances.cut
+                cut = solve.s < -tolerance
+                tie = abs(solve.s + tolerance) <= 1e-9 * tolerance
+                if (
+                    (solve.block in parents) != cut
+                    and not tie
+                    and not (cut and solve.block in refused_blocks)
+                ):
                     problems.append(
                         f"step {step.step}: block {solve.block} has s = {solve.s:.3g} "
                         f"(cut tolerance {result.tolerances.cut:.3g}) but was "

@@ -171,12 +171,12 @@ DEGENERATE = settings(
 )
 
 
-@pytest.mark.parametrize("dimension", [2, 3])
-@pytest.mark.parametrize("family", [f for f in FAMILIES])
-def test_nearly_degenerate_joints_keep_every_property(family, dimension):
-    if family == "edge" and dimension == 2:
-        pytest.skip("a 2-D edge is a face: the parallel and domain-face families cover it")
+# a 2-D edge is a face: the parallel and domain-face families cover it
+COMBINATIONS = [(f, d) for f in FAMILIES for d in (2, 3) if (f, d) != ("edge", 2)]
 
+
+@pytest.mark.parametrize(("family", "dimension"), COMBINATIONS, ids=[f"{f}-{d}d" for f, d in COMBINATIONS])
+def test_nearly_degenerate_joints_keep_every_property(family, dimension):
     @DEGENERATE
     @given(case=cases(family, dimension))
     def run(case: Case) -> None:
