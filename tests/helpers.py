@@ -14,6 +14,7 @@ from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
 from rockslice_gui.core.lp import LPSolver
 from rockslice_gui.core.result import SliceResult
 from rockslice_gui.core.steplog import JointStep
+from rockslice_gui.core.tolerance import centred_offsets
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 
@@ -58,8 +59,12 @@ def thinnest_radius(result: SliceResult) -> float:
 
 def overlapping_pairs(result: SliceResult, blocks: list[Block] | None = None) -> list[tuple[int, int, float]]:
     """Pairs of blocks (default: the finished ones) whose common part holds a ball of radius
-    above the cut tolerance: ``(id, id, radius)``, radius from Eq. 18 on both blocks' faces.
-    Pairs whose bounding spheres (Eq. 17) are apart are skipped."""
+    above the cut tolerance: ``(id, id, radius)``, from Eq. 18 on both blocks' faces. Pairs
+    whose bounding spheres (Eq. 17) are apart are skipped.
+
+    The radius is the one HiGHS's centre verifiably has (its least distance to the faces),
+    not HiGHS's objective: on nearly coincident faces far from the origin HiGHS can end
+    "optimal" at a point 1e-8 outside a face and report that as a radius."""
     blocks = result.final_blocks() if blocks is None else blocks
     lp = LPSolver(result.tolerances)
     found = []
@@ -69,9 +74,15 @@ def overlapping_pairs(result: SliceResult, blocks: list[Block] | None = None) ->
                 continue
             if np.linalg.norm(a.sphere_centre - b.sphere_centre) > a.sphere_radius + b.sphere_radius:
                 continue
-            common = lp.chebyshev(a.faces.concatenate(b.faces))
-            if common.optimal and common.objective > result.tolerances.cut:
-                found.append((a.id, b.id, common.objective))
+            both = a.faces.concatenate(b.faces)
+            common = lp.chebyshev(both)
+            if not common.optimal:
+                continue
+            origin = np.asarray(result.tolerances.origin)
+            offsets = centred_offsets(both.normals, both.offsets, origin)
+            radius = float(np.min(offsets - both.normals @ (common.point - origin)))
+            if radius > result.tolerances.cut:
+                found.append((a.id, b.id, radius))
     return found
 
 

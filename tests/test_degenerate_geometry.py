@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, Phase, given, settings
 
 from rockslice_gui.core.block import box_faces
 from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
@@ -166,6 +166,7 @@ DEGENERATE = settings(
     max_examples=8,
     deadline=None,
     derandomize=True,  # the same examples on every run: CI is reproducible
+    phases=[Phase.explicit, Phase.generate],  # no shrinking: a failure prints its case as JSON
     database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.large_base_example, HealthCheck.data_too_large],
 )
