@@ -289,10 +289,15 @@ class LPSolver:
         cost[dim] = 1.0
         free = np.full(dim + 1, _INF)
         self._pass_model(cost, matrix, row_lower, row_upper, -free, free)
-        status, objective, solution = self._run()
+        status, _, solution = self._run()
         if status != "optimal":
             return LPResult(status, float("nan"), np.full(dim, np.nan))
-        return LPResult(status, objective * self._scale, self._global_point(solution[:dim]))
+        # The witness (Eq. 7 / 16): HiGHS's point moved onto the plane, and the largest slack
+        # of the rows there. HiGHS can end "optimal" a little outside a row of nearly
+        # coincident faces, and its objective would then claim more than the point shows.
+        point = solution[:dim] - (_dots(plane_normal, solution[:dim]) - plane[0]) * plane_normal
+        witness = float(np.max(_dots(normals, point) - row_upper[:count]))
+        return LPResult(status, witness * self._scale, self._global_point(point))
 
     # ---- Eq. 18, Eq. 17 and Eq. 8 on one constraint set --------------------------------------
     def _pass_block(self, faces: Faces) -> None:
