@@ -33,7 +33,8 @@ import numpy as np
 
 from . import lpkernel
 from .block import BlockMeasures, Faces
-from .tolerance import Tolerances
+from .tolerance import Tolerances, centred_offsets
+from .tolerance import fixed_order_dots as _dots
 
 __all__ = [
     "BlockMeasures",
@@ -47,6 +48,8 @@ __all__ = [
 ]
 
 _INF = highspy.kHighsInf
+FEASIBILITY_TOLERANCE = 1e-10
+"""HiGHS's primal and dual feasibility tolerances, in the centred, unit-diagonal coordinates."""
 _COLWISE = 1
 _MINIMISE = 1
 
@@ -133,6 +136,12 @@ def _quiet_highs() -> highspy.Highs:
     # 0.12 ms a cold solve here), and the simplex method is what the authors found robust.
     highs.setOptionValue("presolve", "off")
     highs.setOptionValue("solver", "simplex")
+    # HiGHS's default 1e-7 feasibility tolerances (on the centred, unit-diagonal problem) are a
+    # hundred times the cut tolerance: on a sliver 1e-8 of the domain thick HiGHS could report
+    # s = -1e-8 for a joint that misses the block by as much, and it decides exactly the LPs
+    # near the threshold. 1e-10 keeps its error below the threshold it decides.
+    highs.setOptionValue("primal_feasibility_tolerance", FEASIBILITY_TOLERANCE)
+    highs.setOptionValue("dual_feasibility_tolerance", FEASIBILITY_TOLERANCE)
     return highs
 
 
@@ -144,16 +153,7 @@ test and in the LP it replaces cannot tell the two apart."""
 def scaled_offsets(normals: np.ndarray, offsets: np.ndarray, origin: np.ndarray, scale: float) -> np.ndarray:
     """``(offsets - normals @ origin) / scale``, the offsets in centred, unit-diagonal coordinates,
     summed column by column so that one face gives the same bits in a batch as alone."""
-    return (offsets - _dots(normals, origin)) / scale
-
-
-def _dots(vectors: np.ndarray, other: np.ndarray) -> np.ndarray:
-    """Row-wise dot products summed in a fixed order (a matrix product may round differently
-    with the shape of the matrix, and the batches must not)."""
-    total = vectors[..., 0] * other[..., 0]
-    for k in range(1, vectors.shape[-1]):
-        total = total + vectors[..., k] * other[..., k]
-    return total
+    return centred_offsets(normals, offsets, origin) / scale
 
 
 def inherited_optima(faces: Faces, parent: BlockMeasures) -> tuple[bool, np.ndarray]:
@@ -289,10 +289,15 @@ class LPSolver:
         cost[dim] = 1.0
         free = np.full(dim + 1, _INF)
         self._pass_model(cost, matrix, row_lower, row_upper, -free, free)
-        status, objective, solution = self._run()
+        status, _, solution = self._run()
         if status != "optimal":
             return LPResult(status, float("nan"), np.full(dim, np.nan))
-        return LPResult(status, objective * self._scale, self._global_point(solution[:dim]))
+        # The witness (Eq. 7 / 16): HiGHS's point moved onto the plane, and the largest slack
+        # of the rows there. HiGHS can end "optimal" a little outside a row of nearly
+        # coincident faces, and its objective would then claim more than the point shows.
+        point = solution[:dim] - (_dots(plane_normal, solution[:dim]) - plane[0]) * plane_normal
+        witness = float(np.max(_dots(normals, point) - row_upper[:count]))
+        return LPResult(status, witness * self._scale, self._global_point(point))
 
     # ---- Eq. 18, Eq. 17 and Eq. 8 on one constraint set --------------------------------------
     def _pass_block(self, faces: Faces) -> None:
