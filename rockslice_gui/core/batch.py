@@ -61,9 +61,9 @@ TRUSTED_CONDITION = 1e8
 TRUSTED_VIOLATION = 1e-11
 AGREEMENT = 1e-7
 """How close (domain diagonals) a reference's answer must be to the kernel's for the kernel's
-numbers to be recorded: HiGHS's own primal feasibility tolerance, so HiGHS may be this far from
-the exact optimum (on an empty block it reports ``s`` 1e-8 below it), and the kernel, whose
-error is far smaller, is recorded whenever the two agree to that."""
+numbers to be recorded (and then only if both lead to the same decision): HiGHS's default primal
+feasibility tolerance, a thousand times the 1e-10 the LP layer asks of it, so a reference that
+agrees to this is the same optimum, and the kernel's more exact numbers are recorded."""
 
 
 @dataclass(frozen=True)
