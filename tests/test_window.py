@@ -12,7 +12,9 @@ from PySide6.QtCore import QPointF, Qt, QTimer
 from PySide6.QtWidgets import QAbstractSpinBox, QMessageBox
 
 from rockslice_gui.core import edits
+from rockslice_gui.core.limits import MAX_POLYGON_SIDES
 from rockslice_gui.core.project import load_project, parse_project, run_project
+from rockslice_gui.ui.editors import ExtentEditor, ShapeEditor
 
 from helpers import SAMPLES, edited, wait_for_result
 
@@ -98,6 +100,16 @@ def test_a_value_the_file_would_refuse_is_refused_with_the_loaders_reason(open_w
     assert session.document.tree == tree and not session.document.modified
     assert window.statusBar().currentMessage() == f"Not changed: {heard[0]}"
     assert model.data(model.index(1, model.column("dip"))) == "86°"
+
+
+def test_the_polygon_editors_reach_the_files_limit_of_sides_and_no_further(qtbot):
+    for editor in (ShapeEditor(), ExtentEditor(3)):
+        qtbot.addWidget(editor)
+        editor.set_value({"shape": "polygon", "sides": MAX_POLYGON_SIDES, "radius": 2.0})
+        assert editor.value()["sides"] == MAX_POLYGON_SIDES
+        editor.sides.setFocus()
+        qtbot.keyClick(editor.sides, Qt.Key.Key_Up)
+        assert editor.value()["sides"] == MAX_POLYGON_SIDES
 
 
 def test_modes_toggle_from_the_toolbar_and_the_block_count_follows(open_window, qtbot):

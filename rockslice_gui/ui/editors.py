@@ -35,6 +35,7 @@ from ..core.commands import ABSENT
 from ..core.distributions import SIZE_DISTRIBUTIONS
 from ..core.joint import FaceKind
 from ..core.jointsets import PALETTE
+from ..core.limits import MAX_POLYGON_SIDES
 
 __all__ = [
     "KIND_CHOICES",
@@ -252,7 +253,7 @@ class ShapeEditor(_Compound):
         self.aspect = NumberEditor(0.0, 1e3, decimals=3, step=0.1, parent=self)
         self.aspect.setPrefix("aspect ")
         self.sides = QSpinBox(self)
-        self.sides.setRange(3, 64)
+        self.sides.setRange(3, MAX_POLYGON_SIDES)
         self.sides.setSuffix(" sides")
         for widget in (self.shape, self.aspect, self.sides):
             self.row.addWidget(widget)
@@ -290,7 +291,7 @@ class ExtentEditor(_Compound):
         self.first = NumberEditor(0.0, 1e9, suffix=" m", decimals=4, step=0.5, parent=self)
         self.second = NumberEditor(0.0, 1e9, suffix=" m", decimals=4, step=0.5, parent=self)
         self.sides = QSpinBox(self)
-        self.sides.setRange(3, 64)
+        self.sides.setRange(3, MAX_POLYGON_SIDES)
         self.sides.setSuffix(" sides")
         for widget in (self.shape, self.first, self.second, self.sides):
             self.row.addWidget(widget)
