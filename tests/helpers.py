@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from rockslice_gui.core import edits
 from rockslice_gui.core.block import Block
 from rockslice_gui.core.geometry import geometry_of
 from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
@@ -121,6 +122,16 @@ def edited(data: dict, path: tuple, value: Any) -> dict:
     else:
         parent[path[-1]] = value
     return data
+
+
+def open_an_edited_copy(open_window, path: Path):
+    """The 2-D classroom sample copied to ``path`` and opened with one unsaved edit; the window
+    and the bytes on disk."""
+    path.write_text((SAMPLES / "classroom-2d.rockslice.json").read_text())
+    before = path.read_bytes()
+    window = open_window(path)
+    window.session.edit(edits.set_joint_field(window.session.document, 0, "angle", 7))
+    return window, before
 
 
 def wait_for_result(qtbot, window, timeout: int = 60000) -> None:

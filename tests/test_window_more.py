@@ -18,7 +18,7 @@ from rockslice_gui.core.project import load_project, run_project
 from rockslice_gui.core.statistics import block_statistics
 from rockslice_gui.core.stereonet import pole_xy
 
-from helpers import SAMPLES, wait_for_result
+from helpers import SAMPLES, open_an_edited_copy, wait_for_result
 
 
 def _pole_pixel(net, dip: float, dip_direction: float) -> QPoint:
@@ -158,11 +158,8 @@ def test_a_failed_save_keeps_the_old_file_and_says_so(open_window, qtbot, monkey
     import rockslice_gui.core.jsonfile as jsonfile
 
     path = tmp_path / "mine.rockslice.json"
-    path.write_text((SAMPLES / "classroom-2d.rockslice.json").read_text())
-    before = path.read_bytes()
-    window = open_window(path)
+    window, before = open_an_edited_copy(open_window, path)
     session = window.session
-    session.edit(edits.set_joint_field(session.document, 0, "angle", 7))
     real_replace = jsonfile.os.replace
 
     def disk_full(*args, **kwargs):

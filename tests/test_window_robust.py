@@ -24,7 +24,7 @@ from rockslice_gui.core.replay import StepStory
 from rockslice_gui.core.steplog import JointStep, Refusal
 from rockslice_gui.core.stereonet import pole_xy
 
-from helpers import SAMPLES, wait_for_result
+from helpers import SAMPLES, open_an_edited_copy, wait_for_result
 
 
 def _python(script: str, timeout: float = 120) -> subprocess.Popen:
@@ -320,11 +320,8 @@ def test_a_save_into_a_read_only_folder_says_so_and_keeps_the_old_file(open_wind
     folder = tmp_path / "locked"
     folder.mkdir()
     path = folder / "mine.rockslice.json"
-    path.write_text((SAMPLES / "classroom-2d.rockslice.json").read_text())
-    before = path.read_bytes()
-    window = open_window(path)
+    window, before = open_an_edited_copy(open_window, path)
     session = window.session
-    session.edit(edits.set_joint_field(session.document, 0, "angle", 7))
     if (
         not hasattr(os, "geteuid") or os.geteuid() == 0
     ):  # root writes anywhere: refuse where the writer meets it
