@@ -7,8 +7,8 @@ the same for a 1 m laboratory sample and a 1 km slope in map coordinates.
 * ``cut``: a joint cuts a block when Eq. 7 / Eq. 16 gives ``s < -cut``. The authors' C++ code
   cuts when ``s <= -1e-12`` (absolute); a relative 1e-9 keeps the same meaning (a joint that
   touches a block only at a vertex, an edge, or lies in one of its faces gives ``s = 0`` up to
-  rounding, Fig. 10a) while staying clear of HiGHS's own 1e-7 feasibility tolerance on the
-  scaled problem.
+  rounding, Fig. 10a) while staying ten times clear of the 1e-10 feasibility tolerance HiGHS
+  runs at on the scaled problem (``lp.FEASIBILITY_TOLERANCE``).
 * ``redundancy``: a face is redundant when, without it, the block reaches no further than
   ``d + redundancy`` along its normal (Eq. 8).
 * ``vertex``: vertices closer than this are one vertex (display geometry only).
