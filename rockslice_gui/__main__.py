@@ -2,6 +2,6 @@
 
 import sys
 
-from .app.main import main
+from .launch import gui
 
-sys.exit(main())
+sys.exit(gui())

@@ -16,13 +16,14 @@ import pytest
 from PySide6.QtCore import QPoint, Qt, QTimer
 from PySide6.QtWidgets import QApplication, QMessageBox
 
-from rockslice_gui.app.crashguard import LOG_NAME, CrashGuard, data_folder
+from rockslice_gui.app.crashguard import LOG_NAME, CrashGuard
 from rockslice_gui.app.recovery import leftovers, offer_leftovers
 from rockslice_gui.core import edits
 from rockslice_gui.core.project import run_project
 from rockslice_gui.core.replay import StepStory
 from rockslice_gui.core.steplog import JointStep, Refusal
 from rockslice_gui.core.stereonet import pole_xy
+from rockslice_gui.userdirs import data_folder
 
 from helpers import SAMPLES, open_an_edited_copy, wait_for_result
 

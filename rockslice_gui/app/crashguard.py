@@ -3,42 +3,27 @@
 ``install(parent)`` replaces ``sys.excepthook`` (PySide6 hands an exception raised in a slot or a
 virtual override to it, and goes on) and ``threading.excepthook``, and installs a Qt message
 handler, so that nothing aborts the process and nothing is lost: each problem is appended to
-``rockslice.log`` in the user's data folder (``data_folder``) with its traceback, and an
+``rockslice.log`` in the user's data folder (``userdirs.data_folder``) with its traceback, and an
 exception is shown in a dialog with its message and a "Copy details" button. The lecture goes on.
-
-The data folder is ``$ROCKSLICE_DATA_DIR`` when set (tests and portable installs), else Qt's
-application data location (``~/.local/share/rockslice/rockslice`` on Linux).
 """
 
 from __future__ import annotations
 
 import datetime
-import os
 import sys
 import threading
 import traceback
-from pathlib import Path
 from types import TracebackType
 
-from PySide6.QtCore import QMessageLogContext, QStandardPaths, QtMsgType, qInstallMessageHandler
+from PySide6.QtCore import QMessageLogContext, QtMsgType, qInstallMessageHandler
 from PySide6.QtWidgets import QApplication, QMessageBox, QWidget
 
-__all__ = ["CrashGuard", "data_folder", "install"]
+from ..userdirs import data_folder
+
+__all__ = ["CrashGuard", "install"]
 
 LOG_NAME = "rockslice.log"
 _QUIET_QT = ("QStandardPaths:", "propagateSizeHints")  # harmless Qt chatter, not worth a log line
-
-
-def data_folder() -> Path:
-    """Where the window keeps its log and its recovery files (created if missing)."""
-    given = os.environ.get("ROCKSLICE_DATA_DIR")
-    folder = (
-        Path(given)
-        if given
-        else Path(QStandardPaths.writableLocation(QStandardPaths.StandardLocation.AppDataLocation))
-    )
-    folder.mkdir(parents=True, exist_ok=True)
-    return folder
 
 
 class CrashGuard:

@@ -25,6 +25,7 @@ from ..core import edits
 from ..core.document import ProjectDocument
 from ..core.errors import InputError
 from ..core.settings import MODES
+from ..desktop import DESKTOP_FLAGS
 from .crashguard import install
 from .mainwindow import APP_NAME, MainWindow
 from .recovery import offer_leftovers
@@ -59,6 +60,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--size", type=_size, default=(1600, 1000), metavar="WxH", help="window size (1600x1000)"
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    for flag, (_, text) in DESKTOP_FLAGS.items():
+        parser.add_argument(flag, action="store_true", help=text)
     return parser
 
 
@@ -105,6 +108,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exit_:
         return int(exit_.code or 0)
+    for flag, (action, _) in DESKTOP_FLAGS.items():
+        if getattr(args, flag.removeprefix("--").replace("-", "_")):
+            return action()
     try:
         document = _open(args)
     except InputError as error:

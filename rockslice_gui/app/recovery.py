@@ -2,7 +2,7 @@
 
 ``Autosave`` watches one session: a few seconds after the last edit (``IDLE_MS``), if the project
 has unsaved changes, it writes the document to a recovery file in the data folder
-(``crashguard.data_folder``), atomically; saving, opening another project or closing the window
+(``userdirs.data_folder``), atomically; saving, opening another project or closing the window
 normally deletes it. A window that dies (a crash, a kill, a power cut) leaves it behind, and the
 next start finds it (``leftovers``: recovery files of processes no longer running) and offers to
 restore it.
@@ -25,7 +25,7 @@ from PySide6.QtWidgets import QMessageBox
 
 from ..core.errors import InputError
 from ..core.jsonfile import read_json, write_json_atomic
-from .crashguard import data_folder
+from ..userdirs import data_folder
 
 __all__ = ["IDLE_MS", "Autosave", "Leftover", "leftovers", "offer_leftovers"]
 
