@@ -18,11 +18,11 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import joint_3d
-from rockslice_gui.core.project import Project, load_project, parse_project
-from rockslice_gui.core.sequence import order_joints
-from rockslice_gui.core.slicer import resume_slice, slice_blocks, unchanged_steps
+from rockslice_gui.core.files.project import Project, load_project, parse_project
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import joint_3d
+from rockslice_gui.core.slicing.sequence import order_joints
+from rockslice_gui.core.slicing.slicer import resume_slice, slice_blocks, unchanged_steps
 
 SAMPLES = Path(__file__).resolve().parents[1] / "samples"
 

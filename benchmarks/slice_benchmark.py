@@ -52,7 +52,7 @@ def density_scale(mode: str, blocks: int) -> float:
 
 def run_case(case: dict) -> dict:
     """One slicing run in this process (``--case``): what the command line would report."""
-    from rockslice_gui.core.project import parse_project, run_project
+    from rockslice_gui.core.files.project import parse_project, run_project
 
     document = json.loads(SAMPLE.read_text())
     for joint_set in document["joint_sets"]:

@@ -29,9 +29,9 @@ from rockslice_gui.app.main import application, wait_for_slicing
 from rockslice_gui.app.mainwindow import MainWindow
 from rockslice_gui.app.session import Session
 from rockslice_gui.bundled import bundled_folder
-from rockslice_gui.core import edits
-from rockslice_gui.core.document import ProjectDocument
-from rockslice_gui.core.stereonet import pole_xy
+from rockslice_gui.core.editing import edits
+from rockslice_gui.core.editing.document import ProjectDocument
+from rockslice_gui.core.rockmass.stereonet import pole_xy
 
 
 def _window(sample: str) -> MainWindow:

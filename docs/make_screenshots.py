@@ -20,9 +20,9 @@ from rockslice_gui.app.main import application, wait_for_slicing
 from rockslice_gui.app.mainwindow import MainWindow
 from rockslice_gui.app.session import Session
 from rockslice_gui.bundled import bundled_folder
-from rockslice_gui.core import edits
-from rockslice_gui.core.document import ProjectDocument
-from rockslice_gui.core.replay import StepStory, next_step
+from rockslice_gui.core.editing import edits
+from rockslice_gui.core.editing.document import ProjectDocument
+from rockslice_gui.core.editing.replay import StepStory, next_step
 
 OUT = Path(__file__).resolve().parent / "screenshots"
 SIZE = (1600, 1000)

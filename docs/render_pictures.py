@@ -22,7 +22,7 @@ import numpy as np
 import pyvista as pv
 
 from rockslice_gui.cli import main as rockslice
-from rockslice_gui.core.jointsets import PALETTE
+from rockslice_gui.core.rockmass.jointsets import PALETTE
 
 ROOT = Path(__file__).resolve().parents[1]
 SAMPLES = ROOT / "samples"

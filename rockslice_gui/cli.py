@@ -29,24 +29,24 @@ from pathlib import Path
 from typing import Any
 
 from . import __version__
-from .core.blocksfile import blocks_document, final_geometries, write_blocks
-from .core.cluster import parse_scheduler
-from .core.errors import InputError
-from .core.jointsets import generation_seed
-from .core.jointsfile import joints_document
-from .core.jsonfile import read_json, write_json_atomic
-from .core.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_VALUES
-from .core.progress import UNWATCHED, Progress, SliceMonitor
-from .core.project import check_setting, load_project, run_project, with_settings
-from .core.result import SliceResult
-from .core.settings import DEFAULT_LP_BACKEND, LP_BACKENDS, MODES
-from .core.statistics import (
+from .core.files.blocksfile import blocks_document, final_geometries, write_blocks
+from .core.files.jointsfile import joints_document
+from .core.files.jsonfile import read_json, write_json_atomic
+from .core.files.project import check_setting, load_project, run_project, with_settings
+from .core.files.statistics import (
     block_statistics,
     format_statistics,
     joint_statistics,
     thin_block_notes,
     thin_blocks,
 )
+from .core.rockmass.generation import generation_seed
+from .core.slicing.dask_scheduler import parse_scheduler
+from .core.slicing.progress import UNWATCHED, Progress, SliceMonitor
+from .core.slicing.result import SliceResult
+from .core.slicing.settings import DEFAULT_LP_BACKEND, LP_BACKENDS, MODES
+from .core.validation.errors import InputError
+from .core.validation.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_VALUES
 
 __all__ = ["build_parser", "main", "summary_line"]
 

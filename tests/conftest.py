@@ -51,7 +51,7 @@ def open_window(qtbot) -> Iterator[Callable[..., object]]:
     from rockslice_gui.app.main import application
     from rockslice_gui.app.mainwindow import MainWindow
     from rockslice_gui.app.session import Session
-    from rockslice_gui.core.document import ProjectDocument
+    from rockslice_gui.core.editing.document import ProjectDocument
 
     application()
     plotters_before = set(_ALL_PLOTTERS)

@@ -34,12 +34,13 @@ from typing import Any, Protocol
 import numpy as np
 from hypothesis import strategies as st
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.geometry import geometry_of
-from rockslice_gui.core.joint import FaceKind, Joint, segment_extent, square_extent
-from rockslice_gui.core.result import SliceResult
-from rockslice_gui.core.slicer import SliceSettings, slice_blocks
-from rockslice_gui.core.steplog import JointStep
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import FaceKind, Joint, segment_extent, square_extent
+from rockslice_gui.core.geometry.vertices import geometry_of
+from rockslice_gui.core.slicing.result import SliceResult
+from rockslice_gui.core.slicing.settings import SliceSettings
+from rockslice_gui.core.slicing.slicer import slice_blocks
+from rockslice_gui.core.slicing.steplog import JointStep
 
 from helpers import overlapping_pairs, volume
 

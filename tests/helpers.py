@@ -8,14 +8,14 @@ from typing import Any
 
 import numpy as np
 
-from rockslice_gui.core import edits
-from rockslice_gui.core.block import Block
-from rockslice_gui.core.geometry import geometry_of
-from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
-from rockslice_gui.core.lp import LPSolver
-from rockslice_gui.core.result import SliceResult
-from rockslice_gui.core.steplog import JointStep
-from rockslice_gui.core.tolerance import centred_offsets
+from rockslice_gui.core.editing import edits
+from rockslice_gui.core.geometry.block import Block
+from rockslice_gui.core.geometry.joint import Joint, joint_2d, joint_3d
+from rockslice_gui.core.geometry.tolerance import centred_offsets
+from rockslice_gui.core.geometry.vertices import geometry_of
+from rockslice_gui.core.lp.highs import LPSolver
+from rockslice_gui.core.slicing.result import SliceResult
+from rockslice_gui.core.slicing.steplog import JointStep
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 

@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from rockslice_gui.core.limits import MAX_JOINTS_CEILING, MAX_PROJECT_BYTES
+from rockslice_gui.core.validation.limits import MAX_JOINTS_CEILING, MAX_PROJECT_BYTES
 
 SAMPLE = Path(__file__).resolve().parent.parent / "samples" / "classroom-3d.rockslice.json"
 

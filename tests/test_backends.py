@@ -20,12 +20,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rockslice_gui.cli import main
-from rockslice_gui.core.batch import Rows, intersection_rows
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
-from rockslice_gui.core.settings import LP_BACKENDS
-from rockslice_gui.core.slicer import SliceSettings, slice_blocks
-from rockslice_gui.core.subdivision import joint_lp
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import FaceKind, joint_2d, joint_3d
+from rockslice_gui.core.slicing.batch import Rows, intersection_rows
+from rockslice_gui.core.slicing.settings import LP_BACKENDS, SliceSettings
+from rockslice_gui.core.slicing.slicer import slice_blocks
+from rockslice_gui.core.slicing.subdivision import joint_lp
 
 from helpers import fingerprint
 

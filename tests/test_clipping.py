@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rockslice_gui.core.clipping import (
+from rockslice_gui.core.geometry.clipping import (
     box_halfspaces,
     clip_polygon,
     clip_segment,

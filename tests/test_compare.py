@@ -10,8 +10,8 @@ import pytest
 from PySide6.QtCore import QPoint, Qt
 from test_window import _image
 
-from rockslice_gui.core.project import load_project, run_project
-from rockslice_gui.core.replay import StepStory, joint_names
+from rockslice_gui.core.editing.replay import StepStory, joint_names
+from rockslice_gui.core.files.project import load_project, run_project
 
 from helpers import SAMPLES
 

@@ -2,11 +2,12 @@
 
 import numpy as np
 
-from rockslice_gui.core import culling
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import joint_3d
-from rockslice_gui.core.slicer import SliceSettings, slice_blocks
-from rockslice_gui.core.subdivision import PRUNE_MARGIN
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import joint_3d
+from rockslice_gui.core.lp import culling
+from rockslice_gui.core.slicing.settings import SliceSettings
+from rockslice_gui.core.slicing.slicer import slice_blocks
+from rockslice_gui.core.slicing.subdivision import PRUNE_MARGIN
 
 
 def test_the_lineage_walk_finds_the_blocks_a_scan_of_all_alive_blocks_finds():

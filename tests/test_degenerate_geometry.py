@@ -20,11 +20,12 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import Joint, joint_2d, joint_3d
-from rockslice_gui.core.orientation import dip_from_normal, normal_from_dip
-from rockslice_gui.core.slicer import SliceSettings, slice_blocks
-from rockslice_gui.core.tolerance import Tolerances, coordinate_resolution
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import Joint, joint_2d, joint_3d
+from rockslice_gui.core.geometry.orientation import dip_from_normal, normal_from_dip
+from rockslice_gui.core.geometry.tolerance import Tolerances, coordinate_resolution
+from rockslice_gui.core.slicing.settings import SliceSettings
+from rockslice_gui.core.slicing.slicer import slice_blocks
 
 from degenerate import FAMILIES, Case, cases, check
 from helpers import thinnest_radius, volume

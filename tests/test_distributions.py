@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy import special, stats
 
-from rockslice_gui.core.distributions import (
+from rockslice_gui.core.geometry.orientation import normal_from_angle, normal_from_dip, orthonormal_frame
+from rockslice_gui.core.rockmass.distributions import (
     expected_plane_count,
     expected_poisson_count,
     exponential_offsets,
@@ -15,14 +16,12 @@ from rockslice_gui.core.distributions import (
     fisher_poles,
     fixed_sizes,
     lognormal_sizes,
-    orthonormal_frame,
     poisson_centres,
     power_law_sizes,
     sample_sizes,
     spacing_offsets,
     von_mises_angles,
 )
-from rockslice_gui.core.orientation import normal_from_angle, normal_from_dip
 
 OBLIQUE = normal_from_dip(30.0, 120.0)
 NORTH = normal_from_dip(90.0, 180.0)  # (1, 0, 6e-17): the pole of a vertical joint striking E-W

@@ -8,12 +8,12 @@ import json
 import numpy as np
 import pytest
 
-from rockslice_gui.core import edits
-from rockslice_gui.core.commands import ABSENT, CommandStack
-from rockslice_gui.core.document import ProjectDocument
-from rockslice_gui.core.errors import InputError
-from rockslice_gui.core.jointsets import PALETTE
-from rockslice_gui.core.project import parse_project
+from rockslice_gui.core.editing import edits
+from rockslice_gui.core.editing.commands import ABSENT, CommandStack
+from rockslice_gui.core.editing.document import ProjectDocument
+from rockslice_gui.core.files.project import parse_project
+from rockslice_gui.core.rockmass.jointsets import PALETTE
+from rockslice_gui.core.validation.errors import InputError
 
 from helpers import SAMPLES, edited
 

@@ -14,7 +14,7 @@ from PySide6.QtWidgets import QDialog, QFileDialog, QInputDialog, QPushButton
 from test_window import _view_image
 
 from rockslice_gui.app.exports import Animation, AnimationDialog
-from rockslice_gui.core.replay import StepStory
+from rockslice_gui.core.editing.replay import StepStory
 from rockslice_gui.ui.exporter import animation_frames, view_frame
 
 

@@ -9,14 +9,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.errors import InputError
-from rockslice_gui.core.genesis import held_to_compartment, set_starts
-from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
-from rockslice_gui.core.progress import Progress, SliceMonitor
-from rockslice_gui.core.project import parse_project, run_project
-from rockslice_gui.core.sequence import order_joints
-from rockslice_gui.core.slicer import slice_blocks
+from rockslice_gui.core.files.project import parse_project, run_project
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import FaceKind, joint_2d, joint_3d
+from rockslice_gui.core.slicing.genesis import held_to_compartment, set_starts
+from rockslice_gui.core.slicing.progress import Progress, SliceMonitor
+from rockslice_gui.core.slicing.sequence import order_joints
+from rockslice_gui.core.slicing.slicer import slice_blocks
+from rockslice_gui.core.validation.errors import InputError
 
 from helpers import crossings, total_volume
 

@@ -10,15 +10,15 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
 
-from rockslice_gui.core.block import Faces, box_faces
-from rockslice_gui.core.geometry import (
+from rockslice_gui.core.geometry.block import Faces, box_faces
+from rockslice_gui.core.geometry.joint import Joint
+from rockslice_gui.core.geometry.vertices import (
     BlockGeometry,
     DegenerateBlockError,
     block_geometry,
     face_has_area,
     order_face_vertices,
 )
-from rockslice_gui.core.joint import Joint
 
 TOL = 1e-9
 SQRT2 = np.sqrt(2.0)

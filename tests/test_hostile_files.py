@@ -14,10 +14,10 @@ from pathlib import Path
 import pytest
 
 from rockslice_gui.cli import main
-from rockslice_gui.core.errors import InputError
-from rockslice_gui.core.jsonfile import read_json
-from rockslice_gui.core.limits import MAX_EXCAVATIONS, MAX_PROJECT_BYTES, MAX_ZONE_VERTICES
-from rockslice_gui.core.project import load_project, parse_project, save_project
+from rockslice_gui.core.files.jsonfile import read_json
+from rockslice_gui.core.files.project import load_project, parse_project, save_project
+from rockslice_gui.core.validation.errors import InputError
+from rockslice_gui.core.validation.limits import MAX_EXCAVATIONS, MAX_PROJECT_BYTES, MAX_ZONE_VERTICES
 
 from hostile import HOSTILE, SAMPLE, sample
 
@@ -237,7 +237,7 @@ def test_a_save_killed_halfway_leaves_the_old_file_whole(tmp_path):
     before = target.read_bytes()
     script = f"""
         import json, os
-        from rockslice_gui.core.project import load_project, save_project
+        from rockslice_gui.core.files.project import load_project, save_project
         project = load_project({str(SAMPLE)!r})
 
         def dies_halfway(document, stream, **options):
@@ -276,7 +276,7 @@ def test_a_full_disk_during_generate_out_exits_1_naming_the_file_and_keeps_the_o
 ):
     import errno
 
-    import rockslice_gui.core.jsonfile as jsonfile
+    import rockslice_gui.core.files.jsonfile as jsonfile
 
     target = tmp_path / "joints.json"
     target.write_text('{"an": "older file"}\n', encoding="utf-8")

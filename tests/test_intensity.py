@@ -5,8 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rockslice_gui.core.intensity import clipped_size, crossed_by_line, p10_along_line, p21, p32, percentiles
-from rockslice_gui.core.joint import joint_2d, joint_3d
+from rockslice_gui.core.geometry.joint import joint_2d, joint_3d
+from rockslice_gui.core.rockmass.intensity import (
+    clipped_size,
+    crossed_by_line,
+    p10_along_line,
+    p21,
+    p32,
+    percentiles,
+)
 
 L = 10.0
 LOWER, UPPER = np.zeros(3), np.full(3, L)

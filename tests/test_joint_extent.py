@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rockslice_gui.core.joint import joint_2d, joint_3d
+from rockslice_gui.core.geometry.joint import joint_2d, joint_3d
 
 
 def _inside(extent, point, slack=1e-9):

@@ -10,13 +10,13 @@ from typing import Any
 import numpy as np
 import pytest
 
-from rockslice_gui.core.errors import InputError
-from rockslice_gui.core.joint import FaceKind, Joint
-from rockslice_gui.core.jointsets import generate_joints, nearest_point_on_plane_in_box
-from rockslice_gui.core.jointsfile import explicit_form, joints_document
-from rockslice_gui.core.project import load_project, parse_project, run_project, save_project
-from rockslice_gui.core.sequence import order_joints
-from rockslice_gui.core.statistics import block_statistics
+from rockslice_gui.core.files.jointsfile import explicit_form, joints_document
+from rockslice_gui.core.files.project import load_project, parse_project, run_project, save_project
+from rockslice_gui.core.files.statistics import block_statistics
+from rockslice_gui.core.geometry.joint import FaceKind, Joint
+from rockslice_gui.core.rockmass.generation import generate_joints, nearest_point_on_plane_in_box
+from rockslice_gui.core.slicing.sequence import order_joints
+from rockslice_gui.core.validation.errors import InputError
 
 from helpers import DELETE, edited
 

@@ -5,10 +5,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import joint_2d, joint_3d
-from rockslice_gui.core.lp import LPSolver
-from rockslice_gui.core.tolerance import Tolerances
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import joint_2d, joint_3d
+from rockslice_gui.core.geometry.tolerance import Tolerances
+from rockslice_gui.core.lp.highs import LPSolver
 
 
 def _solver(lower, upper):
@@ -122,8 +122,8 @@ def test_lp_solves_are_counted():
 
 def test_the_intersection_lp_written_out_is_the_lp_the_solver_gets():
     """One source of truth for the LP inspector: the rows of ``joint_lp`` are what HiGHS solves."""
-    from rockslice_gui.core.settings import SliceSettings
-    from rockslice_gui.core.subdivision import joint_lp
+    from rockslice_gui.core.slicing.settings import SliceSettings
+    from rockslice_gui.core.slicing.subdivision import joint_lp
 
     lower, upper = np.array([100.0, 0, 0]), np.array([110.0, 10, 10])
     lp = _solver(lower, upper)

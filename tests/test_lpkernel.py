@@ -20,12 +20,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rockslice_gui.core.batch import AGREEMENT, BatchSolver, Rows
-from rockslice_gui.core.block import Faces
-from rockslice_gui.core.joint import Joint
-from rockslice_gui.core.lp import LPSolver
-from rockslice_gui.core.settings import SliceSettings
-from rockslice_gui.core.tolerance import Tolerances
+from rockslice_gui.core.geometry.block import Faces
+from rockslice_gui.core.geometry.joint import Joint
+from rockslice_gui.core.geometry.tolerance import Tolerances
+from rockslice_gui.core.lp.highs import LPSolver
+from rockslice_gui.core.slicing.batch import AGREEMENT, BatchSolver, Rows
+from rockslice_gui.core.slicing.settings import SliceSettings
 
 TOLERANCES = {dim: Tolerances(length=1.0, origin=(0.0,) * dim) for dim in (2, 3)}
 SHIFTS = np.array([0.0, 1e-10, -1e-10, 1e-9, -1e-9, 2e-9, -2e-9, 1e-7, -1e-7, 1e-6, -1e-6])
@@ -106,8 +106,8 @@ def _joint(rng: np.random.Generator, faces: Faces, dim: int, polygon: bool) -> J
     offset += float(rng.choice(SHIFTS))
     extent = None
     if polygon:
-        from rockslice_gui.core.joint import polygon_extent, segment_extent
-        from rockslice_gui.core.orientation import line_frame
+        from rockslice_gui.core.geometry.joint import polygon_extent, segment_extent
+        from rockslice_gui.core.geometry.orientation import line_frame
 
         if dim == 3:
             helper = np.array([1.0, 0, 0]) if abs(normal[0]) < 0.9 else np.array([0, 1.0, 0])

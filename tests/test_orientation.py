@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rockslice_gui.core.orientation import (
+from rockslice_gui.core.geometry.orientation import (
     angle_from_normal,
     dip_from_normal,
     normal_from_angle,

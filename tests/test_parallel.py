@@ -5,10 +5,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
-from rockslice_gui.core.parallel import BLOCKS_PER_WORKER
-from rockslice_gui.core.slicer import SliceSettings, slice_blocks
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import FaceKind, joint_2d, joint_3d
+from rockslice_gui.core.slicing.parallel import BLOCKS_PER_WORKER
+from rockslice_gui.core.slicing.settings import SliceSettings
+from rockslice_gui.core.slicing.slicer import slice_blocks
 
 from helpers import fingerprint
 
@@ -77,7 +78,7 @@ def test_workers_started_from_a_thread_are_spawned_and_agree():
     """Beside a GUI's threads workers are spawned, not forked: the same result either way."""
     import threading
 
-    from rockslice_gui.core.parallel import _processes
+    from rockslice_gui.core.slicing.parallel import _processes
 
     joints = _grid_and_fractures(4)
     domain = box_faces(np.zeros(3), np.full(3, 10.0))

@@ -8,10 +8,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import joint_3d
-from rockslice_gui.core.progress import Cancelled, Progress, SliceMonitor
-from rockslice_gui.core.slicer import SliceSettings, resume_slice, slice_blocks, unchanged_steps
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import joint_3d
+from rockslice_gui.core.slicing.progress import Cancelled, Progress, SliceMonitor
+from rockslice_gui.core.slicing.settings import SliceSettings
+from rockslice_gui.core.slicing.slicer import resume_slice, slice_blocks, unchanged_steps
 
 from helpers import orthogonal_sets
 

@@ -10,10 +10,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.errors import InputError
-from rockslice_gui.core.joint import FaceKind
-from rockslice_gui.core.project import (
+from rockslice_gui.core.files.project import (
     check_setting,
     load_project,
     parse_project,
@@ -21,7 +18,10 @@ from rockslice_gui.core.project import (
     save_project,
     with_settings,
 )
-from rockslice_gui.core.settings import SliceSettings
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import FaceKind
+from rockslice_gui.core.slicing.settings import SliceSettings
+from rockslice_gui.core.validation.errors import InputError
 
 from helpers import DELETE, edited
 

@@ -6,11 +6,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.geometry import geometry_of
-from rockslice_gui.core.joint import joint_2d, joint_3d
-from rockslice_gui.core.lp import LPSolver
-from rockslice_gui.core.slicer import SliceSettings, slice_blocks
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import joint_2d, joint_3d
+from rockslice_gui.core.geometry.vertices import geometry_of
+from rockslice_gui.core.lp.highs import LPSolver
+from rockslice_gui.core.slicing.settings import SliceSettings
+from rockslice_gui.core.slicing.slicer import slice_blocks
 
 from helpers import overlapping_pairs, total_volume
 

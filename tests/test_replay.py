@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rockslice_gui.core.project import load_project, run_project
-from rockslice_gui.core.replay import StepStory, joint_names, next_step
+from rockslice_gui.core.editing.replay import StepStory, joint_names, next_step
+from rockslice_gui.core.files.project import load_project, run_project
 
 from helpers import SAMPLES
 
@@ -86,8 +86,8 @@ def test_excavation_and_clustering_steps_are_told_too():
 
 
 def test_the_lp_decision_of_every_candidate_agrees_with_the_step_log(cube):
-    from rockslice_gui.core.replay import lp_decision
-    from rockslice_gui.core.subdivision import joint_lp
+    from rockslice_gui.core.editing.replay import lp_decision
+    from rockslice_gui.core.slicing.subdivision import joint_lp
 
     _, result = cube
     seen = set()
@@ -117,7 +117,7 @@ def test_the_lp_decision_of_every_candidate_agrees_with_the_step_log(cube):
 
 
 def test_a_culled_block_is_explained_by_the_bounding_volume_that_rules_it_out(cube):
-    from rockslice_gui.core.replay import lp_decision
+    from rockslice_gui.core.editing.replay import lp_decision
 
     _, result = cube
     step = next(k for k in range(1, result.joint_steps + 1) if StepStory.of(result, k).culled)
@@ -133,7 +133,7 @@ def test_a_culled_block_is_explained_by_the_bounding_volume_that_rules_it_out(cu
 
 
 def test_redundant_faces_on_demand_are_the_faces_without_area():
-    from rockslice_gui.core.shapes import BlockShapes
+    from rockslice_gui.core.slicing.block_shapes import BlockShapes
 
     project = load_project(SAMPLES / "hudson-limestone-3d.rockslice.json")
     result = run_project(project, {"redundancy": "off"})

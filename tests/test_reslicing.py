@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rockslice_gui.core import edits
-from rockslice_gui.core.commands import CommandStack
-from rockslice_gui.core.document import ProjectDocument
-from rockslice_gui.core.project import run_project
-from rockslice_gui.core.reslicing import reslice
-from rockslice_gui.core.sequence import order_joints
-from rockslice_gui.core.shapes import BlockShapes
+from rockslice_gui.core.editing import edits
+from rockslice_gui.core.editing.commands import CommandStack
+from rockslice_gui.core.editing.document import ProjectDocument
+from rockslice_gui.core.editing.reslicing import reslice
+from rockslice_gui.core.files.project import run_project
+from rockslice_gui.core.slicing.block_shapes import BlockShapes
+from rockslice_gui.core.slicing.sequence import order_joints
 
 from helpers import SAMPLES
 

@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rockslice_gui.core.joint import FaceKind
-from rockslice_gui.core.jointsfile import joints_document
-from rockslice_gui.core.project import load_project, parse_project, run_project
+from rockslice_gui.core.files.jointsfile import joints_document
+from rockslice_gui.core.files.project import load_project, parse_project, run_project
+from rockslice_gui.core.geometry.joint import FaceKind
 
 from helpers import crossings
 

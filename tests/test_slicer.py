@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
-from rockslice_gui.core.lp import LPSolver
-from rockslice_gui.core.slicer import SliceSettings, resume_slice, slice_blocks
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import FaceKind, joint_2d, joint_3d
+from rockslice_gui.core.lp.highs import LPSolver
+from rockslice_gui.core.slicing.settings import SliceSettings
+from rockslice_gui.core.slicing.slicer import resume_slice, slice_blocks
 
 from helpers import orthogonal_sets, total_volume, volume
 

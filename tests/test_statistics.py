@@ -7,10 +7,15 @@ from typing import Any
 import numpy as np
 import pytest
 
-from rockslice_gui.core.blocksfile import blocks_document
-from rockslice_gui.core.errors import InputError
-from rockslice_gui.core.project import parse_project, run_project
-from rockslice_gui.core.statistics import block_statistics, format_statistics, joint_statistics, scan_line
+from rockslice_gui.core.files.blocksfile import blocks_document
+from rockslice_gui.core.files.project import parse_project, run_project
+from rockslice_gui.core.files.statistics import (
+    block_statistics,
+    format_statistics,
+    joint_statistics,
+    scan_line,
+)
+from rockslice_gui.core.validation.errors import InputError
 
 SQUARE_2 = {"distribution": "fixed", "value": 2}
 

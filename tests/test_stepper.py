@@ -6,8 +6,8 @@ import numpy as np
 from PySide6.QtCore import Qt
 from test_window import _view_image
 
-from rockslice_gui.core import edits
-from rockslice_gui.core.replay import StepStory
+from rockslice_gui.core.editing import edits
+from rockslice_gui.core.editing.replay import StepStory
 
 from helpers import wait_for_result
 
@@ -151,7 +151,7 @@ def test_the_timeline_marks_refusals_and_follows_a_drag(open_window, qtbot):
 
 
 def test_the_lp_inspector_shows_the_lp_the_slicer_solved_for_the_picked_block(open_window, qtbot):
-    from rockslice_gui.core.subdivision import joint_lp
+    from rockslice_gui.core.slicing.subdivision import joint_lp
 
     window = open_window("classroom-2d")
     session, inspector = window.session, window.inspector
@@ -191,7 +191,7 @@ def test_a_culled_block_says_which_bounding_volume_ruled_it_out(open_window, qtb
 
 
 def test_the_dashed_faces_of_a_block_are_the_faces_eq_8_calls_redundant(open_window, qtbot):
-    from rockslice_gui.core.lp import LPSolver
+    from rockslice_gui.core.lp.highs import LPSolver
 
     for sample in ("classroom-2d", "hudson-limestone-3d"):
         window = open_window(sample)

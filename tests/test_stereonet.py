@@ -9,15 +9,14 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from rockslice_gui.core.distributions import fisher_poles
-from rockslice_gui.core.orientation import dip_from_normal, normal_from_dip
-from rockslice_gui.core.project import parse_project
-from rockslice_gui.core.stereonet import (
+from rockslice_gui.core.files.project import parse_project
+from rockslice_gui.core.geometry.orientation import dip_from_normal, normal_from_dip
+from rockslice_gui.core.rockmass.density import contour_segments, counting_area, pole_density
+from rockslice_gui.core.rockmass.distributions import fisher_poles
+from rockslice_gui.core.rockmass.stereonet import (
     NEUTRAL_COLOUR,
     StereonetContent,
     axes_xy,
-    contour_segments,
-    counting_area,
     fisher_cone_angle,
     great_circle,
     mean_axis,
@@ -25,7 +24,6 @@ from rockslice_gui.core.stereonet import (
     plane_at,
     plane_of_axes,
     pole_axes,
-    pole_density,
     pole_xy,
     rose_angle,
     rose_counts,

@@ -9,8 +9,8 @@ import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QColor, QImage
 
-from rockslice_gui.core.project import parse_project
-from rockslice_gui.core.stereonet import (
+from rockslice_gui.core.files.project import parse_project
+from rockslice_gui.core.rockmass.stereonet import (
     NEUTRAL_COLOUR,
     StereonetContent,
     StereonetSet,

@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 import pyvista as pv
 
-from rockslice_gui.core.block import Faces, box_faces
-from rockslice_gui.core.geometry import BlockGeometry, block_geometry, geometry_of
-from rockslice_gui.core.joint import FaceKind, Joint, joint_2d, joint_3d
-from rockslice_gui.core.slicer import SliceSettings, slice_blocks
+from rockslice_gui.core.geometry.block import Faces, box_faces
+from rockslice_gui.core.geometry.joint import FaceKind, Joint, joint_2d, joint_3d
+from rockslice_gui.core.geometry.vertices import BlockGeometry, block_geometry, geometry_of
+from rockslice_gui.core.slicing.settings import SliceSettings
+from rockslice_gui.core.slicing.slicer import slice_blocks
 from rockslice_gui.viz import block_mesh, blocks_grid, faces_polydata, joint_polydata, write_vtk
 
 TOL = 1e-9

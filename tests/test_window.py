@@ -11,9 +11,9 @@ import pytest
 from PySide6.QtCore import QPointF, Qt, QTimer
 from PySide6.QtWidgets import QAbstractSpinBox, QMessageBox
 
-from rockslice_gui.core import edits
-from rockslice_gui.core.limits import MAX_POLYGON_SIDES
-from rockslice_gui.core.project import load_project, parse_project, run_project
+from rockslice_gui.core.editing import edits
+from rockslice_gui.core.files.project import load_project, parse_project, run_project
+from rockslice_gui.core.validation.limits import MAX_POLYGON_SIDES
 from rockslice_gui.ui.editors import ExtentEditor, ShapeEditor
 
 from helpers import SAMPLES, edited, wait_for_result

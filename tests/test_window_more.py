@@ -13,10 +13,10 @@ from PySide6.QtGui import QImage
 from PySide6.QtWidgets import QMessageBox
 
 from rockslice_gui.bundled import samples
-from rockslice_gui.core import edits
-from rockslice_gui.core.project import load_project, run_project
-from rockslice_gui.core.statistics import block_statistics
-from rockslice_gui.core.stereonet import pole_xy
+from rockslice_gui.core.editing import edits
+from rockslice_gui.core.files.project import load_project, run_project
+from rockslice_gui.core.files.statistics import block_statistics
+from rockslice_gui.core.rockmass.stereonet import pole_xy
 
 from helpers import SAMPLES, open_an_edited_copy, wait_for_result
 
@@ -155,7 +155,7 @@ def test_the_screenshot_option_writes_the_window_and_exits(tmp_path):
 def test_a_failed_save_keeps_the_old_file_and_says_so(open_window, qtbot, monkeypatch, tmp_path):
     import errno
 
-    import rockslice_gui.core.jsonfile as jsonfile
+    import rockslice_gui.core.files.jsonfile as jsonfile
 
     path = tmp_path / "mine.rockslice.json"
     window, before = open_an_edited_copy(open_window, path)

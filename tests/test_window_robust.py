@@ -18,11 +18,11 @@ from PySide6.QtWidgets import QApplication, QMessageBox
 
 from rockslice_gui.app.crashguard import LOG_NAME, CrashGuard, data_folder
 from rockslice_gui.app.recovery import leftovers, offer_leftovers
-from rockslice_gui.core import edits
-from rockslice_gui.core.project import run_project
-from rockslice_gui.core.replay import StepStory
-from rockslice_gui.core.steplog import JointStep, Refusal
-from rockslice_gui.core.stereonet import pole_xy
+from rockslice_gui.core.editing import edits
+from rockslice_gui.core.editing.replay import StepStory
+from rockslice_gui.core.files.project import run_project
+from rockslice_gui.core.rockmass.stereonet import pole_xy
+from rockslice_gui.core.slicing.steplog import JointStep, Refusal
 
 from helpers import SAMPLES, open_an_edited_copy, wait_for_result
 
@@ -99,8 +99,8 @@ def test_unsaved_changes_come_back_after_the_window_is_killed(open_window, qtbot
         from rockslice_gui.app.main import application, wait_for_slicing
         from rockslice_gui.app.mainwindow import MainWindow
         from rockslice_gui.app.session import Session
-        from rockslice_gui.core import edits
-        from rockslice_gui.core.document import ProjectDocument
+        from rockslice_gui.core.editing import edits
+        from rockslice_gui.core.editing.document import ProjectDocument
         app = application()
         window = MainWindow(Session(ProjectDocument.open({str(project)!r})))
         window.show()
@@ -315,7 +315,7 @@ def test_a_hostile_file_opened_in_the_window_gets_a_dialog_and_the_project_stays
 
 
 def test_a_save_into_a_read_only_folder_says_so_and_keeps_the_old_file(open_window, monkeypatch, tmp_path):
-    import rockslice_gui.core.jsonfile as jsonfile
+    import rockslice_gui.core.files.jsonfile as jsonfile
 
     folder = tmp_path / "locked"
     folder.mkdir()

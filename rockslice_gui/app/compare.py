@@ -24,9 +24,9 @@ from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QCloseEvent, QFont
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QSizePolicy, QVBoxLayout, QWidget
 
-from ..core.document import ProjectDocument
-from ..core.replay import StepStory, joint_names
-from ..core.settings import MODES
+from ..core.editing.document import ProjectDocument
+from ..core.editing.replay import StepStory, joint_names
+from ..core.slicing.settings import MODES
 from ..ui.modebar import MODE_TITLES
 from ..ui.player import StepPlayer
 from ..ui.stepbar import StepBar

@@ -17,9 +17,9 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox, QWidget
 
 from ..bundled import samples
-from ..core.blocksfile import blocks_document, write_blocks
-from ..core.errors import InputError
-from ..core.jsonfile import atomic_text_file
+from ..core.files.blocksfile import blocks_document, write_blocks
+from ..core.files.jsonfile import atomic_text_file
+from ..core.validation.errors import InputError
 from ..viz.vtk_export import write_result_vtk
 from .session import Session
 

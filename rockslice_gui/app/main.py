@@ -21,10 +21,10 @@ from PySide6.QtWidgets import QApplication
 
 from .. import __version__
 from ..bundled import DEFAULT_SAMPLE, bundled_folder, resource
-from ..core import edits
-from ..core.document import ProjectDocument
-from ..core.errors import InputError
-from ..core.settings import MODES
+from ..core.editing import edits
+from ..core.editing.document import ProjectDocument
+from ..core.slicing.settings import MODES
+from ..core.validation.errors import InputError
 from .crashguard import install
 from .mainwindow import APP_NAME, MainWindow
 from .recovery import offer_leftovers

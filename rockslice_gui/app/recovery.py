@@ -23,8 +23,8 @@ from typing import Any
 from PySide6.QtCore import QObject, QTimer
 from PySide6.QtWidgets import QMessageBox
 
-from ..core.errors import InputError
-from ..core.jsonfile import read_json, write_json_atomic
+from ..core.files.jsonfile import read_json, write_json_atomic
+from ..core.validation.errors import InputError
 from .crashguard import data_folder
 
 __all__ = ["IDLE_MS", "Autosave", "Leftover", "leftovers", "offer_leftovers"]
@@ -144,7 +144,7 @@ class Autosave(QObject):
 def offer_leftovers(window, folder: Path | None = None) -> bool:
     """At start: offer to restore the unsaved changes a window that died left behind (the newest
     one; older ones are offered the next time). True if a project was restored."""
-    from ..core.document import ProjectDocument
+    from ..core.editing.document import ProjectDocument
 
     found = leftovers(folder)
     if not found:

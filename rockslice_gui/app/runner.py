@@ -1,7 +1,7 @@
 """Slicing in a worker thread, so the window never waits for the engine (DESIGN.md section 9).
 
 ``SliceRunner.request(project)`` slices a project in a background thread, from the first step
-it changed since the last run (``core.reslicing``), then computes the display geometry of the
+it changed since the last run (``core.editing.reslicing``), then computes the display geometry of the
 final blocks there too, so the window only has to draw. Progress comes from the engine's
 ``SliceMonitor`` and reaches the window as a queued signal, at most every 250 ms.
 
@@ -21,10 +21,10 @@ from dataclasses import dataclass
 
 from PySide6.QtCore import QCoreApplication, QObject, Signal
 
-from ..core.progress import Cancelled, Progress, SliceMonitor
-from ..core.project import Project
-from ..core.reslicing import Run, reslice
-from ..core.shapes import BlockShapes
+from ..core.editing.reslicing import Run, reslice
+from ..core.files.project import Project
+from ..core.slicing.block_shapes import BlockShapes
+from ..core.slicing.progress import Cancelled, Progress, SliceMonitor
 
 __all__ = ["Outcome", "SliceRunner"]
 
@@ -35,7 +35,7 @@ the window (costly on a software OpenGL renderer) takes little of the GUI thread
 
 @dataclass(frozen=True)
 class Outcome:
-    """A finished slice: the ``run``, its blocks' ``shapes`` and the wall-clock ``seconds`` it took."""
+    """A finished slice: the ``run``, its blocks' ``block_shapes`` and the wall-clock ``seconds`` it took."""
 
     run: Run
     shapes: BlockShapes
@@ -54,7 +54,7 @@ class SliceRunner(QObject):
     """Runs one slice at a time in a worker thread; see the module docstring for the policy."""
 
     started = Signal(int)  # the job's number
-    progress = Signal(object)  # a core.progress.Progress
+    progress = Signal(object)  # a core.slicing.progress.Progress
     finished = Signal(object)  # an Outcome
     cancelled = Signal()
     failed = Signal(str)

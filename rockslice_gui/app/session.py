@@ -17,13 +17,13 @@ from dataclasses import dataclass, replace
 from PySide6.QtCore import QObject, Signal
 
 from ..bundled import Sample
-from ..core.commands import Command, CommandStack
-from ..core.document import ProjectDocument
-from ..core.errors import InputError
-from ..core.progress import Progress
-from ..core.project import Project
-from ..core.result import SliceResult
-from ..core.shapes import BlockShapes
+from ..core.editing.commands import Command, CommandStack
+from ..core.editing.document import ProjectDocument
+from ..core.files.project import Project
+from ..core.slicing.block_shapes import BlockShapes
+from ..core.slicing.progress import Progress
+from ..core.slicing.result import SliceResult
+from ..core.validation.errors import InputError
 from .runner import Outcome, SliceRunner
 
 __all__ = ["Selection", "Session"]
@@ -47,7 +47,7 @@ class Session(QObject):
     modified_changed = Signal(bool)
     edit_refused = Signal(str)  # the loader's one-line message
     slicing_started = Signal()
-    slicing_progress = Signal(object)  # core.progress.Progress
+    slicing_progress = Signal(object)  # core.slicing.progress.Progress
     slicing_cancelled = Signal()
     slicing_failed = Signal(str)
     outcome_changed = Signal()  # a new result (and shapes) to show

@@ -10,9 +10,9 @@ from __future__ import annotations
 from PySide6.QtWidgets import QFormLayout, QLabel, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
 
 from ..bundled import explain
-from ..core.joint import FaceKind
-from ..core.lp import LPSolver
-from ..core.replay import joint_names
+from ..core.editing.replay import joint_names
+from ..core.geometry.joint import FaceKind
+from ..core.lp.highs import LPSolver
 
 __all__ = ["BlockInfo"]
 

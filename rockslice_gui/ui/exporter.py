@@ -15,7 +15,7 @@ and scripts both use this).
   (ffmpeg through imageio-ffmpeg), chosen by the file's suffix. Between two frames the Qt
   event loop runs, so the window stays responsive; ``progress`` can stop the recording, and a
   stopped or failed recording leaves no file (a temporary file is renamed into place at the end,
-  ``core.jsonfile.atomic_path``). The player is back on the step it was on when it ends.
+  ``core.files.jsonfile.atomic_path``). The player is back on the step it was on when it ends.
 
 A GIF is Pillow's: it holds every frame (one byte a pixel) until the file is written, and merges
 a frame identical to the one before it into that frame, lengthening it, so the animation's timing
@@ -37,7 +37,7 @@ from PySide6.QtCore import QCoreApplication
 from PySide6.QtGui import QColor, QImage
 from PySide6.QtWidgets import QWidget
 
-from ..core.jsonfile import atomic_path
+from ..core.files.jsonfile import atomic_path
 from .player import StepPlayer
 
 __all__ = [

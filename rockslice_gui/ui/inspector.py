@@ -1,7 +1,7 @@
 """The LP inspector: for the step shown and the block picked, the LP that decided it, written out.
 
 Eq. 7 (a persistent joint) or Eq. 16 (with the polygon's edges) as the slicer posed it — the
-rows come from ``core.subdivision.joint_lp``, the function that builds them for the solver, so
+rows come from ``core.slicing.subdivision.joint_lp``, the function that builds them for the solver, so
 the inspector cannot show a different LP — with every row's numbers and the face or edge it
 comes from, the status, the slack ``s`` and the witness point the step log recorded (the views
 draw it), and the verdict in a sentence: the cut, the miss, the refusal and its reason, or the
@@ -18,8 +18,8 @@ from PySide6.QtGui import QCursor
 from PySide6.QtWidgets import QTextBrowser, QToolTip, QVBoxLayout, QWidget
 
 from ..bundled import explain
-from ..core.joint import FaceKind
-from ..core.replay import LPDecision, StepStory, joint_names, lp_decision
+from ..core.editing.replay import LPDecision, StepStory, joint_names, lp_decision
+from ..core.geometry.joint import FaceKind
 
 __all__ = ["LPInspector"]
 
@@ -44,7 +44,7 @@ def _number(value: float) -> str:
 
 
 class LPInspector(QWidget):
-    """See the module docstring; ``decision`` is what it shows (``core.replay.LPDecision``)."""
+    """See the module docstring; ``decision`` is what it shows (``core.editing.replay.LPDecision``)."""
 
     def __init__(self, session, parent: QWidget | None = None) -> None:
         super().__init__(parent)

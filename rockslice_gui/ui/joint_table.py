@@ -16,12 +16,12 @@ from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelInd
 from PySide6.QtGui import QColor
 
 from ..bundled import explain
-from ..core import edits
-from ..core.commands import ABSENT, Command
-from ..core.document import ProjectDocument
-from ..core.joint import Joint
-from ..core.project import Project
-from ..core.replay import joint_names
+from ..core.editing import edits
+from ..core.editing.commands import ABSENT, Command
+from ..core.editing.document import ProjectDocument
+from ..core.editing.replay import joint_names
+from ..core.files.project import Project
+from ..core.geometry.joint import Joint
 from .editors import kind_choice, kind_fields
 
 __all__ = ["JointTableModel", "extent_text"]

@@ -1,7 +1,7 @@
 """The joint-sets table: a Qt model over the project's ``joint_sets``, one row per set.
 
 The model holds no copy of the project: every cell is read from the session's document, and
-every edit becomes an undoable command (``core.edits``) that the document validates with the
+every edit becomes an undoable command (``core.editing.edits``) that the document validates with the
 file loader, so a value the file would refuse never enters the project (``Session.edit``
 reports the loader's message instead). The row order is the genesis sequence (section 2.5).
 
@@ -19,10 +19,10 @@ from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelInd
 from PySide6.QtGui import QColor
 
 from ..bundled import explain
-from ..core import edits
-from ..core.commands import ABSENT, Command
-from ..core.document import ProjectDocument
-from ..core.jointsets import JointSet
+from ..core.editing import edits
+from ..core.editing.commands import ABSENT, Command
+from ..core.editing.document import ProjectDocument
+from ..core.rockmass.jointsets import JointSet
 from .editors import kind_choice, kind_fields
 
 __all__ = ["JointSetColumn", "JointSetTableModel", "placement_text", "size_text"]

@@ -11,9 +11,9 @@ from PySide6.QtGui import QAction, QActionGroup, QIcon
 from PySide6.QtWidgets import QCheckBox, QComboBox, QLabel, QToolBar, QWidget
 
 from ..bundled import explain, resource
-from ..core import edits
-from ..core.commands import ABSENT
-from ..core.sequence import SEQUENCES
+from ..core.editing import edits
+from ..core.editing.commands import ABSENT
+from ..core.slicing.sequence import SEQUENCES
 from .editors import NumberEditor
 
 __all__ = ["MODE_TITLES", "ModeBar"]

@@ -21,7 +21,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..core import edits
+from ..core.editing import edits
 from .editors import FieldDelegate
 from .joint_table import JointTableModel
 from .jointset_table import JointSetTableModel

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QEasingCurve, QObject, QTimer, QVariantAnimation, Signal
 
-from ..core.replay import next_step
+from ..core.editing.replay import next_step
 from ..viz.frame import Transition
 
 __all__ = ["SPEEDS", "StepPlayer"]

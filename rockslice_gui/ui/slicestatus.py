@@ -1,7 +1,7 @@
 """The status bar's account of the slicing: blocks, joints, clusters, removed, LP solves, time,
 warnings (click for the list), and while a slice runs a progress bar with Cancel.
 
-Progress is the engine's (``core.progress``): joint k of n and the blocks so far, then the final
+Progress is the engine's (``core.slicing.progress``): joint k of n and the blocks so far, then the final
 pass (Eq. 17, 18, 8) and the blocks' geometry for display. A run stopped by ``max_blocks`` says so.
 """
 
@@ -22,7 +22,7 @@ from PySide6.QtWidgets import (
 )
 
 from ..bundled import explain
-from ..core.progress import Progress
+from ..core.slicing.progress import Progress
 
 __all__ = ["SliceStatus", "SlicingBanner"]
 

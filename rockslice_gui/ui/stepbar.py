@@ -29,8 +29,8 @@ from PySide6.QtWidgets import (
 )
 
 from ..bundled import explain
-from ..core.replay import StepStory, joint_names
-from ..core.steplog import JointStep
+from ..core.editing.replay import StepStory, joint_names
+from ..core.slicing.steplog import JointStep
 from .player import SPEEDS, StepPlayer
 
 __all__ = ["StepBar", "Timeline"]

@@ -1,6 +1,6 @@
 """The stereonet widget: a lower-hemisphere net of a project's joints, painted with QPainter.
 
-It draws what ``rockslice_gui.core.stereonet`` computes and owns no project state: the window
+It draws what ``rockslice_gui.core.rockmass.stereonet`` computes and owns no project state: the window
 gives it a ``StereonetContent`` (``set_content``) and the selected set (``set_selected_set``),
 and hears back what the user did (``set_clicked``, ``set_dragged``, ``drag_finished``).
 
@@ -46,18 +46,15 @@ from PySide6.QtGui import (
 )
 from PySide6.QtWidgets import QWidget
 
-from rockslice_gui.core.stereonet import (
-    DENSITY_METHODS,
+from rockslice_gui.core.rockmass.density import DENSITY_METHODS, DensityGrid, contour_segments, pole_density
+from rockslice_gui.core.rockmass.stereonet import (
     PROJECTIONS,
-    DensityGrid,
     StereonetContent,
     StereonetSet,
-    contour_segments,
     fisher_cone_angle,
     great_circle,
     plane_at,
     pole_axes,
-    pole_density,
     pole_xy,
     rose_angle,
     rose_counts,

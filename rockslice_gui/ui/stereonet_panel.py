@@ -14,8 +14,8 @@ import math
 
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
 
-from ..core import edits
-from ..core.stereonet import stereonet_content
+from ..core.editing import edits
+from ..core.rockmass.stereonet import stereonet_content
 from .stereonet import StereonetWidget
 
 __all__ = ["StereonetPanel"]

@@ -19,9 +19,9 @@ from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QPainter, QPen, QPolygonF, QTransform
 from PySide6.QtWidgets import QWidget
 
-from ..core.geometry import BlockGeometry
-from ..core.joint import FaceKind
-from ..core.replay import REFUSAL_WORDS
+from ..core.editing.replay import REFUSAL_WORDS
+from ..core.geometry.joint import FaceKind
+from ..core.geometry.vertices import BlockGeometry
 from ..viz.colours import MARKS, faded, hex_rgb, joint_colour, step_joint_colour, viridis
 from ..viz.frame import bounding_sphere
 from ..viz.meshes import drawn_joint, drawn_joints, joint_segments_2d

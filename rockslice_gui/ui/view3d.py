@@ -17,7 +17,7 @@ from PySide6.QtCore import QPoint, Qt
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 from pyvistaqt import QtInteractor
 
-from ..core.joint import FaceKind
+from ..core.geometry.joint import FaceKind
 from ..viz.blockmesh import BlockSurfaces, geometry_arrays
 from ..viz.colours import MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, step_joint_colour
 from ..viz.dashes import dashed_polydata

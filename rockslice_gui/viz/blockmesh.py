@@ -15,9 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 import pyvista as pv
 
-from ..core.geometry import BlockGeometry
-from ..core.joint import FaceKind
-from ..core.shapes import BlockShapes
+from ..core.geometry.joint import FaceKind
+from ..core.geometry.vertices import BlockGeometry
+from ..core.slicing.block_shapes import BlockShapes
 
 __all__ = ["BlockSurfaces", "SurfaceArrays", "geometry_arrays"]
 

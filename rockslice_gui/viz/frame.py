@@ -25,10 +25,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.geometry import BlockGeometry
-from ..core.replay import StepStory
-from ..core.result import SliceResult
-from ..core.shapes import BlockShapes
+from ..core.editing.replay import StepStory
+from ..core.geometry.vertices import BlockGeometry
+from ..core.slicing.block_shapes import BlockShapes
+from ..core.slicing.result import SliceResult
 from .colours import cluster_colours
 from .scene import Moment
 

@@ -14,11 +14,11 @@ from dataclasses import replace
 import numpy as np
 import pyvista as pv
 
-from ..core.block import Block
-from ..core.clipping import joint_shape_in_box, shape_measure
-from ..core.geometry import BlockGeometry
-from ..core.joint import FaceKind, Joint
-from ..core.result import SliceResult
+from ..core.geometry.block import Block
+from ..core.geometry.clipping import joint_shape_in_box, shape_measure
+from ..core.geometry.joint import FaceKind, Joint
+from ..core.geometry.vertices import BlockGeometry
+from ..core.slicing.result import SliceResult
 
 __all__ = [
     "block_mesh",

@@ -1,7 +1,7 @@
 """What the step player draws over the blocks in 3-D: the step's joint and bounding spheres (no Qt).
 
 The joint is its polygon, or its plane clipped to the domain when it acts as a persistent joint
-(``core.clipping``); a bounding sphere (section 2.6, Fig. 18) is drawn as three great circles, a
+(``core.geometry.clipping``); a bounding sphere (section 2.6, Fig. 18) is drawn as three great circles, a
 light symbol that does not hide the blocks inside it.
 """
 
@@ -12,7 +12,7 @@ from collections.abc import Sequence
 import numpy as np
 import pyvista as pv
 
-from ..core.joint import Joint
+from ..core.geometry.joint import Joint
 from .meshes import drawn_joint, joint_polydata
 
 __all__ = ["sphere_circles", "step_joint"]

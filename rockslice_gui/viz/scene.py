@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.result import SliceResult
-from ..core.shapes import BlockShapes
-from ..core.steplog import ClusterStep
+from ..core.slicing.block_shapes import BlockShapes
+from ..core.slicing.result import SliceResult
+from ..core.slicing.steplog import ClusterStep
 from .colours import BOUNDARY_GREY, block_colours, cluster_colours, volume_colours, volume_range
 
 __all__ = ["Moment"]

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.replay import lp_decision
-from ..core.result import SliceResult
-from ..core.shapes import BlockShapes
+from ..core.editing.replay import lp_decision
+from ..core.slicing.block_shapes import BlockShapes
+from ..core.slicing.result import SliceResult
 from .frame import bounding_sphere
 
 __all__ = ["REACH", "BlockMarks", "face_chord", "face_circle"]

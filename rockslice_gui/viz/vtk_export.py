@@ -22,10 +22,10 @@ from pathlib import Path
 
 import pyvista as pv
 
-from ..core.block import Block
-from ..core.geometry import BlockGeometry
-from ..core.project import Project
-from ..core.result import SliceResult
+from ..core.files.project import Project
+from ..core.geometry.block import Block
+from ..core.geometry.vertices import BlockGeometry
+from ..core.slicing.result import SliceResult
 from .meshes import blocks_grid, drawn_joints, faces_polydata, joint_polydata
 
 __all__ = ["write_result_vtk", "write_vtk"]

@@ -1,0 +1,117 @@
+"""The display geometry of any block of a run, computed once and kept (section 2.4).
+
+Views show the blocks alive after any step, not only the final ones, so they need the vertices
+of blocks that were cut later and were never measured. ``BlockShapes`` computes a block's
+geometry on first use — from its Chebyshev centre (Eq. 18), solved by LP when the slicer did not
+need it — and keeps it. A block's faces never change once it is made, so a run resumed from
+step k shares the geometry of every block born by then (``carried_into``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from ..geometry.block import Block, Faces
+from ..geometry.joint import Joint
+from ..geometry.vertices import BlockGeometry, DegenerateBlockError, block_geometry, vertex_tolerance
+from ..lp.highs import LPSolver
+from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
+from .result import SliceResult
+
+__all__ = ["BlockShapes"]
+
+
+class BlockShapes:
+    """Geometry of the blocks of one ``SliceResult``, by block id, computed when first asked for.
+
+    ``geometry(id)`` is ``None`` for a block Qhull cannot build (flat at the vertex tolerance);
+    such a block is listed in ``failed``. Not thread-safe: one thread uses it at a time.
+    """
+
+    def __init__(self, result: SliceResult) -> None:
+        self.result = result
+        self._geometry: dict[int, BlockGeometry | None] = {}
+        self._solver: LPSolver | None = None
+        self._halves: dict[tuple[int, int], tuple[BlockGeometry | None, BlockGeometry | None]] = {}
+        self._redundant: dict[int, np.ndarray] = {}
+        self.failed: set[int] = set()
+
+    def geometry(self, block_id: int) -> BlockGeometry | None:
+        if block_id not in self._geometry:
+            self._geometry[block_id] = self._compute(self.result.blocks[block_id])
+        return self._geometry[block_id]
+
+    def known(self, block_id: int) -> bool:
+        """Whether the geometry of ``block_id`` has been computed already."""
+        return block_id in self._geometry
+
+    def prepare(self, block_ids: Iterable[int], monitor: SliceMonitor = UNWATCHED) -> None:
+        """Compute the geometry of these blocks now (in a worker thread, say), cancellable."""
+        for count, block_id in enumerate(block_ids):
+            if count % CHECK_EVERY == 0:
+                monitor.check()
+            self.geometry(block_id)
+
+    def redundant_faces(self, block_id: int) -> np.ndarray:
+        """Which of the block's faces are geometrically redundant (Eq. 8): the final pass's mask
+        when the slicer found it, otherwise found now by LP (a block's faces never change once it
+        is made, so its mask is the same at every step) and kept."""
+        block = self.result.blocks[block_id]
+        known = block.redundant
+        if known is not None:
+            return np.asarray(known, dtype=bool)
+        if block_id not in self._redundant:
+            self._redundant[block_id] = self._lp().redundant_faces(block.faces, block.measures)
+        return self._redundant[block_id]
+
+    def _lp(self) -> LPSolver:
+        if self._solver is None:
+            self._solver = LPSolver(self.result.tolerances)
+        return self._solver
+
+    def halves(self, block_id: int, joint: Joint) -> tuple[BlockGeometry | None, BlockGeometry | None]:
+        """The two pieces ``joint``'s plane would cut the block into, as ``Cut.children`` orders
+        them (``n . x <= d`` first): what a refused cut would have made (section 2.6)."""
+        key = (block_id, joint.index)
+        if key not in self._halves:
+            faces = self.result.blocks[block_id].faces
+            self._halves[key] = tuple(
+                self._of_faces(faces.with_joint_face(joint, sign)) for sign in (1.0, -1.0)
+            )
+        return self._halves[key]
+
+    def carried_into(self, result: SliceResult, kept: int) -> BlockShapes:
+        """The shapes of ``result``, a run resumed from step ``kept`` of this one: every block born
+        by then has the same faces, so its geometry is shared."""
+        shapes = BlockShapes(result)
+        for block_id, geometry in self._geometry.items():
+            if block_id < len(result.blocks) and result.blocks[block_id].born <= kept:
+                shapes._geometry[block_id] = geometry
+        shapes.failed = {b for b in self.failed if b in shapes._geometry}
+        return shapes
+
+    def _of_faces(
+        self, faces: Faces, centre: np.ndarray | None = None, radius: float = 0.0
+    ) -> BlockGeometry | None:
+        """The geometry of a block given as faces, from its Chebyshev centre (Eq. 18, solved by LP
+        unless given); ``None`` if it has no interior or Qhull cannot build it."""
+        if centre is None or not radius > 0:
+            chebyshev = self._lp().chebyshev(faces)
+            if not chebyshev.optimal or not chebyshev.objective > 0:
+                return None
+            centre, radius = chebyshev.point, chebyshev.objective
+        try:
+            tolerances = self.result.tolerances
+            return block_geometry(
+                faces, centre, vertex_tolerance(tolerances, radius), np.asarray(tolerances.origin)
+            )
+        except (DegenerateBlockError, ValueError):
+            return None
+
+    def _compute(self, block: Block) -> BlockGeometry | None:
+        geometry = self._of_faces(block.faces, block.chebyshev_centre, block.inscribed_radius or 0.0)
+        if geometry is None:
+            self.failed.add(block.id)
+        return geometry

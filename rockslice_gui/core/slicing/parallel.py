@@ -1,0 +1,419 @@
+"""Slicing independent block lineages in parallel processes, or on a Dask cluster (DESIGN.md section 5).
+
+Whether joint j cuts block b depends only on b and j, so once the first joints have made a few
+dozen blocks, each block's descendants can be sliced by the rest of the sequence on their own,
+in another process; spark-rocks distributes the paper's method the same way. The groups' blocks
+and step records are then merged and the new blocks renumbered in the order a sequential run
+would have made them (step by step, and within a step by parent id), so the result is the
+same, block for block and record for record, whatever the number of workers.
+
+A group travels as a ``store.BlockStore`` of its blocks (a few numpy arrays, quick to pickle)
+and comes back as one, with its step records in its own ids. ``Executor`` is anything with
+``concurrent.futures``' ``map``: a pool of spawned processes (``--workers N``) or a Dask
+``Client``'s executor (``--scheduler``, ``dask_scheduler``).
+
+The one thing a group cannot know is how many blocks the others have made, so processes of
+one pool share a counter of blocks alive and all stop once it reaches ``settings.max_blocks``
+(on a cluster, where no memory is shared, a group stops at the limit on its own). The merge
+then keeps every step that all groups finished before the one at which a sequential run would
+reach the limit, and slices sequentially from there: only a sequential run knows exactly where
+to stop.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import sys
+import threading
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Executor, ProcessPoolExecutor
+from contextlib import contextmanager
+from dataclasses import dataclass, replace
+from multiprocessing.sharedctypes import Synchronized
+
+import numpy as np
+
+from ..geometry.joint import Joint
+from ..geometry.tolerance import Tolerances
+from .settings import SliceSettings
+from .steplog import Cuts, JointStep, LPSolves, Refusal
+from .store import UNKNOWN, BlockStore
+from .subdivision import Slicer, slice_sequentially
+
+__all__ = ["BLOCKS_PER_WORKER", "process_pool", "slice_in_parallel"]
+
+_GUI_TOOLKITS = ("PySide6", "PyQt6", "PyQt5")
+
+
+def _processes() -> multiprocessing.context.BaseContext:
+    """How worker processes start: ``fork`` from the main thread of a process without a GUI
+    toolkit (the command line, the benchmarks: a worker is up in milliseconds, against 0.8 s for
+    a fresh interpreter to import numpy, scipy, HiGHS and load the compiled kernels), ``spawn``
+    anywhere else — beside Qt's threads, or from a thread of the window, fork is unsafe."""
+    gui = any(name in sys.modules for name in _GUI_TOOLKITS)
+    main = threading.current_thread() is threading.main_thread()
+    if main and not gui and "fork" in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("fork")
+    return multiprocessing.get_context("spawn")
+
+
+BLOCKS_PER_WORKER = 16
+"""Slice sequentially until there are this many blocks per worker, then share them out."""
+MEASURE_SHARES = 4
+"""Groups per worker for measuring the final blocks of a run that reached ``max_blocks``."""
+
+
+@dataclass(frozen=True)
+class _Group:
+    settings: SliceSettings
+    tolerances: Tolerances
+    store: BlockStore
+    joints: Sequence[Joint]
+    first_step: int
+    total: int
+    final: bool
+
+
+@dataclass(frozen=True)
+class _StepTable:
+    """A group's joint steps as columns: a few arrays to ship and merge, not thousands of records.
+
+    Step ``k``'s LPs are rows ``solve_starts[k]`` to ``solve_starts[k + 1]`` of ``blocks``, ``s``,
+    ``points`` and ``status``, its cuts rows ``cut_starts[k]`` on of ``parents``, ``children`` and
+    ``dropped``; ``refusals`` pairs each refusal with its step's position.
+    """
+
+    steps: np.ndarray
+    joints: np.ndarray
+    candidates: np.ndarray
+    culled: np.ndarray
+    lp_solves: np.ndarray
+    edges: np.ndarray
+    solve_starts: np.ndarray
+    blocks: np.ndarray
+    s: np.ndarray
+    points: np.ndarray
+    status: list[str]
+    cut_starts: np.ndarray
+    parents: np.ndarray
+    children: np.ndarray
+    dropped: np.ndarray
+    refusals: list[tuple[int, Refusal]]
+
+    @classmethod
+    def of(cls, steps: list[JointStep], dimension: int) -> _StepTable:
+        def starts(sizes: list[int]) -> np.ndarray:
+            return np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+
+        def joined(parts: list[np.ndarray], shape: tuple[int, ...], dtype: type) -> np.ndarray:
+            return np.concatenate(parts) if parts else np.zeros(shape, dtype=dtype)
+
+        return cls(
+            np.array([step.step for step in steps], dtype=np.int64),
+            np.array([step.joint for step in steps], dtype=np.int64),
+            np.array([step.candidates for step in steps], dtype=np.int64),
+            np.array([step.culled for step in steps], dtype=np.int64),
+            np.array([step.lp_solves for step in steps], dtype=np.int64),
+            np.array([step.solves.edges for step in steps], dtype=np.int64),
+            starts([len(step.solves) for step in steps]),
+            joined([step.solves.blocks for step in steps], (0,), np.int64),
+            joined([step.solves.s for step in steps], (0,), float),
+            joined([step.solves.points for step in steps], (0, dimension), float),
+            [status for step in steps for status in step.solves.status],
+            starts([len(step.cuts) for step in steps]),
+            joined([step.cuts.parents for step in steps], (0,), np.int64),
+            joined([step.cuts.children for step in steps], (0, 2), np.int64),
+            joined([step.cuts.dropped for step in steps], (0, 2), np.int64),
+            [(k, refusal) for k, step in enumerate(steps) for refusal in step.refusals],
+        )
+
+    def __len__(self) -> int:
+        return len(self.steps)
+
+    def cuts_per_step(self) -> np.ndarray:
+        return np.diff(self.cut_starts)
+
+
+@dataclass(frozen=True)
+class _GroupResult:
+    store: BlockStore
+    steps: _StepTable
+    measure_lps: int
+
+
+_alive_count: Synchronized | None = None
+"""In a worker of a process pool: the number of blocks alive in all groups together."""
+
+
+def _share_count(counter: Synchronized) -> None:
+    global _alive_count
+    _alive_count = counter
+
+
+def _warm() -> None:
+    """Nothing: submitted as a pool starts, so its processes import the engine (and load its
+    compiled kernels) while the first joints are sliced sequentially."""
+
+
+def _count_reaches(added: int, alive: int, limit: int) -> bool:
+    """Add this group's new blocks to the shared count; whether the whole has reached ``limit``
+    (``alive``, the group's own count, where no count is shared)."""
+    if _alive_count is None:
+        return alive >= limit
+    with _alive_count.get_lock():
+        _alive_count.value += added
+        return _alive_count.value >= limit
+
+
+def _slice_group(group: _Group) -> _GroupResult:
+    """Run in a worker: slice one group of lineages by the rest of the sequence."""
+    slicer = Slicer(group.settings, group.tolerances, group.store, [])
+    limited = False
+    for offset, joint in enumerate(group.joints):
+        slicer.introduce(joint, group.first_step + offset, group.total)
+        if _count_reaches(len(slicer.steps[-1].cuts), slicer.alive_count, group.settings.max_blocks):
+            limited = True  # the merge keeps the steps before the limit; the rest is sequential
+            break
+    before = slicer.lp.solves
+    if group.final and not limited:
+        slicer.measure_final()
+    steps = _StepTable.of(slicer.steps, slicer.store.dimension)
+    return _GroupResult(slicer.store.compact(), steps, slicer.lp.solves - before)
+
+
+def _measure_group(group: _Group) -> _GroupResult:
+    """Run in a worker: the final measures and redundant faces of one group's blocks."""
+    slicer = Slicer(group.settings, group.tolerances, group.store, [])
+    slicer.measure_final()
+    return _GroupResult(slicer.store.compact(), _StepTable.of([], slicer.store.dimension), slicer.lp.solves)
+
+
+@contextmanager
+def process_pool(workers: int, context: multiprocessing.context.BaseContext, counter: Synchronized):
+    """``workers`` processes (``_processes``) sharing ``counter``, started at once (``_warm``)."""
+    with ProcessPoolExecutor(
+        workers, mp_context=context, initializer=_share_count, initargs=(counter,)
+    ) as pool:
+        for _ in range(workers):
+            pool.submit(_warm)
+        yield pool
+
+
+def slice_in_parallel(
+    slicer: Slicer,
+    joints: Sequence[Joint],
+    first_step: int,
+    last_step: int,
+    workers: int,
+    final: bool,
+    executor: Executor | None = None,
+) -> int:
+    """Introduce steps ``first_step..last_step`` in ``workers`` groups, on ``executor`` or else on
+    a pool of spawned processes; measure the final blocks if ``final``. Returns the LPs spent
+    measuring the final blocks."""
+    if executor is None:
+        context = _processes()
+        counter = context.Value("q", 0)
+        with process_pool(workers, context, counter) as pool:
+            return _slice_on(slicer, joints, first_step, last_step, workers, final, pool.map, counter)
+    return _slice_on(slicer, joints, first_step, last_step, workers, final, executor.map, None)
+
+
+def _slice_on(
+    slicer: Slicer,
+    joints: Sequence[Joint],
+    first_step: int,
+    last_step: int,
+    workers: int,
+    final: bool,
+    run: Callable[[Callable, Iterable], Iterable],
+    counter: Synchronized | None,
+) -> int:
+    step = first_step
+    while step <= last_step and slicer.alive_count < workers * BLOCKS_PER_WORKER and not slicer.stopped:
+        slicer.introduce(joints[step - 1], step, len(joints))
+        step += 1
+    if step <= last_step and not slicer.stopped:
+        shares = _balanced(slicer.store, slicer.alive, workers)
+        if counter is not None:
+            counter.value = slicer.alive_count
+        groups = [
+            _Group(
+                slicer.settings,
+                slicer.tol,
+                slicer.store.subset(ids),
+                joints[step - 1 : last_step],
+                step,
+                len(joints),
+                final,
+            )
+            for ids in shares
+        ]
+        outputs = list(run(_slice_group, groups))
+        wanted = last_step - step + 1
+        kept = _merge(slicer, shares, outputs, slicer.alive_count, wanted)
+        if kept == wanted:
+            return sum(output.measure_lps for output in outputs)
+        slice_sequentially(slicer, joints, step + kept, last_step)
+        if final:
+            return _measure_on(slicer, workers, run)
+    before = slicer.lp.solves
+    if final:
+        slicer.measure_final()
+    return slicer.lp.solves - before
+
+
+def _balanced(store: BlockStore, alive: np.ndarray, workers: int) -> list[np.ndarray]:
+    """Share the blocks out in slabs of about the same volume of rock.
+
+    In a rock mass of even joint density a block's descendants are about proportional to its
+    volume, which its bounding box (Eq. 17) measures well enough. The blocks are ordered along
+    the axis their centres spread furthest on and cut into ``workers`` runs of equal volume, so
+    that a small joint mostly reaches one group's blocks and the others skip the step. Without
+    measured extents the blocks are dealt in turn. Each group keeps id order.
+    """
+    if np.any(store.status[alive] == UNKNOWN):
+        return [alive[w::workers] for w in range(workers)]
+    lower, upper = store.lower[alive], store.upper[alive]
+    centres = (lower + upper) / 2.0
+    axis = int(np.argmax(centres.max(axis=0) - centres.min(axis=0)))
+    order = np.argsort(centres[:, axis], kind="stable")
+    volumes = np.cumsum(np.prod(upper - lower, axis=1)[order])
+    cuts = np.searchsorted(volumes, volumes[-1] * np.arange(1, workers) / workers)
+    return [np.sort(alive[part]) for part in np.split(order, cuts)]
+
+
+def _measure_on(slicer: Slicer, workers: int, run: Callable[[Callable, Iterable], Iterable]) -> int:
+    """``Slicer.measure_final`` shared out among ``workers`` (in ``MEASURE_SHARES`` groups each,
+    taken back one by one, so that the parent never holds all the copies at once); returns its
+    LP count."""
+    alive = slicer.alive
+    shares = [alive[k :: workers * MEASURE_SHARES] for k in range(workers * MEASURE_SHARES)]
+    groups = (_Group(slicer.settings, slicer.tol, slicer.store.subset(ids), (), 0, 0, True) for ids in shares)
+    lps = 0
+    for ids, output in zip(shares, run(_measure_group, groups), strict=True):
+        slicer.store.update(ids, output.store, np.arange(len(ids)))
+        lps += output.measure_lps
+    return lps
+
+
+def _steps_below_limit(outputs: list[_GroupResult], alive: int, limit: int) -> int:
+    """How many of the groups' steps a sequential run would complete without reaching ``limit``."""
+    common = min(len(output.steps) for output in outputs)
+    added = sum(output.steps.cuts_per_step()[:common] for output in outputs)
+    reached = np.flatnonzero(alive + np.cumsum(added) >= limit)
+    return int(reached[0]) if len(reached) else common
+
+
+def _renumber(
+    shares: list[np.ndarray], outputs: list[_GroupResult], next_id: int, kept: int
+) -> list[np.ndarray]:
+    """Each group's ids in the whole: its given blocks keep theirs, the blocks of its first
+    ``kept`` steps get the ids a sequential run gives them (by step, then by parent id)."""
+    ids = []
+    for share, output in zip(shares, outputs, strict=True):
+        mapping = np.full(output.store.size, -1, dtype=np.int64)
+        mapping[: len(share)] = share
+        ids.append(mapping)
+    tables = [output.steps for output in outputs]
+    for k in range(kept):
+        spans = [(table.cut_starts[k], table.cut_starts[k + 1]) for table in tables]
+        parents = np.concatenate([ids[w][tables[w].parents[a:b]] for w, (a, b) in enumerate(spans)])
+        if not len(parents):
+            continue
+        order = np.argsort(parents, kind="stable")
+        new = next_id + 2 * np.argsort(order, kind="stable")  # each cut's first child's id
+        at = 0
+        for w, (a, b) in enumerate(spans):
+            children = tables[w].children[a:b]
+            ids[w][children[:, 0]], ids[w][children[:, 1]] = new[at : at + b - a], new[at : at + b - a] + 1
+            at += b - a
+        next_id += 2 * len(parents)
+    return ids
+
+
+def _merged_steps(tables: list[_StepTable], ids: list[np.ndarray], kept: int) -> list[JointStep]:
+    """The first ``kept`` steps of the groups as the sequential run records them: LPs in block
+    order, cuts in parent order, refusals in block order, counts summed."""
+    first = tables[0]
+
+    def gathered(column: str, upto: str, mapped: bool) -> tuple[np.ndarray, np.ndarray]:
+        values, steps = [], []
+        for w, table in enumerate(tables):
+            end = getattr(table, upto)[kept]
+            value = getattr(table, column)[:end]
+            values.append(ids[w][value] if mapped else value)
+            steps.append(np.repeat(np.arange(kept), np.diff(getattr(table, upto)[: kept + 1])))
+        return np.concatenate(values), np.concatenate(steps)
+
+    blocks, solve_step = gathered("blocks", "solve_starts", True)
+    order = np.lexsort((blocks, solve_step))
+    s = np.concatenate([table.s[: table.solve_starts[kept]] for table in tables])[order]
+    points = np.concatenate([table.points[: table.solve_starts[kept]] for table in tables])[order]
+    status = [st for table in tables for st in table.status[: table.solve_starts[kept]]]
+    status = [status[k] for k in order]
+    blocks, solve_bounds = blocks[order], np.searchsorted(solve_step[order], np.arange(kept + 1))
+    parents, cut_step = gathered("parents", "cut_starts", True)
+    children, _ = gathered("children", "cut_starts", True)
+    dropped, _ = gathered("dropped", "cut_starts", False)
+    order = np.lexsort((parents, cut_step))
+    parents, children, dropped = parents[order], children[order], dropped[order]
+    cut_bounds = np.searchsorted(cut_step[order], np.arange(kept + 1))
+    refusals: list[list[Refusal]] = [[] for _ in range(kept)]
+    for w, table in enumerate(tables):
+        for k, refusal in table.refusals:
+            if k < kept:
+                refusals[k].append(replace(refusal, block=int(ids[w][refusal.block])))
+    candidates = sum(table.candidates[:kept] for table in tables)
+    culled = sum(table.culled[:kept] for table in tables)
+    lp_solves = sum(table.lp_solves[:kept] for table in tables)
+    steps = []
+    for k in range(kept):
+        a, b = solve_bounds[k], solve_bounds[k + 1]
+        c, d = cut_bounds[k], cut_bounds[k + 1]
+        steps.append(
+            JointStep(
+                step=int(first.steps[k]),
+                joint=int(first.joints[k]),
+                candidates=int(candidates[k]),
+                culled=int(culled[k]),
+                solves=LPSolves(blocks[a:b], s[a:b], points[a:b], status[a:b], int(first.edges[k])),
+                cuts=Cuts(parents[c:d], children[c:d], dropped[c:d]),
+                refusals=tuple(sorted(refusals[k], key=lambda refusal: refusal.block)),
+                lp_solves=int(lp_solves[k]),
+            )
+        )
+    return steps
+
+
+def _merge(
+    slicer: Slicer, shares: list[np.ndarray], outputs: list[_GroupResult], alive: int, wanted: int
+) -> int:
+    """Fold the groups' blocks and steps into ``slicer``, up to the step at which the whole
+    would reach the block limit; returns how many of the ``wanted`` steps were kept."""
+    store = slicer.store
+    kept = _steps_below_limit(outputs, alive, slicer.max_blocks)
+    truncated = kept < wanted
+    last_kept = slicer.steps[-1].step + kept if slicer.steps else kept
+    ids = _renumber(shares, outputs, store.size, kept)
+    parts = []
+    for share, output, mapping in zip(shares, outputs, ids, strict=True):
+        group = output.store
+        group.died[: group.size][group.died[: group.size] > last_kept] = -1
+        if truncated:  # the sequential run goes on from here: forget what a final pass measured
+            group.has_redundant[: group.size] = False
+            if not slicer.settings.needs_child_measures:
+                group.status[: group.size] = UNKNOWN
+                group.lower[: group.size], group.upper[: group.size] = -np.inf, np.inf
+        store.update(share, group, np.arange(len(share)))
+        children = group.first_child[: group.size]
+        group.first_child[: group.size] = np.where(children >= 0, mapping[children], -1)
+        store.first_child[share] = group.first_child[: len(share)]
+        new = np.arange(len(share), group.size)
+        new = new[group.born[new] <= last_kept]
+        group.parent[new] = mapping[group.parent[new]]
+        parts.append((group, new, mapping[new]))
+    store.place(parts)
+    slicer.steps.extend(_merged_steps([output.steps for output in outputs], ids, kept))
+    slicer.alive = store.alive_ids()
+    return kept
