@@ -35,9 +35,14 @@ def cache_folder() -> Path:
 
 
 def kernel_cache_folder() -> Path:
-    """Where numba keeps the compiled LP kernels: ``NUMBA_CACHE_DIR`` if set, else ``cache/kernels``."""
+    """Where numba keeps the compiled LP kernels: ``NUMBA_CACHE_DIR`` if set, else ``cache/kernels``
+    (in a bundle ``cache/kernels/EXECUTABLE``: numba stamps a frozen program's kernels with its
+    executable, so the bundle's two would overwrite each other's)."""
     given = os.environ.get("NUMBA_CACHE_DIR")
-    return Path(given) if given else cache_folder() / "kernels"
+    if given:
+        return Path(given)
+    folder = cache_folder() / "kernels"
+    return folder / Path(sys.executable).stem if getattr(sys, "frozen", False) else folder
 
 
 def data_folder() -> Path:

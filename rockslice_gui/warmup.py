@@ -19,6 +19,7 @@ from __future__ import annotations
 import hashlib
 import importlib
 import importlib.metadata
+import importlib.util
 import os
 import platform
 import re
@@ -45,17 +46,20 @@ class Kernels:
     key: str
 
 
-def find_kernels() -> Kernels:
-    """The modules under ``rockslice_gui.core`` that compile kernels, read from their source."""
-    core = Path(__file__).resolve().parent / "core"
+def find_kernels(package: str = "rockslice_gui.core") -> Kernels:
+    """The modules of ``package`` (and its sub-packages) that compile kernels, read from their
+    source; only the package itself is imported (core's ``__init__`` files import nothing)."""
+    spec = importlib.util.find_spec(package)
+    assert spec is not None and spec.submodule_search_locations, f"{package} is not a package"
+    folder = Path(next(iter(spec.submodule_search_locations)))
     key = hashlib.sha256()
     for part in (_version("numba"), sys.version, platform.machine(), platform.node()):
         key.update(part.encode())
     modules, count = [], 0
-    for path in sorted(core.rglob("*.py")):
+    for path in sorted(folder.rglob("*.py")):
         text = path.read_text(encoding="utf-8")
         if _USES_NUMBA.search(text) and _KERNEL.search(text):
-            modules.append(".".join(("rockslice_gui", *path.relative_to(core.parent).with_suffix("").parts)))
+            modules.append(".".join((package, *path.relative_to(folder).with_suffix("").parts)))
             count += len(_KERNEL.findall(text))
             key.update(text.encode())
     return Kernels(tuple(modules), count, key.hexdigest())

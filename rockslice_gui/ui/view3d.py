@@ -12,10 +12,11 @@ from __future__ import annotations
 
 import numpy as np
 import pyvista as pv
-import vtk
 from PySide6.QtCore import QPoint, Qt
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 from pyvistaqt import QtInteractor
+from vtkmodules.vtkCommonDataModel import vtkPlane
+from vtkmodules.vtkRenderingCore import vtkCellPicker, vtkRenderer
 
 from ..core.geometry.joint import FaceKind
 from ..viz.blockmesh import BlockSurfaces, geometry_arrays
@@ -63,10 +64,10 @@ class BlockView3D(FramedView, QWidget):
         self._press: QPoint | None = None
         self._camera_set = False
         self._joints_shown = False
-        self._clip_plane = vtk.vtkPlane()
+        self._clip_plane = vtkPlane()
         # The step's joint and its marks lie inside the rock: they are drawn over it, in a second
         # renderer on top that shares the camera (VTK's layers), so the class sees them.
-        self._overlay = vtk.vtkRenderer()
+        self._overlay = vtkRenderer()
         self._overlay.SetLayer(1)
         self._overlay.InteractiveOff()
         self.plotter.ren_win.SetNumberOfLayers(2)
@@ -522,7 +523,7 @@ class BlockView3D(FramedView, QWidget):
             return None
         ratio = self.plotter.interactor.devicePixelRatioF()
         height = self.plotter.interactor.height()
-        picker = vtk.vtkCellPicker()
+        picker = vtkCellPicker()
         picker.SetTolerance(0.0005)
         picker.PickFromListOn()
         picker.AddPickList(self._blocks_actor)

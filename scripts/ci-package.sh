@@ -1,0 +1,152 @@
+#!/usr/bin/env bash
+# CI's packaging checks (after the tests, from .ci/run): bash scripts/ci-package.sh [--no-bundle]
+#
+# In a temporary folder, as a user would have it and never from the repository's checkout:
+#  1. builds the sdist and the wheel (python -m build);
+#  2. installs the wheel into a clean virtual environment;
+#  3. runs `rockslice slice` on a sample shipped in the wheel as the installation's owner (the first
+#     run compiles the kernels, into the user's cache folder), then, with the installation made
+#     read-only, `rockslice-gui --screenshot` under Xvfb as another user (nobody, when we are root),
+#     first and later start; fails if anything was written inside the installation;
+#  4. writes the menu entry into a temporary XDG_DATA_HOME and validates it;
+#  5. runs the test suite's smoke subset against the installed package;
+#  6. builds the PyInstaller bundle (scripts/bundle.sh) and runs both commands from it with a bare
+#     environment (no Python on PATH). --no-bundle skips this step.
+# Each step says what it does and how long it took. ROCKSLICE_PACKAGE_KEEP=1 keeps the folder.
+set -euo pipefail
+
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+
+bundle=1
+[ "${1:-}" = "--no-bundle" ] && bundle=0
+
+# The smoke subset: every shipped file, the kernel cache's place, the splash, the menu entry, the CLI,
+# the samples, and a window opened and driven.
+SMOKE_TESTS=(tests/test_installed.py tests/test_cli.py tests/test_samples.py tests/test_window.py)
+
+ensure_debian_packages "${QT_PACKAGES[@]}" desktop-file-utils shared-mime-info
+
+WORK="$(mktemp -d /tmp/rockslice-package.XXXXXX)"
+chmod 755 "$WORK"  # the user nobody reads the installation and writes its own home here
+cleanup() { [ -n "${ROCKSLICE_PACKAGE_KEEP:-}" ] && say "kept $WORK" || rm -rf "$WORK"; }
+trap cleanup EXIT
+
+started=$SECONDS
+step_started=$SECONDS
+step() {
+    say "package step: $* (previous step $((SECONDS - step_started)) s)"
+    step_started=$SECONDS
+}
+fail() {
+    say "package check FAILED: $*"
+    exit 1
+}
+
+# as_user HOME COMMAND...: COMMAND with its own HOME and XDG folders, as the user nobody when we are
+# root (the installation is then someone else's and read-only to it), else as ourselves.
+as_user() {
+    local home="$1"
+    shift
+    mkdir -p "$home"
+    if [ "$(id -u)" -eq 0 ]; then
+        chown -R 65534:65534 "$home"
+        set -- setpriv --reuid=65534 --regid=65534 --clear-groups "$@"
+    fi
+    as_owner "$home" "$@"
+}
+
+# as_owner HOME COMMAND...: COMMAND as ourselves (who own the installation) with its own HOME.
+as_owner() {
+    local home="$1"
+    shift
+    mkdir -p "$home"
+    env -u PYTHONPATH -u PYTHONHOME -u NUMBA_CACHE_DIR -u ROCKSLICE_CACHE_DIR -u ROCKSLICE_DATA_DIR \
+        -u XDG_CACHE_HOME -u XDG_DATA_HOME -u XDG_CONFIG_HOME HOME="$home" LANG=C.UTF-8 "$@"
+}
+
+# window_picture HOME PNG COMMAND...: a screenshot of the window, as another user; prints the seconds
+# from the command to the picture.
+window_picture() {
+    local home="$1" png="$2" began
+    shift 2
+    began=$EPOCHREALTIME
+    as_user "$home" xvfb-run -a -s "-screen 0 1920x1200x24" "$@" --screenshot "$png" >"$WORK/gui.log" 2>&1 \
+        || { cat "$WORK/gui.log" >&2; fail "rockslice-gui --screenshot exited non-zero"; }
+    [ -s "$png" ] || fail "no picture $png"
+    awk -v a="$began" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.1f", b - a }'
+}
+
+step "1. python -m build: the sdist and the wheel"
+"$PYTHON" -m venv "$WORK/tools"
+"$WORK/tools/bin/pip" install --quiet build
+"$WORK/tools/bin/python" -m build --outdir "$WORK/dist" "$REPO_ROOT" >"$WORK/build.log" 2>&1 \
+    || { cat "$WORK/build.log" >&2; fail "python -m build"; }
+wheel="$(ls "$WORK"/dist/rockslice_gui-*.whl)"
+say "built $(basename "$wheel") ($(du -h "$wheel" | cut -f1)) and $(basename "$WORK"/dist/*.tar.gz)"
+
+step "2. the wheel into a clean virtual environment, made read-only"
+"$PYTHON" -m venv "$WORK/venv"
+"$WORK/venv/bin/pip" install --quiet "$wheel"
+installed="$WORK/venv/lib/python3.$("$WORK/venv/bin/python" -c 'import sys; print(sys.version_info[1])')"
+samples="$installed/site-packages/rockslice_gui/samples"
+[ -f "$samples/hudson-limestone-3d.rockslice.json" ] || fail "the wheel has no samples folder"
+say "installed: $(du -sh "$WORK/venv" | cut -f1) with its dependencies"
+touch "$WORK/installed-stamp"
+
+step "3a. rockslice slice on a shipped sample, by the installation's owner (the first run compiles the kernels)"
+as_owner "$WORK/cli-home" "$WORK/venv/bin/rockslice" slice "$samples/hudson-limestone-3d.rockslice.json" \
+    >"$WORK/slice.out" 2>"$WORK/slice.err" || { cat "$WORK/slice.err" >&2; fail "rockslice slice"; }
+cat "$WORK/slice.out" "$WORK/slice.err"
+grep -q " 59 blocks" "$WORK/slice.out" || fail "rockslice slice did not give the sample's 59 blocks"
+grep -q "compiling the LP kernels" "$WORK/slice.err" || fail "the first run did not say it compiles the kernels"
+ls "$WORK"/cli-home/.cache/rockslice/kernels/*/*.nbi >/dev/null 2>&1 \
+    || fail "no compiled kernels in the user's cache folder"
+
+step "3b. rockslice-gui --screenshot under Xvfb, read-only, by another user: first start (compiles, with the splash), then a later one"
+chmod -R a-w "$WORK/venv"
+first=$(window_picture "$WORK/gui-home" "$WORK/first.png" "$WORK/venv/bin/rockslice-gui")
+later=$(window_picture "$WORK/gui-home" "$WORK/later.png" "$WORK/venv/bin/rockslice-gui")
+say "installed window, command to picture: first start ${first} s, later start ${later} s"
+written="$(find "$WORK/venv" -newer "$WORK/installed-stamp" | head -5)"
+[ -z "$written" ] || fail "written inside the installation: $written"
+say "nothing was written inside the installation"
+
+step "4. rockslice-gui --install-desktop-entry into a temporary XDG_DATA_HOME"
+xdg="$WORK/xdg"
+XDG_DATA_HOME="$xdg" "$WORK/venv/bin/rockslice-gui" --install-desktop-entry
+desktop-file-validate "$xdg/applications/rockslice-gui.desktop" || fail "desktop-file-validate"
+grep -q "application/x-rockslice+json:\*\.rockslice\.json" "$xdg/mime/globs2" \
+    || fail "update-mime-database did not register *.rockslice.json"
+[ -f "$xdg/icons/hicolor/scalable/apps/rockslice-gui.svg" ] || fail "no icon"
+
+step "5. the smoke subset of the tests against the installed package"
+chmod -R u+w "$WORK/venv"
+"$WORK/venv/bin/pip" install --quiet pytest pytest-qt pytest-xvfb hypothesis
+where="$(cd "$WORK" && env -u PYTHONPATH "$WORK/venv/bin/python" -c 'import rockslice_gui; print(rockslice_gui.__file__)')"
+case "$where" in "$WORK/venv/"*) ;; *) fail "the tests would import rockslice_gui from $where" ;; esac
+say "rockslice_gui under test: $where"
+(cd "$WORK" && env -u PYTHONPATH "$WORK/venv/bin/python" -m pytest -p no:cacheprovider -q \
+    --rootdir "$REPO_ROOT" -c "$REPO_ROOT/pyproject.toml" "${SMOKE_TESTS[@]/#/$REPO_ROOT/}") \
+    || fail "the smoke tests against the installed package"
+
+if [ "$bundle" -eq 1 ]; then
+    step "6a. scripts/bundle.sh: the PyInstaller bundle, from the installed wheel"
+    BUNDLE_VENV="$WORK/venv" BUNDLE_DIST="$WORK/bundle" bash "$REPO_ROOT/scripts/bundle.sh"
+    app="$WORK/bundle/rockslice"
+    chmod -R a-w "$app"
+    say "bundle: $(du -sh "$app" | cut -f1)"
+
+    step "6b. the bundle's rockslice slice and rockslice-gui --screenshot, with no Python on PATH"
+    bare=(env PATH=/usr/bin:/bin)
+    as_user "$WORK/bundle-home" "${bare[@]}" "$app/rockslice" slice \
+        "$app/_internal/rockslice_gui/samples/hudson-limestone-3d.rockslice.json" >"$WORK/slice.out" \
+        || fail "the bundle's rockslice slice"
+    cat "$WORK/slice.out"
+    grep -q " 59 blocks" "$WORK/slice.out" || fail "the bundle's rockslice slice did not give 59 blocks"
+    first=$(window_picture "$WORK/bundle-home" "$WORK/bundle-first.png" "${bare[@]}" "$app/rockslice-gui")
+    later=$(window_picture "$WORK/bundle-home" "$WORK/bundle-later.png" "${bare[@]}" "$app/rockslice-gui")
+    say "bundle window, command to picture: first start ${first} s, later start ${later} s"
+fi
+
+step "done"
+say "package checks passed in $((SECONDS - started)) s"
