@@ -47,4 +47,7 @@ def cli(argv: Sequence[str] | None = None) -> int:
 
 @cache
 def _say_compiling() -> None:
-    print("rockslice: compiling the LP kernels for this computer (first run only, 10-30 s)", file=sys.stderr)
+    print(
+        "rockslice: compiling the LP kernels for this computer (first run only, up to a minute)",
+        file=sys.stderr,
+    )

@@ -2,9 +2,9 @@
 
 The engine's compiled kernels (the ``@njit`` functions of the core modules that import numba)
 are compiled to machine code the first time they are imported and cached in the user's folder
-(``userdirs.kernel_cache_folder``); later starts load them in under a second. That first compile
-takes 10-30 s, so the window shows a progress splash (``app/splash.py``) and the command line says
-so, rather than wait in silence.
+(``userdirs.kernel_cache_folder``); later starts load them in about a second. That first compile
+takes 15 s to a minute, so the window shows a progress splash (``app/splash.py``) and the
+command line says so, rather than wait in silence.
 
 ``find_kernels`` finds those modules by reading the core's source (no import: that is what
 compiles them), counts their kernels and derives a key from what numba's cache depends on (the

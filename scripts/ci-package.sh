@@ -4,10 +4,10 @@
 # In a temporary folder, as a user would have it and never from the repository's checkout:
 #  1. builds the sdist and the wheel (python -m build);
 #  2. installs the wheel into a clean virtual environment;
-#  3. runs `rockslice slice` on a sample shipped in the wheel as the installation's owner (the first
-#     run compiles the kernels, into the user's cache folder), then, with the installation made
-#     read-only, `rockslice-gui --screenshot` under Xvfb as another user (nobody, when we are root),
-#     first and later start; fails if anything was written inside the installation;
+#  3. runs `rockslice slice` on a sample shipped in the wheel (the first run compiles the kernels,
+#     into the user's cache folder), then, with the installation mounted read-only,
+#     `rockslice-gui --screenshot` under Xvfb for a new user, first and later start; fails if
+#     anything was written inside the installation;
 #  4. writes the menu entry into a temporary XDG_DATA_HOME and validates it;
 #  5. runs the test suite's smoke subset against the installed package;
 #  6. builds the PyInstaller bundle (scripts/bundle.sh) and runs both commands from it with a bare
@@ -27,53 +27,66 @@ SMOKE_TESTS=(tests/test_installed.py tests/test_cli.py tests/test_samples.py tes
 ensure_debian_packages "${QT_PACKAGES[@]}" desktop-file-utils shared-mime-info
 
 WORK="$(mktemp -d /tmp/rockslice-package.XXXXXX)"
-chmod 755 "$WORK"  # the user nobody reads the installation and writes its own home here
 cleanup() { [ -n "${ROCKSLICE_PACKAGE_KEEP:-}" ] && say "kept $WORK" || rm -rf "$WORK"; }
 trap cleanup EXIT
 
 started=$SECONDS
 step_started=$SECONDS
+current=""
 step() {
-    say "package step: $* (previous step $((SECONDS - step_started)) s)"
+    [ -z "$current" ] || say "package step took $((SECONDS - step_started)) s: $current"
+    current="$*"
     step_started=$SECONDS
+    [ "$current" = "done" ] || say "package step: $current"
 }
 fail() {
     say "package check FAILED: $*"
     exit 1
 }
 
-# as_user HOME COMMAND...: COMMAND with its own HOME and XDG folders, as the user nobody when we are
-# root (the installation is then someone else's and read-only to it), else as ourselves.
-as_user() {
-    local home="$1"
-    shift
-    mkdir -p "$home"
-    if [ "$(id -u)" -eq 0 ]; then
-        chown -R 65534:65534 "$home"
-        set -- setpriv --reuid=65534 --regid=65534 --clear-groups "$@"
-    fi
-    as_owner "$home" "$@"
+# fresh HOME: sets FRESH to an env command with that HOME (and no XDG or Python variables of ours),
+# as a new user would have it.
+fresh() {
+    mkdir -p "$1"
+    FRESH=(env -u PYTHONPATH -u PYTHONHOME -u NUMBA_CACHE_DIR -u ROCKSLICE_CACHE_DIR -u ROCKSLICE_DATA_DIR
+        -u XDG_CACHE_HOME -u XDG_DATA_HOME -u XDG_CONFIG_HOME HOME="$1" LANG=C.UTF-8)
 }
 
-# as_owner HOME COMMAND...: COMMAND as ourselves (who own the installation) with its own HOME.
-as_owner() {
-    local home="$1"
-    shift
-    mkdir -p "$home"
-    env -u PYTHONPATH -u PYTHONHOME -u NUMBA_CACHE_DIR -u ROCKSLICE_CACHE_DIR -u ROCKSLICE_DATA_DIR \
-        -u XDG_CACHE_HOME -u XDG_DATA_HOME -u XDG_CONFIG_HOME HOME="$home" LANG=C.UTF-8 "$@"
-}
+# read_only DIR COMMAND...: COMMAND with DIR mounted read-only (a mount namespace of its own, as
+# root), as on a read-only medium: not even root can write there. Where mounting is not allowed,
+# DIR is only made read-only by its modes, and the check below (file times) is what remains.
+if unshare -m sh -c 'mount --bind "$0" "$0" && mount -o remount,ro,bind "$0"' "$WORK" 2>/dev/null; then
+    read_only() {
+        unshare -m sh -c 'mount --bind "$0" "$0" && mount -o remount,ro,bind "$0" && exec "$@"' "$@"
+    }
+else
+    say "cannot mount read-only here: the installation is made read-only by its file modes only"
+    read_only() {
+        chmod -R a-w "$1"
+        shift
+        "$@"
+    }
+fi
 
-# window_picture HOME PNG COMMAND...: a screenshot of the window, as another user; prints the seconds
-# from the command to the picture.
+# window_picture DIR HOME PNG COMMAND...: a screenshot of the window with DIR read-only and a fresh
+# HOME; prints the seconds from the command to the picture.
 window_picture() {
-    local home="$1" png="$2" began
-    shift 2
+    local dir="$1" home="$2" png="$3" began
+    shift 3
+    fresh "$home"
     began=$EPOCHREALTIME
-    as_user "$home" xvfb-run -a -s "-screen 0 1920x1200x24" "$@" --screenshot "$png" >"$WORK/gui.log" 2>&1 \
-        || { cat "$WORK/gui.log" >&2; fail "rockslice-gui --screenshot exited non-zero"; }
+    read_only "$dir" "${FRESH[@]}" xvfb-run -a -s "-screen 0 1920x1200x24" "$@" --screenshot "$png" \
+        >"$WORK/gui.log" 2>&1 || { cat "$WORK/gui.log" >&2; fail "rockslice-gui --screenshot exited non-zero"; }
     [ -s "$png" ] || fail "no picture $png"
     awk -v a="$began" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.1f", b - a }'
+}
+
+# untouched DIR STAMP: fail if anything in DIR is newer than STAMP.
+untouched() {
+    local written
+    written="$(find "$1" -newer "$2" | head -5)"
+    [ -z "$written" ] || fail "written inside the installation: $written"
+    say "nothing was written inside $1"
 }
 
 step "1. python -m build: the sdist and the wheel"
@@ -84,7 +97,7 @@ step "1. python -m build: the sdist and the wheel"
 wheel="$(ls "$WORK"/dist/rockslice_gui-*.whl)"
 say "built $(basename "$wheel") ($(du -h "$wheel" | cut -f1)) and $(basename "$WORK"/dist/*.tar.gz)"
 
-step "2. the wheel into a clean virtual environment, made read-only"
+step "2. the wheel into a clean virtual environment"
 "$PYTHON" -m venv "$WORK/venv"
 "$WORK/venv/bin/pip" install --quiet "$wheel"
 installed="$WORK/venv/lib/python3.$("$WORK/venv/bin/python" -c 'import sys; print(sys.version_info[1])')"
@@ -94,7 +107,8 @@ say "installed: $(du -sh "$WORK/venv" | cut -f1) with its dependencies"
 touch "$WORK/installed-stamp"
 
 step "3a. rockslice slice on a shipped sample, by the installation's owner (the first run compiles the kernels)"
-as_owner "$WORK/cli-home" "$WORK/venv/bin/rockslice" slice "$samples/hudson-limestone-3d.rockslice.json" \
+fresh "$WORK/cli-home"
+"${FRESH[@]}" "$WORK/venv/bin/rockslice" slice "$samples/hudson-limestone-3d.rockslice.json" \
     >"$WORK/slice.out" 2>"$WORK/slice.err" || { cat "$WORK/slice.err" >&2; fail "rockslice slice"; }
 cat "$WORK/slice.out" "$WORK/slice.err"
 grep -q " 59 blocks" "$WORK/slice.out" || fail "rockslice slice did not give the sample's 59 blocks"
@@ -102,14 +116,11 @@ grep -q "compiling the LP kernels" "$WORK/slice.err" || fail "the first run did 
 ls "$WORK"/cli-home/.cache/rockslice/kernels/*/*.nbi >/dev/null 2>&1 \
     || fail "no compiled kernels in the user's cache folder"
 
-step "3b. rockslice-gui --screenshot under Xvfb, read-only, by another user: first start (compiles, with the splash), then a later one"
-chmod -R a-w "$WORK/venv"
-first=$(window_picture "$WORK/gui-home" "$WORK/first.png" "$WORK/venv/bin/rockslice-gui")
-later=$(window_picture "$WORK/gui-home" "$WORK/later.png" "$WORK/venv/bin/rockslice-gui")
+step "3b. rockslice-gui --screenshot under Xvfb, installation read-only: first start (compiles, with the splash), then a later one"
+first=$(window_picture "$WORK/venv" "$WORK/gui-home" "$WORK/first.png" "$WORK/venv/bin/rockslice-gui")
+later=$(window_picture "$WORK/venv" "$WORK/gui-home" "$WORK/later.png" "$WORK/venv/bin/rockslice-gui")
 say "installed window, command to picture: first start ${first} s, later start ${later} s"
-written="$(find "$WORK/venv" -newer "$WORK/installed-stamp" | head -5)"
-[ -z "$written" ] || fail "written inside the installation: $written"
-say "nothing was written inside the installation"
+untouched "$WORK/venv" "$WORK/installed-stamp"
 
 step "4. rockslice-gui --install-desktop-entry into a temporary XDG_DATA_HOME"
 xdg="$WORK/xdg"
@@ -120,7 +131,7 @@ grep -q "application/x-rockslice+json:\*\.rockslice\.json" "$xdg/mime/globs2" \
 [ -f "$xdg/icons/hicolor/scalable/apps/rockslice-gui.svg" ] || fail "no icon"
 
 step "5. the smoke subset of the tests against the installed package"
-chmod -R u+w "$WORK/venv"
+chmod -R u+w "$WORK/venv"  # in case read_only could only change the modes
 "$WORK/venv/bin/pip" install --quiet pytest pytest-qt pytest-xvfb hypothesis
 where="$(cd "$WORK" && env -u PYTHONPATH "$WORK/venv/bin/python" -c 'import rockslice_gui; print(rockslice_gui.__file__)')"
 case "$where" in "$WORK/venv/"*) ;; *) fail "the tests would import rockslice_gui from $where" ;; esac
@@ -133,19 +144,21 @@ if [ "$bundle" -eq 1 ]; then
     step "6a. scripts/bundle.sh: the PyInstaller bundle, from the installed wheel"
     BUNDLE_VENV="$WORK/venv" BUNDLE_DIST="$WORK/bundle" bash "$REPO_ROOT/scripts/bundle.sh"
     app="$WORK/bundle/rockslice"
-    chmod -R a-w "$app"
     say "bundle: $(du -sh "$app" | cut -f1)"
+    touch "$WORK/bundled-stamp"
 
     step "6b. the bundle's rockslice slice and rockslice-gui --screenshot, with no Python on PATH"
     bare=(env PATH=/usr/bin:/bin)
-    as_user "$WORK/bundle-home" "${bare[@]}" "$app/rockslice" slice \
+    fresh "$WORK/bundle-home"
+    read_only "$app" "${FRESH[@]}" "${bare[@]}" "$app/rockslice" slice \
         "$app/_internal/rockslice_gui/samples/hudson-limestone-3d.rockslice.json" >"$WORK/slice.out" \
         || fail "the bundle's rockslice slice"
     cat "$WORK/slice.out"
     grep -q " 59 blocks" "$WORK/slice.out" || fail "the bundle's rockslice slice did not give 59 blocks"
-    first=$(window_picture "$WORK/bundle-home" "$WORK/bundle-first.png" "${bare[@]}" "$app/rockslice-gui")
-    later=$(window_picture "$WORK/bundle-home" "$WORK/bundle-later.png" "${bare[@]}" "$app/rockslice-gui")
+    first=$(window_picture "$app" "$WORK/bundle-home" "$WORK/bundle-first.png" "${bare[@]}" "$app/rockslice-gui")
+    later=$(window_picture "$app" "$WORK/bundle-home" "$WORK/bundle-later.png" "${bare[@]}" "$app/rockslice-gui")
     say "bundle window, command to picture: first start ${first} s, later start ${later} s"
+    untouched "$app" "$WORK/bundled-stamp"
 fi
 
 step "done"

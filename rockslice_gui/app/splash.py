@@ -33,9 +33,10 @@ class KernelSplash(QWidget):
         icon.setPixmap(QIcon(str(resource("icons", "rockslice.svg"))).pixmap(64, 64))
         title = QLabel("<b>rockslice</b> — preparing the LP kernels")
         reason = QLabel(
-            "The first start on this computer compiles the linear-programming kernels\n"
-            "(10–30 s). Later starts load them at once."
+            "The first start on this computer compiles the engine's linear-programming kernels to "
+            "machine code (up to a minute). Later starts load them at once."
         )
+        reason.setWordWrap(True)
         self.bar = QProgressBar()
         self.bar.setRange(0, max(total, 1))
         self.bar.setFormat("%v of %m kernels")
