@@ -8,10 +8,10 @@ command line says so, rather than wait in silence.
 
 ``find_kernels`` finds those modules by reading the core's source (no import: that is what
 compiles them), counts their kernels and derives a key from what numba's cache depends on (the
-modules' text, numba's and Python's versions, this computer). ``ready`` tells whether a compile
-with that key finished here before; ``compile_kernels`` imports the modules, reporting each
-kernel numba actually compiles (a kernel loaded from the cache is not reported), then records the
-key.
+modules' paths and text, numba's and Python's versions, this computer). ``ready`` tells whether
+a compile with that key finished here before; ``compile_kernels`` imports the modules, reporting
+each kernel numba actually compiles (a kernel loaded from the cache is not reported), then
+records the key.
 """
 
 from __future__ import annotations
@@ -61,7 +61,7 @@ def find_kernels(package: str = "rockslice_gui.core") -> Kernels:
         if _USES_NUMBA.search(text) and _KERNEL.search(text):
             modules.append(".".join((package, *path.relative_to(folder).with_suffix("").parts)))
             count += len(_KERNEL.findall(text))
-            key.update(text.encode())
+            key.update(str(path).encode() + text.encode())  # numba's cache is per source file
     return Kernels(tuple(modules), count, key.hexdigest())
 
 

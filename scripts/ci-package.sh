@@ -20,9 +20,10 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 bundle=1
 [ "${1:-}" = "--no-bundle" ] && bundle=0
 
-# The smoke subset: every shipped file, the kernel cache's place, the splash, the menu entry, the CLI,
-# the samples, and a window opened and driven.
-SMOKE_TESTS=(tests/test_installed.py tests/test_cli.py tests/test_samples.py tests/test_window.py)
+# The smoke subset (about a minute): every shipped file, the kernel cache's place, the splash, the
+# menu entry; the installed command line; a window opened and driven.
+SMOKE_TESTS=(tests/test_installed.py tests/test_window.py tests/test_cli.py::test_the_installed_entry_point_runs
+    tests/test_cli.py::test_python_dash_m_runs_the_command_line)
 
 ensure_debian_packages "${QT_PACKAGES[@]}" desktop-file-utils shared-mime-info
 
