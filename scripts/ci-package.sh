@@ -6,8 +6,7 @@
 #  2. installs the wheel into a clean virtual environment;
 #  3. runs `rockslice slice` on a sample shipped in the wheel (the first run compiles the kernels,
 #     into the user's cache folder), then, with the installation mounted read-only,
-#     `rockslice-gui --screenshot` under Xvfb for a new user, first and later start; fails if
-#     anything was written inside the installation;
+#     `rockslice-gui --screenshot` under Xvfb; fails if anything was written inside the installation;
 #  4. writes the menu entry into a temporary XDG_DATA_HOME and validates it;
 #  5. runs the test suite's smoke subset against the installed package;
 #  6. builds the PyInstaller bundle (scripts/bundle.sh) and runs both commands from it with a bare
@@ -117,10 +116,9 @@ grep -q "compiling the LP kernels" "$WORK/slice.err" || fail "the first run did 
 ls "$WORK"/cli-home/.cache/rockslice/kernels/*/*.nbi >/dev/null 2>&1 \
     || fail "no compiled kernels in the user's cache folder"
 
-step "3b. rockslice-gui --screenshot under Xvfb, installation read-only: first start (compiles, with the splash), then a later one"
-first=$(window_picture "$WORK/venv" "$WORK/gui-home" "$WORK/first.png" "$WORK/venv/bin/rockslice-gui")
-later=$(window_picture "$WORK/venv" "$WORK/gui-home" "$WORK/later.png" "$WORK/venv/bin/rockslice-gui")
-say "installed window, command to picture: first start ${first} s, later start ${later} s"
+step "3b. rockslice-gui --screenshot under Xvfb, the installation mounted read-only (kernels cached by 3a)"
+later=$(window_picture "$WORK/venv" "$WORK/cli-home" "$WORK/later.png" "$WORK/venv/bin/rockslice-gui")
+say "installed window, command to picture: ${later} s (a later start: the kernels are in the cache)"
 untouched "$WORK/venv" "$WORK/installed-stamp"
 
 step "4. rockslice-gui --install-desktop-entry into a temporary XDG_DATA_HOME"
@@ -143,7 +141,8 @@ say "rockslice_gui under test: $where"
 
 if [ "$bundle" -eq 1 ]; then
     step "6a. scripts/bundle.sh: the PyInstaller bundle, from the installed wheel"
-    BUNDLE_VENV="$WORK/venv" BUNDLE_DIST="$WORK/bundle" bash "$REPO_ROOT/scripts/bundle.sh"
+    BUNDLE_VENV="$WORK/venv" BUNDLE_DIST="$WORK/bundle" BUNDLE_WORK="$WORK/pyinstaller" \
+        bash "$REPO_ROOT/scripts/bundle.sh" "$wheel"
     app="$WORK/bundle/rockslice"
     say "bundle: $(du -sh "$app" | cut -f1)"
     touch "$WORK/bundled-stamp"
@@ -156,9 +155,10 @@ if [ "$bundle" -eq 1 ]; then
         || fail "the bundle's rockslice slice"
     cat "$WORK/slice.out"
     grep -q " 59 blocks" "$WORK/slice.out" || fail "the bundle's rockslice slice did not give 59 blocks"
+    # the window's executable has a kernel cache of its own (userdirs.kernel_cache_folder): it compiles
     first=$(window_picture "$app" "$WORK/bundle-home" "$WORK/bundle-first.png" "${bare[@]}" "$app/rockslice-gui")
     later=$(window_picture "$app" "$WORK/bundle-home" "$WORK/bundle-later.png" "${bare[@]}" "$app/rockslice-gui")
-    say "bundle window, command to picture: first start ${first} s, later start ${later} s"
+    say "bundle window, command to picture: first start ${first} s (compiles, with the splash), later start ${later} s"
     untouched "$app" "$WORK/bundled-stamp"
 fi
 
