@@ -30,7 +30,7 @@ from typing import Any
 
 from . import __version__
 from .core.blocksfile import blocks_document, final_geometries, write_blocks
-from .core.cluster import parse_scheduler
+from .core.cluster import SchedulerUnreachable, parse_scheduler
 from .core.errors import InputError
 from .core.jointsets import generation_seed
 from .core.jointsfile import joints_document
@@ -265,6 +265,8 @@ def _run_slice(args: argparse.Namespace) -> int:
     monitor = UNWATCHED if progress is None else SliceMonitor(progress)
     try:
         result = run_project(project, workers=args.workers, monitor=monitor, scheduler=args.scheduler)
+    except SchedulerUnreachable as error:
+        raise InputError("", "--scheduler", error.address, error.reason) from None
     finally:
         if progress is not None:
             progress.close()

@@ -20,6 +20,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rockslice_gui.cli import main
+from rockslice_gui.core import cluster
 from rockslice_gui.core.batch import Rows, intersection_rows
 from rockslice_gui.core.block import box_faces
 from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
@@ -123,6 +124,7 @@ def test_workers_and_a_dask_cluster_write_the_same_blocks_file(tmp_path):
     [
         (["--lp-backend", "glpk"], '--lp-backend: "glpk" is not one of batched, highs, scipy'),
         (["--scheduler", "local:0"], '--scheduler: "local:0" needs a whole number of workers of at least 1'),
+        (["--scheduler", "bogus"], '--scheduler: "bogus" is not local:N or a scheduler address with a port'),
         (
             ["--scheduler", "local:2", "--workers", "2"],
             '--scheduler: "local:2" cannot be combined with --workers',
@@ -133,3 +135,12 @@ def test_bad_backend_or_scheduler_is_one_line_and_exit_2(options, message, capsy
     assert main(["slice", SAMPLE, *options]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith(f"rockslice: {message}") and "\n" not in err
+
+
+def test_an_unreachable_scheduler_is_one_line_naming_it_after_the_stated_timeout(monkeypatch, capsys):
+    import distributed  # noqa: F401 (the test extras install it: a missing Dask fails here, never skips)
+
+    monkeypatch.setattr(cluster, "CONNECT_TIMEOUT", 0.5)
+    assert main(["slice", SAMPLE, "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    err = capsys.readouterr().err
+    assert err == 'rockslice: --scheduler: "tcp://127.0.0.1:1" no Dask scheduler answered within 0.5 s\n'

@@ -2,7 +2,8 @@
 outgrow one machine.
 
 ``dask_executor("local:N")`` starts a ``distributed.LocalCluster`` of N single-threaded worker
-processes on this machine; any other value is a scheduler's address (``tcp://host:8786``).
+processes on this machine; any other value is a scheduler's address (``tcp://host:8786``), which
+must answer within ``CONNECT_TIMEOUT`` seconds (else ``SchedulerUnreachable``).
 Either way the slicer gets the ``Client``'s ``concurrent.futures`` executor and shares the
 lineages out in as many groups as the cluster has workers (``parallel``), with the same result
 as one process. Dask is an optional extra: ``pip install "rockslice-gui[cluster]"``.
@@ -10,22 +11,38 @@ as one process. Dask is an optional extra: ``pip install "rockslice-gui[cluster]
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from concurrent.futures import Executor
 from contextlib import contextmanager
 from importlib import import_module
 
-__all__ = ["dask_executor", "parse_scheduler"]
+__all__ = ["CONNECT_TIMEOUT", "SchedulerUnreachable", "dask_executor", "parse_scheduler"]
 
 _LOCAL = "local:"
+# SCHEME://HOST:PORT or HOST:PORT (an IPv6 host in brackets), as distributed reads an address.
+_ADDRESS = re.compile(r"(?:[a-z][a-z0-9+.-]*://)?(?:\[[0-9a-fA-F:.]+\]|[^\s:/\[\]]+):\d{1,5}")
+CONNECT_TIMEOUT = 5.0
+"""Seconds a scheduler at an address is given to answer (distributed's own default is 30)."""
+
+
+class SchedulerUnreachable(Exception):
+    """No Dask scheduler answered at the address within ``CONNECT_TIMEOUT`` seconds."""
+
+    def __init__(self, address: str) -> None:
+        self.address = address
+        self.reason = f"no Dask scheduler answered within {CONNECT_TIMEOUT:g} s"
+        super().__init__(f"{address}: {self.reason}")
 
 
 def parse_scheduler(value: str) -> tuple[str, int | None]:
     """``("local", N)`` for ``local:N`` (N >= 1), ``(address, None)`` for anything else;
-    ``ValueError`` for a bad ``local:`` count."""
+    ``ValueError`` for a bad ``local:`` count or an address without a host and port."""
     if not value.startswith(_LOCAL):
-        if not value:
-            raise ValueError("is empty; give local:N or a scheduler address such as tcp://host:8786")
+        if not _ADDRESS.fullmatch(value):
+            raise ValueError(
+                "is not local:N or a scheduler address with a port, such as tcp://host:8786"
+            )
         return value, None
     count = value[len(_LOCAL) :]
     if not count.isdigit() or int(count) < 1:
@@ -64,7 +81,11 @@ def dask_executor(scheduler: str) -> Iterator[tuple[Executor, int]]:
             client.run(_load_engine)
             yield client.get_executor(pure=False), count
         return
-    with Client(address) as client:
+    try:
+        client = Client(address, timeout=CONNECT_TIMEOUT)
+    except OSError as error:  # distributed's "Timed out trying to connect", a refused connection
+        raise SchedulerUnreachable(address) from error
+    with client:
         client.run(_load_engine)
         workers = max(1, len(client.scheduler_info().get("workers", {})))
         yield client.get_executor(pure=False), workers
