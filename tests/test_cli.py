@@ -509,6 +509,14 @@ def test_min_size_mode_says_how_many_blocks_construction_joints_left_below_it(tm
     assert len(below) == 13 and all(any(f["kind"] == "construction" for f in b["faces"]) for b in below)
 
 
+def test_a_blocks_file_records_min_size_only_when_the_mode_used_it(tmp_path, capsys):
+    vajont, blocks = SAMPLES / "vajont-2d.rockslice.json", tmp_path / "blocks.json"  # min_size 15
+    for mode, min_size in [("persistent", 0.0), ("non-persistent", 0.0), ("min-size", 15.0)]:
+        assert run(capsys, "slice", vajont, "--mode", mode, "--out", blocks)[0] == 0
+        summary = json.loads(blocks.read_text())["summary"]
+        assert (summary["mode"], summary["min_size"]) == (mode, min_size)
+
+
 def test_stats_of_a_blocks_file_without_domain_or_mode_leaves_the_thin_blocks_out(tmp_path, capsys):
     project, blocks = sets_project(tmp_path, joint_sets=[], joints=WEDGES), tmp_path / "blocks.json"
     assert run(capsys, "slice", project, "--mode", "persistent", "--out", blocks)[0] == 0

@@ -63,7 +63,8 @@ def test_a_blocks_file_has_its_own_larger_size_limit(tmp_path, capsys):
         stream.truncate(500_000_001)
     assert main(["stats", str(path)]) == 2
     assert capsys.readouterr().err == (
-        f"rockslice: {path}: is larger than the 500 MB limit for a blocks file (500 MB)\n"
+        f"rockslice: {path}: is 500,000,001 bytes, more than the limit for a blocks file, 500,000,000 bytes"
+        " (500 MB)\n"
     )
 
 
@@ -90,7 +91,7 @@ def test_a_file_exactly_at_the_size_limit_is_read(tmp_path):
 @pytest.mark.skipif(not Path("/proc/self/status").is_file(), reason="needs Linux's /proc")
 def test_the_size_limit_holds_while_reading_when_the_size_on_disk_says_nothing():
     # a /proc file reports size 0 but has content: the limit is enforced on what is read as well
-    with pytest.raises(InputError, match=r"status: is larger than the 0 MB limit for a status file$"):
+    with pytest.raises(InputError, match=r"status: is more than the limit for a status file, 10 bytes$"):
         read_json("/proc/self/status", max_bytes=10, what="a status file")
 
 

@@ -162,6 +162,7 @@ BAD_INPUTS = [
     extent({"shape": "polygon", "sides": 6, "radius": NAN}, "radius", "NaN must be a finite number"),
     joint("kind", "fault", '"fault" is not one of joint, boundary, construction'),
     joint("boundary_side", "left", '"left" is not one of below, above'),
+    joint("boundary_side", "above", 'is only for "kind": "boundary"'),  # kind is "joint"
     joint("friction", 90, "90 is not in [0, 90)"),
     joint("friction", -5, "-5 is not in [0, 90)"),
     joint("cohesion", -1, "-1 must be >= 0"),

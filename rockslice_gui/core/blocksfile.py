@@ -98,7 +98,8 @@ def _summary(result: SliceResult, block_count: int) -> dict[str, Any]:
         summary["stopped"] = result.stopped
     summary["warnings"] = len(result.warnings)
     summary["mode"] = result.settings.mode
-    summary["min_size"] = float(result.settings.min_size)
+    # the minimum size the blocks were made with: none (0) but in min-size mode, whatever the file says
+    summary["min_size"] = float(result.settings.min_size) if result.settings.mode == "min-size" else 0.0
     return summary
 
 

@@ -81,13 +81,17 @@ def length(field: Field) -> float:
 
 
 def face_properties(field: Field) -> dict[str, Any]:
-    """``kind``, ``boundary_side``, ``friction``, ``cohesion`` (or their defaults) as ``Joint`` takes them."""
-    return {
+    """``kind``, ``boundary_side``, ``friction``, ``cohesion`` (or their defaults) as ``Joint`` takes them;
+    a ``boundary_side`` is refused unless the kind is ``boundary`` (it would mean nothing)."""
+    properties = {
         "kind": FaceKind.from_label(field.child("kind").choice(KINDS, default="joint")),
         "boundary_side": field.child("boundary_side").choice(SIDES, default="below"),
         "friction": field.child("friction").number(FRICTION, default=30.0),
         "cohesion": field.child("cohesion").number(NON_NEGATIVE, default=0.0),
     }
+    if "boundary_side" in field.value and properties["kind"] != FaceKind.BOUNDARY:
+        field.child("boundary_side").fail('is only for "kind": "boundary"', show_value=False)
+    return properties
 
 
 def normal_of(angles: Mapping[str, float]) -> np.ndarray:

@@ -282,8 +282,6 @@ def _joint_set(field: Field, index: int, dimension: int) -> JointSet:
     name = _name(field.child("name"))
     colour = _colour(field.child("colour"), index)
     properties = face_properties(field)
-    if "boundary_side" in field.value and properties["kind"] != FaceKind.BOUNDARY:
-        field.child("boundary_side").fail('is only for "kind": "boundary"', show_value=False)
     return JointSet(
         index=index,
         name=name,

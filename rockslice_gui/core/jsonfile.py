@@ -63,9 +63,12 @@ def _refuse(source: str, problem: str) -> NoReturn:
     raise InputError(source, "", MISSING, problem) from None
 
 
-def _megabytes(size: int) -> str:
-    """``50 MB``, ``62.9 MB``: decimal megabytes, as file managers show them."""
-    return f"{size / 1_000_000:,.1f}".removesuffix(".0") + " MB"
+def _limit(max_bytes: int) -> str:
+    """``50,000,000 bytes (50 MB)``: exact, and in decimal megabytes as file managers show them."""
+    exact = f"{max_bytes:,} bytes"
+    if max_bytes < 1_000_000:
+        return exact
+    return f"{exact} ({max_bytes / 1_000_000:,.1f}".removesuffix(".0") + " MB)"
 
 
 def _not_a_file(mode: int) -> str | None:
@@ -88,7 +91,7 @@ def _read_bytes(path: Path, source: str, max_bytes: int, what: str) -> bytes:
     kind is checked with ``stat`` first, and the file is opened non-blocking and checked again
     (it may have been replaced in between); at most ``max_bytes + 1`` bytes are ever read.
     """
-    too_large = f"is larger than the {_megabytes(max_bytes)} limit for {what}"
+    limit = f"the limit for {what}, {_limit(max_bytes)}"
     try:
         info = os.stat(path)
     except (FileNotFoundError, NotADirectoryError):
@@ -98,7 +101,7 @@ def _read_bytes(path: Path, source: str, max_bytes: int, what: str) -> bytes:
     if (problem := _not_a_file(info.st_mode)) is not None:
         _refuse(source, problem)
     if info.st_size > max_bytes:
-        _refuse(source, f"{too_large} ({_megabytes(info.st_size)})")
+        _refuse(source, f"is {info.st_size:,} bytes, more than {limit}")
     flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0)
     try:
         descriptor = os.open(path, flags)
@@ -112,7 +115,7 @@ def _read_bytes(path: Path, source: str, max_bytes: int, what: str) -> bytes:
         except OSError as error:
             _refuse(source, f"cannot be read ({error.strerror or error})")
     if len(data) > max_bytes:
-        _refuse(source, too_large)
+        _refuse(source, f"is more than {limit}")
     return data
 
 
