@@ -70,7 +70,10 @@ def _fifo(path: Path) -> None:
 _SAMPLE_TEXT = SAMPLE.read_text(encoding="utf-8")
 
 HOSTILE: dict[str, tuple[Callable[[Path], None], str]] = {
-    "too large": (_sparse, "is 50,000,001 bytes, more than the limit for a project file, 50,000,000 bytes (50 MB)"),
+    "too large": (
+        _sparse,
+        "is 50,000,001 bytes, more than the limit for a project file, 50,000,000 bytes (50 MB)",
+    ),
     "deep nesting": (
         _text("[" * 100_000 + "]" * 100_000),
         "is nested more than 100 levels deep (lists and objects within each other)",
