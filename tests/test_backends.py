@@ -20,13 +20,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rockslice_gui.cli import main
-from rockslice_gui.core import cluster
-from rockslice_gui.core.batch import Rows, intersection_rows
-from rockslice_gui.core.block import box_faces
-from rockslice_gui.core.joint import FaceKind, joint_2d, joint_3d
-from rockslice_gui.core.settings import LP_BACKENDS
-from rockslice_gui.core.slicer import SliceSettings, slice_blocks
-from rockslice_gui.core.subdivision import joint_lp
+from rockslice_gui.core.geometry.block import box_faces
+from rockslice_gui.core.geometry.joint import FaceKind, joint_2d, joint_3d
+from rockslice_gui.core.slicing import dask_scheduler
+from rockslice_gui.core.slicing.batch import Rows, intersection_rows
+from rockslice_gui.core.slicing.settings import LP_BACKENDS, SliceSettings
+from rockslice_gui.core.slicing.slicer import slice_blocks
+from rockslice_gui.core.slicing.subdivision import joint_lp
 
 from helpers import fingerprint
 
@@ -140,7 +140,7 @@ def test_bad_backend_or_scheduler_is_one_line_and_exit_2(options, message, capsy
 def test_an_unreachable_scheduler_is_one_line_naming_it_after_the_stated_timeout(monkeypatch, capsys):
     import distributed  # noqa: F401 (the test extras install it: a missing Dask fails here, never skips)
 
-    monkeypatch.setattr(cluster, "CONNECT_TIMEOUT", 0.5)
+    monkeypatch.setattr(dask_scheduler, "CONNECT_TIMEOUT", 0.5)
     assert main(["slice", SAMPLE, "--scheduler", "tcp://127.0.0.1:1"]) == 2
     err = capsys.readouterr().err
     assert err == 'rockslice: --scheduler: "tcp://127.0.0.1:1" no Dask scheduler answered within 0.5 s\n'

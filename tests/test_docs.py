@@ -37,11 +37,11 @@ import pytest
 
 from rockslice_gui import cli
 from rockslice_gui.cli import ProgressLine, main
-from rockslice_gui.core import jsonfile
-from rockslice_gui.core.errors import InputError
-from rockslice_gui.core.progress import Progress
-from rockslice_gui.core.project import load_project
-from rockslice_gui.core.steplog import JointStep, Refusal
+from rockslice_gui.core.files import jsonfile
+from rockslice_gui.core.files.project import load_project
+from rockslice_gui.core.slicing.progress import Progress
+from rockslice_gui.core.slicing.steplog import JointStep, Refusal
+from rockslice_gui.core.validation.errors import InputError
 
 from hostile import HOSTILE, sample
 
