@@ -80,7 +80,7 @@ def code_spans(page: Path) -> list[str]:
 
 
 _NOT_OUTPUT = re.compile(
-    r"""^(rockslice[ -]|bash |xvfb-run |python |pip |benchmarks/|--|\{|"|\.venv/)"""  # commands, JSON
+    r"""^(rockslice[ -]|bash |xvfb-run |python |pip |from |import |benchmarks/|--|\{|"|\.venv/)"""
 )
 
 
@@ -91,7 +91,8 @@ def quoted_output(span: str) -> bool:
 
 
 NOT_OUTPUT = {
-    "normal · x ≤ d",  # a formula
+    "normal · x ≤ d",  # formulas
+    "s < 0",
     "--seed 11 --dim 3",  # the fuzz script's options (benchmarks/, run for minutes)
 }
 
