@@ -9,6 +9,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from rockslice_gui.core.editing.reslicing import reslice
 from rockslice_gui.core.files.project import parse_project, run_project
 from rockslice_gui.core.geometry.block import box_faces
 from rockslice_gui.core.geometry.joint import FaceKind, joint_2d, joint_3d
@@ -207,3 +208,29 @@ def test_sets_start_where_their_first_joint_is_in_the_slicing_order():
 def test_end_at_earlier_sets_is_true_or_false():
     with pytest.raises(InputError, match=r"settings\.end_at_earlier_sets: 1 must be true or false$"):
         parse_project(document_with(CROSSING, end_at_earlier_sets=1), "p")
+
+
+
+def _crossing_sets(b2_centre: list[float]) -> dict[str, Any]:
+    data = document(2, [], sequence="as-listed", mode="non-persistent")
+    data["joints"] = [
+        {"angle": 90, "point": [5, 5], "set": "A"},
+        {"angle": 0, "point": [2.5, 5], "extent": {"length": 4}, "set": "B"},
+        {"angle": 90, "point": b2_centre, "extent": {"length": 4}, "set": "B"},
+    ]
+    return data
+
+
+def test_a_later_sets_joint_is_held_to_the_block_before_its_own_sets_first_joint():
+    # Set A: the persistent line x = 5. Set B: B1, a segment along y = 5 held to the left
+    # compartment (x < 5), cuts it in two; B2, a vertical segment across B1 centred above it. Its
+    # compartment is the block alive just before B's first joint (the left half, whole), so B2
+    # crosses B1, a joint of its own set, and cuts both halves: 5 blocks. Held to the blocks
+    # alive after B1 instead, it would end against B1 and cut only the upper one (4). The window
+    # re-slices an edit of B2 from the run before, whose later blocks exist: it must hold B2 the same.
+    fresh = reslice(parse_project(_crossing_sets([2.5, 5.5]), "genesis"))
+    assert len(fresh.result.final_blocks()) == 5
+    assert crossings(fresh.result) == []  # no joint crosses an older set's
+    before = reslice(parse_project(_crossing_sets([2.5, 2.0]), "genesis"))
+    edited = reslice(parse_project(_crossing_sets([2.5, 5.5]), "genesis"), before)
+    assert edited.kept == 2 and len(edited.result.final_blocks()) == 5
