@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from scipy.optimize import linprog
 
 from rockslice_gui.cli import main
 from rockslice_gui.core.geometry.block import box_faces
@@ -26,6 +27,7 @@ from rockslice_gui.core.slicing import dask_scheduler
 from rockslice_gui.core.slicing.batch import Rows, intersection_rows
 from rockslice_gui.core.slicing.settings import LP_BACKENDS, SliceSettings
 from rockslice_gui.core.slicing.slicer import slice_blocks
+from rockslice_gui.core.slicing.steplog import JointStep
 from rockslice_gui.core.slicing.subdivision import joint_lp
 
 from helpers import fingerprint
@@ -75,6 +77,55 @@ def test_every_backend_gives_the_same_blocks_ids_and_step_log(seed, dimension, o
     expected = fingerprint(results["batched"])
     for backend in ("highs", "scipy"):
         assert fingerprint(results[backend]) == expected, backend
+
+
+def eq7_apart(normals: np.ndarray, offsets: np.ndarray, plane: np.ndarray, offset: float) -> float | None:
+    """Eq. 7 (Eq. 16 with the polygon's edges among the rows; a construction joint is always
+    persistent) solved here, apart from the engine: minimise s over (x, s) subject to
+    a_i . x - s <= d_i and n . x = d; ``None`` if infeasible."""
+    dimension = len(plane)
+    answer = linprog(
+        np.r_[np.zeros(dimension), 1.0],
+        A_ub=np.c_[normals, -np.ones(len(offsets))],
+        b_ub=offsets,
+        A_eq=np.r_[plane, 0.0][None, :],
+        b_eq=[offset],
+        bounds=[(None, None)] * (dimension + 1),
+        method="highs-ipm",
+    )
+    return float(answer.fun) if answer.status == 0 else None
+
+
+@pytest.mark.parametrize("backend", LP_BACKENDS)
+@pytest.mark.parametrize(
+    ("seed", "dimension", "mode"),
+    [(1, 2, "non-persistent"), (2, 3, "non-persistent"), (3, 2, "persistent"), (4, 3, "persistent")],
+)
+def test_every_backends_cuts_are_those_of_eq_7_solved_apart(backend, seed, dimension, mode):
+    joints = _joints(seed, dimension, 9 if dimension == 3 else 14)
+    domain = box_faces(np.zeros(dimension), np.full(dimension, SIZE))
+    result = slice_blocks(domain, joints, SliceSettings(mode=mode, lp_backend=backend))
+    cut, store, checked = result.tolerances.cut, result.blocks.store, 0
+    for step in (s for s in result.steps if isinstance(s, JointStep)):
+        joint = joints[step.joint]
+        cut_here = set(step.cuts.parents.tolist())
+        for block, s in zip(step.solves.blocks.tolist(), step.solves.s.tolist(), strict=True):
+            faces = store.faces(block)
+            normals, offsets = faces.normals, faces.offsets
+            if mode != "persistent" and joint.extent is not None and joint.kind != FaceKind.CONSTRUCTION:
+                normals = np.vstack([normals, joint.extent.edge_normals])
+                offsets = np.r_[offsets, joint.extent.edge_offsets]
+            apart = eq7_apart(normals, offsets, joint.normal, joint.offset)
+            if apart is None:  # the plane misses the block's rows altogether: no cut
+                assert block not in cut_here
+                continue
+            if abs(apart + cut) < 1e-6 * result.tolerances.length:
+                continue  # too near the threshold for a second solver to settle it
+            assert s == pytest.approx(apart, abs=1e-7 * result.tolerances.length)
+            is_boundary = bool(store.boundary[block])
+            assert (block in cut_here) == (apart < -cut and not is_boundary), (step.step, block, s, apart)
+            checked += 1
+    assert checked > 20
 
 
 def test_the_batched_rows_are_the_rows_of_joint_lp():
