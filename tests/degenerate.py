@@ -1,9 +1,10 @@
 """Nearly degenerate slicing cases built on purpose, and the properties every one must keep.
 
-Shared by the property-based suite (``tests/test_degenerate_geometry.py``, hypothesis draws the
-choices) and the fuzz script (``benchmarks/fuzz_geometry.py``, a seeded generator draws them):
-both describe their choices through a ``Chooser``, so one builder serves both and a failing
-case is written out as plain JSON (``Case.to_json``) that replays exactly.
+Shared by the property suite (``tests/test_degenerate_geometry.py``, seeds 0 to 7 of each
+family) and the fuzz script (``benchmarks/fuzz_geometry.py``, seed after seed until time is up):
+both draw their choices through a ``Chooser`` (``RandomChooser``, numpy's seeded generator, so
+a case depends on its seed alone, never on what else a run imported), and a failing case is
+written out as plain JSON (``Case.to_json``) that replays exactly.
 
 A case is a box domain (1 mm to 10 km across, at the origin or up to 1e6 m from it), a few
 ordinary joints, then one or two joints of a *family* placed against the blocks the ordinary
@@ -32,7 +33,6 @@ from dataclasses import asdict, dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
-from hypothesis import strategies as st
 
 from rockslice_gui.core.geometry.block import box_faces
 from rockslice_gui.core.geometry.joint import FaceKind, Joint, segment_extent, square_extent
@@ -48,9 +48,7 @@ __all__ = [
     "FAMILIES",
     "Case",
     "Chooser",
-    "DrawChooser",
     "RandomChooser",
-    "cases",
     "check",
     "check_result",
     "joint_of",
@@ -64,7 +62,7 @@ VOLUME_RTOL = 1e-9
 
 
 class Chooser(Protocol):
-    """Where a builder's choices come from: hypothesis's ``draw`` or a seeded generator."""
+    """Where a builder's choices come from (a seeded generator: ``RandomChooser``)."""
 
     def integer(self, low: int, high: int) -> int:
         """An integer in ``low..high`` (both included)."""
@@ -90,28 +88,6 @@ class RandomChooser:
 
     def choice(self, options: Sequence[Any]) -> Any:
         return options[int(self.rng.integers(len(options)))]
-
-
-class DrawChooser:
-    """Choices drawn by hypothesis (inside ``st.composite``), so that it can shrink them."""
-
-    def __init__(self, draw: st.DrawFn) -> None:
-        self.draw = draw
-
-    def integer(self, low: int, high: int) -> int:
-        return self.draw(st.integers(low, high))
-
-    def uniform(self, low: float, high: float) -> float:
-        return self.draw(st.floats(low, high, allow_nan=False, allow_infinity=False))
-
-    def choice(self, options: Sequence[Any]) -> Any:
-        return options[self.draw(st.integers(0, len(options) - 1))]
-
-
-@st.composite
-def cases(draw: st.DrawFn, family: str | None = None, dimension: int | None = None) -> Case:
-    """Hypothesis strategy: a ``make_case`` case of ``family`` in ``dimension`` (drawn if ``None``)."""
-    return make_case(DrawChooser(draw), family, dimension)
 
 
 @dataclass

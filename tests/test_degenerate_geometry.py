@@ -1,6 +1,6 @@
 """Geometry that stays right when it is nearly degenerate (issue 9).
 
-Hand-countable cases first, then the property-based suite: hypothesis builds each family of
+Hand-countable cases first, then the property suite: seeds 0 to 7 build each family of
 ``degenerate`` on purpose (a joint through a block's vertex or edge, 1e-10..1e-9 rad off a
 face, the same joint twice, on a domain face, slivers 1e-6..1e-10 of the domain thick) in boxes
 1 mm to 10 km across up to 1e6 m from the origin, in 2-D and 3-D and every mode, and
@@ -18,7 +18,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
 
 from rockslice_gui.core.geometry.block import box_faces
 from rockslice_gui.core.geometry.joint import Joint, joint_2d, joint_3d
@@ -27,7 +26,7 @@ from rockslice_gui.core.geometry.tolerance import Tolerances, coordinate_resolut
 from rockslice_gui.core.slicing.settings import SliceSettings
 from rockslice_gui.core.slicing.slicer import slice_blocks
 
-from degenerate import FAMILIES, Case, cases, check
+from degenerate import FAMILIES, Case, RandomChooser, check, make_case
 from helpers import thinnest_radius, volume
 
 MODES = ["persistent", "non-persistent", "min-size"]
@@ -163,14 +162,9 @@ def test_dip_direction_of_a_normal_a_rounding_error_west_of_north_is_below_360()
 
 # ---- properties, on configurations built to be degenerate ---------------------------------------
 
-DEGENERATE = settings(
-    max_examples=8,
-    deadline=None,
-    derandomize=True,  # the same examples on every run: CI is reproducible
-    phases=[Phase.explicit, Phase.generate],  # no shrinking: a failure prints its case as JSON
-    database=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.large_base_example, HealthCheck.data_too_large],
-)
+SEEDS = range(8)
+"""The examples of each family: seeded, so the same on every run whatever else it imported (a
+derandomized hypothesis run's examples were not: it mixes in constants from every loaded module)."""
 
 
 # a 2-D edge is a face: the parallel and domain-face families cover it
@@ -179,12 +173,9 @@ COMBINATIONS = [(f, d) for f in FAMILIES for d in (2, 3) if (f, d) != ("edge", 2
 
 @pytest.mark.parametrize(("family", "dimension"), COMBINATIONS, ids=[f"{f}-{d}d" for f, d in COMBINATIONS])
 def test_nearly_degenerate_joints_keep_every_property(family, dimension):
-    @DEGENERATE
-    @given(case=cases(family, dimension))
-    def run(case: Case) -> None:
-        assert check(case) == [], case.to_json()
-
-    run()
+    for seed in SEEDS:
+        case = make_case(RandomChooser(seed), family, dimension)
+        assert check(case) == [], case.to_json()  # a failure prints its case as JSON
 
 
 REGRESSIONS = sorted((Path(__file__).parent / "data" / "degenerate-cases").glob("*.json"))
