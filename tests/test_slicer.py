@@ -199,7 +199,8 @@ def test_resume_from_step_k_equals_a_fresh_run():
     assert [(b.id, b.parent, b.born, b.faces.offsets.tolist()) for b in resumed.final_blocks()] == [
         (b.id, b.parent, b.born, b.faces.offsets.tolist()) for b in fresh.final_blocks()
     ]
-    assert resumed.lp_solves == pytest.approx(fresh.lp_solves, rel=0.5)
+    assert resumed.lp_solves == fresh.lp_solves  # the kept steps' LPs count as the fresh run's
+    assert [s.lp_solves for s in resumed.steps] == [s.lp_solves for s in fresh.steps]
     assert len(base.final_blocks()) == len(_slice(joints, 2, mode="non-persistent").final_blocks())
 
 
