@@ -143,18 +143,24 @@ def test_the_three_3d_cameras_move_together(open_window, qtbot):
     qtbot.mouseRelease(widget, Qt.MouseButton.LeftButton, pos=centre + QPoint(120, 40))
     positions = [tuple(c.view.plotter.camera.position) for c in columns]
     assert positions[0] == positions[1] == positions[2]
-    qtbot.wait(50)  # the link draws the other two on the next turn of the event loop
-    after = [np.asarray(c.view.plotter.image) for c in columns]
-    for number, (old, new) in enumerate(zip(before, after, strict=True)):
-        assert np.mean(np.any(old != new, axis=-1)) > 0.05, f"view {number + 1} did not turn"
-    assert np.array_equal(after[1], after[2]), "min_size is 0: the last two show the same blocks"
+
+    def all_three_turned() -> None:  # the link draws the other two on a later turn of the event loop
+        after = [np.asarray(c.view.plotter.image) for c in columns]
+        for number, (old, new) in enumerate(zip(before, after, strict=True)):
+            assert np.mean(np.any(old != new, axis=-1)) > 0.05, f"view {number + 1} did not turn"
+        assert np.array_equal(after[1], after[2]), "min_size is 0: the last two show the same blocks"
+
+    qtbot.waitUntil(all_three_turned)
     qtbot.mouseClick(comparison.view_bar.views["plan"], Qt.MouseButton.LeftButton)
-    qtbot.wait(50)
-    plan = [c.view.plotter.camera.position for c in columns]
-    assert plan[0] == plan[2] != positions[0]
-    assert np.array_equal(
-        np.asarray(columns[1].view.plotter.image), np.asarray(columns[2].view.plotter.image)
-    )
+
+    def all_three_in_plan() -> None:
+        plan = [c.view.plotter.camera.position for c in columns]
+        assert plan[0] == plan[2] != positions[0]
+        assert np.array_equal(
+            np.asarray(columns[1].view.plotter.image), np.asarray(columns[2].view.plotter.image)
+        )
+
+    qtbot.waitUntil(all_three_in_plan)
 
 
 def test_closing_the_comparison_stops_its_threads_and_releases_its_views(open_window, qtbot):

@@ -169,13 +169,16 @@ def test_stepping_500_times_a_second_leaves_everything_in_step(open_window, qtbo
             qtbot.wait(1)  # the event loop turns, as it does between a clicker's presses
     asked = session.step
     player.finish_transition()
-    qtbot.wait(50)
-    frame = window.block_view.frame
-    assert frame.moment.step == session.step == asked == window.step_bar.timeline.value()
-    assert frame.moment.ids.tolist() == [b.id for b in session.result.alive_after(session.step)]
-    assert window.step_bar.caption.text().startswith(f"Step {session.step} /")
-    shown = window.block_view.blocks_mesh
-    assert set(shown.cell_data["block"].tolist()) <= set(frame.moment.ids.tolist())  # the picture too
+
+    def on_the_step_asked_for() -> None:  # the last picture is drawn on a later turn of the event loop
+        frame = window.block_view.frame
+        assert frame.moment.step == session.step == asked == window.step_bar.timeline.value()
+        assert frame.moment.ids.tolist() == [b.id for b in session.result.alive_after(session.step)]
+        assert window.step_bar.caption.text().startswith(f"Step {session.step} /")
+        shown = window.block_view.blocks_mesh
+        assert set(shown.cell_data["block"].tolist()) <= set(frame.moment.ids.tolist())  # the picture too
+
+    qtbot.waitUntil(on_the_step_asked_for)
 
 
 def test_a_continuous_pole_drag_ends_with_views_tables_and_blocks_in_step(open_window, qtbot):
