@@ -38,7 +38,7 @@ import pytest
 from rockslice_gui import cli
 from rockslice_gui.cli import ProgressLine, main
 from rockslice_gui.core.files import jsonfile
-from rockslice_gui.core.files.project import load_project
+from rockslice_gui.core.files.project import load_project, run_project
 from rockslice_gui.core.slicing.progress import Progress
 from rockslice_gui.core.slicing.steplog import JointStep, Refusal
 from rockslice_gui.core.validation.errors import InputError
@@ -458,3 +458,45 @@ def test_the_project_file_example_of_files_md_is_a_valid_project(tmp_path):
     path = tmp_path / "example.rockslice.json"
     path.write_text(json.dumps(shown), encoding="utf-8")
     assert load_project(path).dimension == 3
+
+
+# --- the README's table of samples --------------------------------------------------------------
+
+_SAMPLE_ROW = re.compile(r"^\| `([\w-]+)` \| .* \| (.+) \|$", re.M)
+_MODES = ("persistent", "non-persistent", "min-size")
+
+
+def sample_counts() -> list[tuple[str, str, str]]:
+    """``(sample, mode, what the table says)`` for every sample and mode of the README's table."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    rows = []
+    for name, cell in _SAMPLE_ROW.findall(text):
+        rows += [(name, mode, said.strip()) for mode, said in zip(_MODES, cell.split(" / "), strict=True)]
+    return rows
+
+
+def test_the_samples_table_has_every_sample_in_every_mode():
+    names = sorted({name for name, _, _ in sample_counts()})
+    assert names == sorted(p.name.removesuffix(".rockslice.json") for p in (ROOT / "samples").glob("*.json"))
+
+
+@pytest.mark.parametrize(
+    ("name", "mode", "said"), sample_counts(), ids=[f"{n}-{m}" for n, m, _ in sample_counts()]
+)
+def test_the_samples_table_gives_the_block_counts_the_program_gives(name, mode, said):
+    if said == "–":
+        return  # no count is claimed
+    project = load_project(ROOT / "samples" / f"{name}.rockslice.json")
+    overrides: dict[str, Any] = {"mode": mode}
+    if said == "stops at `max_blocks`":  # tens of millions of blocks: it stops at 3,000 as at 100,000
+        result = run_project(project, overrides | {"max_blocks": 3000})
+        assert result.stopped and len(result.final_blocks()) == 3000
+        return
+    count = re.fullmatch(r"(\d+)(?: with `--min-size ([\d.]+)`| \(`min_size` (0): refuses nothing\))?", said)
+    assert count, f"README.md's samples table: {name}, {mode}: {said!r} is not a block count"
+    if count.group(2):
+        overrides["min_size"] = float(count.group(2))
+    result = run_project(project, overrides)
+    if count.group(3):
+        assert result.settings.min_size == 0
+    assert len(result.final_blocks()) == int(count.group(1)), f"README.md's samples table: {name}, {mode}"
