@@ -156,7 +156,7 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
         type=int,
         default=1,
         help="slice independent blocks in N processes (the same blocks; faster on large runs; the"
-        " progress line stops while the other processes slice)",
+        " progress line counts only what this process slices)",
     )
     parser.add_argument(
         "--scheduler",
