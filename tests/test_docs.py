@@ -402,7 +402,7 @@ def test_every_checked_message_is_still_quoted():
     assert sorted(set(QUOTES) - quoted) == []
 
 
-@pytest.mark.parametrize("quote", list(QUOTES))
+@pytest.mark.parametrize("quote", list(QUOTES), ids=[" ".join(q.split())[:80] for q in QUOTES])
 def test_each_quoted_message_is_what_the_program_prints(quote, scratch, capsys, monkeypatch):
     printed = QUOTES[quote].printed(scratch, capsys, monkeypatch)
     assert re.search(_line_pattern(quote), printed), diff(quote, printed)
