@@ -290,6 +290,7 @@ BELOW_MIN_SIZE = "; 13 blocks below min_size 15, made by construction joints (th
 QUOTES: dict[str, Any] = {
     # the summary line and the exit-status messages (README, command-line.md)
     BELOW_MIN_SIZE: Cli("rockslice slice samples/vajont-2d.rockslice.json --mode min-size"),
+    BELOW_MIN_SIZE[2:]: Cli("rockslice slice samples/vajont-2d.rockslice.json --mode min-size"),
     "; stopped at 3000 blocks (settings.max_blocks) during joint step 42 of 1036; raise settings.max_blocks"
     " to slice further": Cli("rockslice slice t3.rockslice.json", _table3_stopping_at_3000),
     "; 7 slivers (inscribed diameter below 0.00286, 0.0001 of the domain's diagonal; min-size mode,"
