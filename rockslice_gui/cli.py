@@ -41,7 +41,7 @@ from .core.files.statistics import (
     thin_blocks,
 )
 from .core.rockmass.generation import generation_seed
-from .core.slicing.dask_scheduler import parse_scheduler
+from .core.slicing.dask_scheduler import SchedulerUnreachable, parse_scheduler
 from .core.slicing.progress import UNWATCHED, Progress, SliceMonitor
 from .core.slicing.result import SliceResult
 from .core.slicing.settings import DEFAULT_LP_BACKEND, LP_BACKENDS, MODES
@@ -156,7 +156,7 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
         type=int,
         default=1,
         help="slice independent blocks in N processes (the same blocks; faster on large runs; the"
-        " progress line stops while the other processes slice)",
+        " progress line counts only what this process slices)",
     )
     parser.add_argument(
         "--scheduler",
@@ -265,6 +265,8 @@ def _run_slice(args: argparse.Namespace) -> int:
     monitor = UNWATCHED if progress is None else SliceMonitor(progress)
     try:
         result = run_project(project, workers=args.workers, monitor=monitor, scheduler=args.scheduler)
+    except SchedulerUnreachable as error:
+        raise InputError("", "--scheduler", error.address, error.reason) from None
     finally:
         if progress is not None:
             progress.close()
