@@ -1,0 +1,18 @@
+"""Which blocks can fall out: key blocks and their factor of safety (Goodman & Shi 1985).
+
+After slicing, excavation and clustering (sections 2 and 3.4 of the paper), every question asked
+here is, like the slicer's, a small problem over a block's faces:
+
+* ``pieces``: the finished blocks as the analysis sees them — faces, face polygons, volume, the
+  body (a cluster moves as one) and whether the block is a fixed boundary block;
+* ``contacts``: which faces touch another alive block (the overlap area of the two coincident
+  face polygons) and which are free (facing an excavated zone, a construction free surface or
+  a domain face named in ``settings.free_faces``);
+* ``removability``: Goodman & Shi's removability LP, ``n_i . d <= 0`` for every contact;
+* ``modes``: the limit-equilibrium modes under gravity (falling, sliding on one face, sliding on
+  two faces; Londe, Hoek & Bray, Wyllie & Mah) and the factor of safety;
+* ``analysis``: all of it for a slicing result, block by block, with Goodman & Shi's classes.
+
+The room imports only ``core.validation``, ``core.geometry``, ``core.lp`` and ``core.slicing``;
+``core.rockmass`` and ``core.files`` sit above it.
+"""

@@ -1,0 +1,208 @@
+"""Block by block: contacts, removability, the mode under gravity, FS and Goodman & Shi's class.
+
+The classes (Goodman & Shi 1985, ch. 8):
+
+* ``non-removable``: no translation leaves every contact (``removability``), or a fixed
+  boundary block, or a body with no free face at all — every face of a closed body in contact,
+  whose area-weighted normals sum to zero, so they leave no ``d`` with every ``n_i . d <= 0``
+  (no LP is needed for it);
+* ``safe-removable``: removable, but gravity admits no mode (a block on a horizontal floor);
+* ``potential-key-block``: a mode exists and ``FS >= 1``;
+* ``key-block``: a mode exists and ``FS < 1`` (a falling block, FS 0, among them).
+
+Units: lengths in m, unit weight in kN/m³ (``DEFAULT_UNIT_WEIGHT``), cohesion in kPa, forces in
+kN; in 2-D everything is per metre of width (areas are lengths x 1 m, weights kN/m).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..result import SliceResult
+from .contacts import Contact, FaceCover, find_contacts
+from .modes import Mode, Plane, failure_mode
+from .pieces import Piece, domain_face_normals, gravity_of, pieces_of
+from .removability import RemovabilityLP
+
+__all__ = [
+    "CLASSES",
+    "DEFAULT_UNIT_WEIGHT",
+    "BodyStability",
+    "StabilityResult",
+    "analyse_pieces",
+    "analyse_result",
+    "contact_planes",
+]
+
+CLASSES = ("non-removable", "safe-removable", "potential-key-block", "key-block")
+DEFAULT_UNIT_WEIGHT = 26.0
+"""kN/m³: a typical rock (2,650 kg/m³ x 9.81 m/s²)."""
+
+_SAME_PLANE = 1.0 - 1e-9
+
+
+@dataclass(frozen=True)
+class BodyStability:
+    """What the analysis found for one body (a block, or the blocks of one cluster)."""
+
+    body: int
+    members: tuple[int, ...]
+    fixed: bool
+    exposed: bool
+    removable: bool
+    stability_class: str
+    direction: np.ndarray | None
+    planes: tuple[Plane, ...]
+    mode: Mode | None
+    volume: float
+    weight: float
+
+    @property
+    def factor_of_safety(self) -> float | None:
+        return None if self.mode is None else self.mode.factor_of_safety
+
+
+@dataclass(frozen=True)
+class StabilityResult:
+    """The analysis of one rock mass: its pieces, contacts and face covers, and every body."""
+
+    dimension: int
+    unit_weight: float
+    gravity: np.ndarray
+    pieces: tuple[Piece, ...]
+    contacts: tuple[Contact, ...]
+    cover: dict[tuple[int, int], FaceCover]
+    bodies: dict[int, BodyStability]
+    lp_solves: int
+    seconds: float
+
+    def body_of(self, piece: int) -> BodyStability:
+        """The body the piece (block id) moves with."""
+        return self.bodies[self._body_by_piece[piece]]
+
+    @property
+    def _body_by_piece(self) -> dict[int, int]:
+        return {piece.id: piece.body for piece in self.pieces}
+
+    def count(self, stability_class: str) -> int:
+        """How many blocks (pieces) are of the class: a cluster's members all share its class."""
+        by_piece = self._body_by_piece
+        return sum(1 for p in self.pieces if self.bodies[by_piece[p.id]].stability_class == stability_class)
+
+
+def contact_planes(pieces: dict[int, Piece], contacts: Sequence[Contact]) -> tuple[Plane, ...]:
+    """A body's contacts grouped by plane (one outward normal), in order of first appearance."""
+    groups: list[list[Contact]] = []
+    normals: list[np.ndarray] = []
+    for contact in contacts:
+        normal = pieces[contact.piece].faces.normals[contact.face]
+        for k, known in enumerate(normals):
+            if known @ normal > _SAME_PLANE:
+                groups[k].append(contact)
+                break
+        else:
+            normals.append(normal)
+            groups.append([contact])
+    planes = []
+    for normal, group in zip(normals, groups, strict=True):
+        area = sum(c.area for c in group)
+        faces = [pieces[c.piece].faces for c in group]
+        tangents = [np.tan(np.radians(f.friction[c.face])) for f, c in zip(faces, group, strict=True)]
+        planes.append(
+            Plane(
+                normal=np.asarray(normal, dtype=float),
+                area=float(area),
+                cohesion_force=float(sum(f.cohesion[c.face] * c.area for f, c in zip(faces, group, strict=True))),
+                tan_friction=float(sum(t * c.area for t, c in zip(tangents, group, strict=True)) / area),
+                faces=tuple(dict.fromkeys((c.piece, c.face) for c in group)),
+            )
+        )
+    return tuple(planes)
+
+
+def _classify(mode: Mode | None, removable: bool) -> str:
+    if not removable:
+        return "non-removable"
+    if mode is None:
+        return "safe-removable"
+    return "key-block" if mode.factor_of_safety < 1.0 else "potential-key-block"
+
+
+def analyse_pieces(
+    pieces: Sequence[Piece],
+    gravity: np.ndarray,
+    unit_weight: float = DEFAULT_UNIT_WEIGHT,
+    tolerance: float = 1e-9,
+) -> StabilityResult:
+    """Contacts, removability, mode and class of every body of ``pieces`` under ``gravity``
+    (a unit vector); ``tolerance`` is the length below which two faces' planes coincide."""
+    started = time.perf_counter()
+    gravity = np.asarray(gravity, dtype=float)
+    contacts, cover = find_contacts(pieces, tolerance)
+    by_id = {piece.id: piece for piece in pieces}
+    members: dict[int, list[int]] = defaultdict(list)
+    for piece in pieces:
+        members[piece.body].append(piece.id)
+    body_contacts: dict[int, list[Contact]] = defaultdict(list)
+    for contact in contacts:
+        body_contacts[by_id[contact.piece].body].append(contact)
+    free_pieces = {piece for (piece, _), face in cover.items() if face.free_area > 0.0}
+    lp = RemovabilityLP()
+    bodies = {}
+    for body, ids in members.items():
+        fixed = any(by_id[i].fixed for i in ids)
+        exposed = any(i in free_pieces for i in ids)
+        planes = contact_planes(by_id, body_contacts[body])
+        volume = sum(by_id[i].volume for i in ids)
+        direction, mode = None, None
+        if exposed and not fixed:
+            direction = lp.direction(np.array([plane.normal for plane in planes]), gravity)
+        removable = direction is not None
+        if removable:
+            mode = failure_mode(list(planes), unit_weight * volume, gravity)
+            if mode is not None:
+                direction = mode.direction
+        bodies[body] = BodyStability(
+            body=body,
+            members=tuple(ids),
+            fixed=fixed,
+            exposed=exposed,
+            removable=removable,
+            stability_class=_classify(mode, removable),
+            direction=direction,
+            planes=planes,
+            mode=mode,
+            volume=float(volume),
+            weight=float(unit_weight * volume),
+        )
+    return StabilityResult(
+        dimension=gravity.shape[0],
+        unit_weight=float(unit_weight),
+        gravity=gravity,
+        pieces=tuple(pieces),
+        contacts=tuple(contacts),
+        cover=cover,
+        bodies=bodies,
+        lp_solves=lp.solves,
+        seconds=time.perf_counter() - started,
+    )
+
+
+def analyse_result(
+    result: SliceResult,
+    free_faces: tuple[str, ...] = (),
+    unit_weight: float = DEFAULT_UNIT_WEIGHT,
+    pieces: Sequence[Piece] | None = None,
+) -> StabilityResult:
+    """The stability of a slicing result's final blocks, the named domain faces free
+    (``pieces`` if they are already built from it)."""
+    started = time.perf_counter()
+    if pieces is None:
+        pieces = pieces_of(result, domain_face_normals(result.dimension, free_faces))
+    analysis = analyse_pieces(pieces, gravity_of(result.dimension), unit_weight, result.tolerances.vertex)
+    return StabilityResult(**{**analysis.__dict__, "seconds": time.perf_counter() - started})
