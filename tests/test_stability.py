@@ -10,10 +10,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
 
-from rockslice_gui.core.block import Faces, box_faces
-from rockslice_gui.core.orientation import normal_from_dip
-from rockslice_gui.core.project import parse_project, run_project
-from rockslice_gui.core.slicer import slice_blocks
+from rockslice_gui.core.files.project import parse_project, run_project
+from rockslice_gui.core.geometry.block import Faces, box_faces
+from rockslice_gui.core.geometry.orientation import normal_from_dip
+from rockslice_gui.core.slicing.slicer import slice_blocks
 from rockslice_gui.core.stability.analysis import analyse_pieces, analyse_result
 from rockslice_gui.core.stability.pieces import domain_face_normals, gravity_of, pieces_of
 
@@ -90,7 +90,10 @@ def test_planar_slide_rock_below_the_bedding_is_locked_though_it_faces_the_slope
 
 def test_cohesion_counts_over_the_contact_area():
     """Doubling c adds c A / (W sin psi) to FS: the contact's area is the bedding's length."""
-    stronger = {**PLANAR, "joints": [{**PLANAR["joints"][0], "cohesion": 2 * COHESION}, *PLANAR["joints"][1:]]}
+    stronger = {
+        **PLANAR,
+        "joints": [{**PLANAR["joints"][0], "cohesion": 2 * COHESION}, *PLANAR["joints"][1:]],
+    }
     point = SLIDE_CORNERS.mean(axis=0)
     weak = _body_at(_analyse(PLANAR, ("top",))[1], point).mode.factor_of_safety
     strong = _body_at(_analyse(stronger, ("top",))[1], point).mode.factor_of_safety
@@ -117,8 +120,14 @@ def _wedge_document(dips=(50, 50), directions=(150, 210)):
         [
             {
                 "vertices": [
-                    [0, 0, 0], [_FACE_TOP, 0, 0], [0, 40, 0], [_FACE_TOP, 40, 0],
-                    [0, 0, 20], [_FACE_BOTTOM, 0, 20], [0, 40, 20], [_FACE_BOTTOM, 40, 20],
+                    [0, 0, 0],
+                    [_FACE_TOP, 0, 0],
+                    [0, 40, 0],
+                    [_FACE_TOP, 40, 0],
+                    [0, 0, 20],
+                    [_FACE_BOTTOM, 0, 20],
+                    [0, 40, 20],
+                    [_FACE_BOTTOM, 40, 20],
                 ]
             }
         ],

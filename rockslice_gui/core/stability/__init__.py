@@ -8,10 +8,10 @@ here is, like the slicer's, a small problem over a block's faces:
 * ``contacts``: which faces touch another alive block (the overlap area of the two coincident
   face polygons) and which are free (facing an excavated zone, a construction free surface or
   a domain face named in ``settings.free_faces``);
-* ``removability``: Goodman & Shi's removability LP, ``n_i . d <= 0`` for every contact;
 * ``modes``: the limit-equilibrium modes under gravity (falling, sliding on one face, sliding on
   two faces; Londe, Hoek & Bray, Wyllie & Mah) and the factor of safety;
-* ``analysis``: all of it for a slicing result, block by block, with Goodman & Shi's classes.
+* ``analysis``: all of it for a slicing result, block by block — removability by the LP layer's
+  ``core.lp.removability`` (``n_i . d <= 0`` for every contact) — with Goodman & Shi's classes.
 
 The room imports only ``core.validation``, ``core.geometry``, ``core.lp`` and ``core.slicing``;
 ``core.rockmass`` and ``core.files`` sit above it.

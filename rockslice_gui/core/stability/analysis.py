@@ -23,11 +23,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..result import SliceResult
+from ..lp.removability import RemovabilityLP
+from ..slicing.result import SliceResult
 from .contacts import Contact, FaceCover, find_contacts
 from .modes import Mode, Plane, failure_mode
 from .pieces import Piece, domain_face_normals, gravity_of, pieces_of
-from .removability import RemovabilityLP
 
 __all__ = [
     "CLASSES",
@@ -117,7 +117,9 @@ def contact_planes(pieces: dict[int, Piece], contacts: Sequence[Contact]) -> tup
             Plane(
                 normal=np.asarray(normal, dtype=float),
                 area=float(area),
-                cohesion_force=float(sum(f.cohesion[c.face] * c.area for f, c in zip(faces, group, strict=True))),
+                cohesion_force=float(
+                    sum(f.cohesion[c.face] * c.area for f, c in zip(faces, group, strict=True))
+                ),
                 tan_friction=float(sum(t * c.area for t, c in zip(tangents, group, strict=True)) / area),
                 faces=tuple(dict.fromkeys((c.piece, c.face) for c in group)),
             )

@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..clipping import clip_shape, shape_measure
-from ..joint import FaceKind
+from ..geometry.clipping import clip_shape, shape_measure
+from ..geometry.joint import FaceKind
 from .pieces import Piece
 
 __all__ = ["Contact", "FaceCover", "find_contacts"]
@@ -91,7 +91,8 @@ def _pairs_on_joint(
     opposite = normals[plus] @ normals[minus].T < -_OPPOSITE
     coincident = np.abs(offsets[plus][:, None] + offsets[minus][None, :]) <= tolerance
     boxes = np.all(
-        (lows[plus][:, None, :] <= highs[minus][None, :, :]) & (lows[minus][None, :, :] <= highs[plus][:, None, :]),
+        (lows[plus][:, None, :] <= highs[minus][None, :, :])
+        & (lows[minus][None, :, :] <= highs[plus][:, None, :]),
         axis=2,
     )
     rows, columns = np.nonzero(opposite & coincident & boxes)

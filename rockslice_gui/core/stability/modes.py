@@ -66,7 +66,9 @@ class Mode:
     factor_of_safety: float
 
 
-def _mode(name: str, direction: np.ndarray, planes: list[Plane], weight: float, gravity: np.ndarray) -> Mode | None:
+def _mode(
+    name: str, direction: np.ndarray, planes: list[Plane], weight: float, gravity: np.ndarray
+) -> Mode | None:
     """The mode along ``direction`` if it is admissible and in equilibrium across it, else None."""
     normals = np.array([plane.normal for plane in planes]).reshape(-1, gravity.shape[0])
     along = normals @ direction

@@ -20,12 +20,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..block import Faces
-from ..geometry import BlockGeometry, geometry_of
-from ..joint import FaceKind
-from ..result import SliceResult
+from ..geometry.block import Faces
+from ..geometry.joint import FaceKind
+from ..geometry.vertices import BlockGeometry, geometry_of
+from ..slicing.result import SliceResult
 
-__all__ = ["DOMAIN_FACES", "Piece", "domain_face_normals", "gravity_of", "pieces_of", "piece_from_geometry"]
+__all__ = ["DOMAIN_FACES", "Piece", "domain_face_normals", "gravity_of", "piece_from_geometry", "pieces_of"]
 
 DOMAIN_FACES = {
     3: {

@@ -19,7 +19,7 @@ from __future__ import annotations
 import highspy
 import numpy as np
 
-from ..lp import _quiet_highs
+from .highs import _quiet_highs
 
 __all__ = ["REMOVABLE_MARGIN", "RemovabilityLP"]
 
@@ -70,4 +70,3 @@ class RemovabilityLP:
         if not optimal or -self._highs.getInfo().objective_function_value <= REMOVABLE_MARGIN:
             return None
         return np.asarray(self._highs.getSolution().col_value, dtype=float)
-
