@@ -8,6 +8,10 @@ rewritten in place, when standard error is a terminal (``--quiet`` silences it).
 ``rockslice generate PROJECT [--out JOINTS.json]`` writes every joint of a project in slicing
 order (a ``rockslice-joints`` document) and prints a summary line and the joint statistics;
 ``rockslice stats BLOCKS.json`` prints the statistics of a blocks file.
+``rockslice stability PROJECT [--out STABILITY.json]`` slices a project and finds which blocks can
+fall out (``core.stability``: contacts, removability, the mode under gravity and its factor of
+safety), printing ``P: 59 blocks, 12 exposed, 4 removable, 2 key blocks (FS < 1), key-block
+volume 3.2 m³, 0.41 s``.
 
 Exit status: 0 success; 2 bad input (a file, a field, an option value) with one line
 ``rockslice: <problem>`` on stderr, like argparse's own usage errors; 1 an output that cannot be
@@ -33,6 +37,7 @@ from .core.files.blocksfile import blocks_document, final_geometries, write_bloc
 from .core.files.jointsfile import joints_document
 from .core.files.jsonfile import read_json, write_json_atomic
 from .core.files.project import check_setting, load_project, run_project, with_settings
+from .core.files.stabilityfile import stability_document, write_stability
 from .core.files.statistics import (
     block_statistics,
     format_statistics,
@@ -45,10 +50,11 @@ from .core.slicing.dask_scheduler import parse_scheduler
 from .core.slicing.progress import UNWATCHED, Progress, SliceMonitor
 from .core.slicing.result import SliceResult
 from .core.slicing.settings import DEFAULT_LP_BACKEND, LP_BACKENDS, MODES
+from .core.stability.analysis import StabilityResult, analyse_result
 from .core.validation.errors import InputError
 from .core.validation.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_VALUES
 
-__all__ = ["build_parser", "main", "summary_line"]
+__all__ = ["build_parser", "main", "stability_line", "summary_line"]
 
 PROGRAM = "rockslice"
 _VTK_SUFFIXES = (".vtu", ".vtm")
@@ -340,6 +346,67 @@ def _run_stats(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- rockslice stability ------------------------------------------------------------------------
+
+
+def _add_stability_parser(commands: argparse._SubParsersAction) -> None:
+    parser = commands.add_parser(
+        "stability",
+        help="find the key blocks of a project and their factors of safety",
+        description="Slice a project, then find for every block its contacts, whether it can be "
+        "removed (Goodman & Shi), its failure mode under gravity and its factor of safety; print one "
+        "summary line. Units: m, kN/m³, kPa; 2-D per metre of width.",
+    )
+    parser.add_argument("project", metavar="PROJECT", help="a *.rockslice.json project file")
+    parser.add_argument("--mode", metavar="M", help=f"slicing mode: {', '.join(MODES)}")
+    parser.add_argument(
+        "--min-size",
+        metavar="D",
+        type=number,
+        help="minimum inscribed diameter of a block: implies --mode min-size",
+    )
+    parser.add_argument(
+        "--unit-weight",
+        metavar="G",
+        type=number,
+        help="unit weight of the rock in kN/m³ (default: the project's settings.unit_weight, else 26)",
+    )
+    parser.add_argument("--out", metavar="STABILITY.json", help="write every block's analysis here")
+    parser.set_defaults(
+        run=_run_stability, max_aspect=None, no_bounding_spheres=False, seed=None, lp_backend=None
+    )
+
+
+def stability_line(source: str, analysis: StabilityResult) -> str:
+    """The one line ``rockslice stability`` prints."""
+    summary = analysis.summary()
+    unit = "m³" if analysis.dimension == 3 else "m² (per metre)"
+    return (
+        f"{source}: {summary['blocks']:,} blocks, {summary['exposed']:,} exposed, "
+        f"{summary['removable']:,} removable, {summary['key_block']:,} key "
+        f"{'block' if summary['key_block'] == 1 else 'blocks'} (FS < 1), "
+        f"key-block volume {summary['key_block_volume']:.3g} {unit}, {summary['seconds']:.2f} s"
+    )
+
+
+def _run_stability(args: argparse.Namespace) -> int:
+    overrides = _slice_overrides(args)
+    if args.unit_weight is not None:
+        overrides["unit_weight"] = check_setting("unit_weight", args.unit_weight, path="--unit-weight")
+    out = _output_path("--out", args.out)
+    project = load_project(args.project)
+    if overrides:
+        project = with_settings(project, overrides)
+    result = run_project(project)
+    analysis = analyse_result(result, project.free_faces, project.unit_weight)
+    if out:
+        _write(out, write_stability, stability_document(analysis, result, project.free_faces))
+    print(stability_line(project.source, analysis))
+    for warning in result.warnings:
+        print(f"{PROGRAM}: warning: {warning}", file=sys.stderr)
+    return 0
+
+
 # --- the program --------------------------------------------------------------------------------
 
 
@@ -354,6 +421,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_slice_parser(commands)
     _add_generate_parser(commands)
     _add_stats_parser(commands)
+    _add_stability_parser(commands)
     return parser
 
 

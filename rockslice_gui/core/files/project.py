@@ -32,6 +32,7 @@ from ..rockmass.generation import generate_joints
 from ..rockmass.jointfields import (
     NON_NEGATIVE,
     POLYGON_SIDES,
+    POSITIVE,
     build_joint,
     face_properties,
     length,
@@ -45,6 +46,8 @@ from ..slicing.result import SliceResult
 from ..slicing.sequence import SEQUENCES, order_joints
 from ..slicing.settings import LP_BACKENDS, MODES, REDUNDANCY, SliceSettings
 from ..slicing.slicer import slice_blocks
+from ..stability.analysis import DEFAULT_UNIT_WEIGHT
+from ..stability.pieces import DOMAIN_FACES
 from ..validation.limits import MAX_BLOCKS_CEILING, MAX_EXCAVATIONS, MAX_JOINTS_CEILING, MAX_ZONE_VERTICES
 from ..validation.validate import Field, Interval
 from .fileheader import check_header
@@ -102,9 +105,12 @@ _SETTING_READERS = {
     "max_blocks": lambda f: f.integer(Interval(1.0, MAX_BLOCKS_CEILING)),
     "max_joints": lambda f: f.integer(Interval(1.0, MAX_JOINTS_CEILING)),
     "lp_backend": lambda f: f.choice(LP_BACKENDS),
+    "free_faces": lambda f: _free_faces(f),
+    "unit_weight": lambda f: f.number(POSITIVE),
 }
 SETTING_NAMES = tuple(_SETTING_READERS)
-_PROJECT_SETTINGS = ("sequence", "end_at_earlier_sets", "seed", "max_joints")
+_PROJECT_SETTINGS = ("sequence", "end_at_earlier_sets", "seed", "max_joints", "free_faces", "unit_weight")
+_FACE_NAMES = tuple(dict.fromkeys(name for names in DOMAIN_FACES.values() for name in names))
 
 
 @dataclass(frozen=True, eq=False)
@@ -139,6 +145,8 @@ class Project:
     raw: dict
     source: str = ""
     set_labels: dict[int, int | str] = field(default_factory=dict)
+    free_faces: tuple[str, ...] = ()
+    unit_weight: float = DEFAULT_UNIT_WEIGHT
 
     @property
     def generated_joints(self) -> list[Joint]:
@@ -156,6 +164,23 @@ def check_setting(name: str, value: Any, *, source: str = "", path: str | None =
     if name not in _SETTING_READERS:
         field.fail("is not a known setting", show_value=False)
     return _SETTING_READERS[name](field)
+
+
+def _free_faces(field: Field) -> tuple[str, ...]:
+    """The domain faces free for the stability analysis: a list of distinct face names."""
+    names = tuple(item.choice(_FACE_NAMES) for item in field.items(maximum=len(_FACE_NAMES), what="faces"))
+    if len(set(names)) < len(names):
+        field.fail("names a face twice")
+    return names
+
+
+def _check_free_faces(field: Field, dimension: int, names: tuple[str, ...]) -> None:
+    """Every free face is a face of a ``dimension``-D domain (``north`` is not one in 2-D)."""
+    for item, name in zip(field.items(), names, strict=True):
+        if name not in DOMAIN_FACES[dimension]:
+            item.fail(
+                f"is not a face of a {dimension}-D domain; expected one of {', '.join(DOMAIN_FACES[dimension])}"
+            )
 
 
 def _box(field: Field, dimension: int) -> tuple[np.ndarray, np.ndarray]:
@@ -324,6 +349,8 @@ def parse_project(data: Any, source: str) -> Project:
     dimension = root.child("dimension").choice((2, 3))
     lower, upper = _box(root.child("domain"), dimension)
     given = _settings(root.child("settings"))
+    if "free_faces" in given:
+        _check_free_faces(root.child("settings").child("free_faces"), dimension, given["free_faces"])
     max_joints = given.get("max_joints", DEFAULT_MAX_JOINTS)
     joints_field = root.child("joints")
     explicit_count = _explicit_count(joints_field, max_joints)
@@ -351,6 +378,8 @@ def parse_project(data: Any, source: str) -> Project:
         raw=copy.deepcopy(data),
         source=source,
         set_labels={**explicit_labels, **dict(enumerate(set_names))},
+        free_faces=given.get("free_faces", ()),
+        unit_weight=given.get("unit_weight", DEFAULT_UNIT_WEIGHT),
     )
 
 

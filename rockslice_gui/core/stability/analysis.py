@@ -20,6 +20,7 @@ import time
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -85,7 +86,7 @@ class StabilityResult:
         """The body the piece (block id) moves with."""
         return self.bodies[self._body_by_piece[piece]]
 
-    @property
+    @cached_property
     def _body_by_piece(self) -> dict[int, int]:
         return {piece.id: piece.body for piece in self.pieces}
 
@@ -93,6 +94,22 @@ class StabilityResult:
         """How many blocks (pieces) are of the class: a cluster's members all share its class."""
         by_piece = self._body_by_piece
         return sum(1 for p in self.pieces if self.bodies[by_piece[p.id]].stability_class == stability_class)
+
+    def summary(self) -> dict[str, float | int]:
+        """The counts of ``rockslice stability``'s line, block by block (a cluster's members each
+        count, as in ``rockslice slice``), and the key blocks' volume (m³; m² in 2-D)."""
+        by_piece = self._body_by_piece
+        bodies = [self.bodies[by_piece[p.id]] for p in self.pieces]
+        key = [p for p, body in zip(self.pieces, bodies, strict=True) if body.stability_class == "key-block"]
+        return {
+            "blocks": len(self.pieces),
+            "exposed": sum(body.exposed for body in bodies),
+            "removable": sum(body.removable for body in bodies),
+            **{name.replace("-", "_"): self.count(name) for name in CLASSES},
+            "key_block_volume": float(sum(p.volume for p in key)),
+            "lp_solves": self.lp_solves,
+            "seconds": self.seconds,
+        }
 
 
 def contact_planes(pieces: dict[int, Piece], contacts: Sequence[Contact]) -> tuple[Plane, ...]:

@@ -3,9 +3,9 @@
 Two blocks touch where a face of one and a face of the other lie on the same plane with
 opposite outward normals (``n_a = -n_b``, ``d_a = -d_b``): in a sliced rock mass that is the two
 sides of one joint, so faces are matched joint by joint. The contact's area is the overlap of
-the two face polygons in that plane: face ``a``'s polygon clipped to the half-spaces of block
-``b``'s other faces (Sutherland–Hodgman; in 2-D, face ``a``'s segment clipped by Liang–Barsky),
-since ``b``'s face is exactly the part of the plane inside ``b``'s other faces.
+the two face polygons in that plane: both are written in one orthonormal frame of the joint's
+plane and the first is clipped by the edges of the second (Sutherland–Hodgman, two convex
+polygons); in 2-D a face is a segment and the overlap the intersection of two intervals.
 
 What of a face no alive block covers is *free*: it faced a block that was excavated (section 3.4:
 the free surface outlined by construction joints, or an opening) — the face's measure less
@@ -13,8 +13,10 @@ its contacts' areas. A domain face is free when listed (``Piece.free``), else it
 with the rock beyond the model (``neighbour`` ``None``). Faces of one body (a cluster) cover
 each other but are not contacts: the body moves as one.
 
-An overlap counts when its area exceeds ``tolerance * sqrt(area of the face)`` in 3-D (a contact
-along an edge or at a corner has none), its length exceeds ``tolerance`` in 2-D.
+Face polygons come from the display geometry, whose vertices are merged within ``tolerance``
+(``geometry.vertices``), so an edge may sit ``tolerance`` off its plane: an overlap, or a face's
+free part, counts when it exceeds ``4 tolerance`` times the face's perimeter (in 2-D, ``4
+tolerance``). A contact along an edge or at a corner has no area at all.
 """
 
 from __future__ import annotations
@@ -25,8 +27,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry.clipping import clip_shape, shape_measure
+from ..geometry.clipping import shape_measure
 from ..geometry.joint import FaceKind
+from ..geometry.orientation import orthonormal_frame
 from .pieces import Piece
 
 __all__ = ["Contact", "FaceCover", "find_contacts"]
@@ -54,14 +57,54 @@ class FaceCover:
     free_area: float
 
 
-def _threshold(measure: float, dimension: int, tolerance: float) -> float:
-    return tolerance * np.sqrt(measure) if dimension == 3 else tolerance
+def _perimeter(shape: np.ndarray) -> float:
+    return float(np.linalg.norm(shape - np.roll(shape, 1, axis=0), axis=1).sum())
 
 
-def _overlap(a: Piece, face_a: int, b: Piece, face_b: int) -> float:
-    others = np.arange(len(b.faces)) != face_b
-    clipped = clip_shape(a.shapes[face_a], b.faces.normals[others], b.faces.offsets[others])
-    return shape_measure(clipped) if len(clipped) else 0.0
+def _threshold(shape: np.ndarray, tolerance: float) -> float:
+    """The least overlap or free part of a face that counts (see the module docstring)."""
+    return 4.0 * tolerance * (_perimeter(shape) if shape.shape[1] == 3 else 1.0)
+
+
+def _in_plane(shape: np.ndarray, frame: np.ndarray) -> np.ndarray:
+    """The face's corners in the plane's frame, counter-clockwise (3-D), or its interval (2-D)."""
+    local = shape @ frame
+    if local.shape[1] == 1:
+        return np.sort(local[:, 0])
+    x, y = local.T
+    if x @ np.roll(y, -1) - y @ np.roll(x, -1) < 0.0:
+        local = local[::-1]
+    return local
+
+
+def _polygon_area(points: list[tuple[float, float]]) -> float:
+    area = 0.0
+    for (x0, y0), (x1, y1) in zip(points, points[1:] + points[:1], strict=True):
+        area += x0 * y1 - x1 * y0
+    return 0.5 * area
+
+
+def _overlap(a: np.ndarray, b: np.ndarray) -> float:
+    """The overlap of two faces in one plane frame: intervals (2-D) or convex polygons (3-D)."""
+    if a.ndim == 1:
+        return max(0.0, min(a[1], b[1]) - max(a[0], b[0]))
+    polygon = [(float(x), float(y)) for x, y in a]
+    corners = [(float(x), float(y)) for x, y in b]
+    for (x0, y0), (x1, y1) in zip(corners, corners[1:] + corners[:1], strict=True):
+        if not polygon:
+            return 0.0
+        ex, ey = x1 - x0, y1 - y0
+        sides = [ex * (y - y0) - ey * (x - x0) for x, y in polygon]  # >= 0: left of the edge, inside
+        kept = []
+        for i, (p, side) in enumerate(zip(polygon, sides, strict=True)):
+            q, next_side = polygon[(i + 1) % len(polygon)], sides[(i + 1) % len(polygon)]
+            if side >= 0.0:
+                kept.append(p)
+            if (side >= 0.0) != (next_side >= 0.0):
+                t = side / (side - next_side)
+                kept.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
+        polygon = kept
+    return max(0.0, _polygon_area(polygon)) if len(polygon) >= 3 else 0.0
 
 
 def _joint_faces(pieces: Sequence[Piece]) -> dict[int, list[tuple[int, int]]]:
@@ -75,19 +118,28 @@ def _joint_faces(pieces: Sequence[Piece]) -> dict[int, list[tuple[int, int]]]:
     return by_joint
 
 
+def _frame(normal: np.ndarray) -> np.ndarray:
+    """Columns spanning the plane of unit ``normal``: two in 3-D, one in 2-D."""
+    if normal.shape[0] == 2:
+        return np.array([[-normal[1]], [normal[0]]])
+    return orthonormal_frame(normal)[:, :2]
+
+
 def _pairs_on_joint(
     pieces: Sequence[Piece], faces: list[tuple[int, int]], tolerance: float
-) -> list[tuple[int, int, int, int]]:
-    """The (piece a, face a, piece b, face b) of one joint whose faces are coincident and opposite
-    and whose polygons' bounding boxes meet."""
+) -> tuple[list[tuple[int, int]], list[np.ndarray]]:
+    """The pairs (indices into ``faces``) of one joint's faces that are coincident and opposite and
+    whose bounding boxes meet, and every face in the plane's frame."""
     normals = np.array([pieces[p].faces.normals[f] for p, f in faces])
     offsets = np.array([pieces[p].faces.offsets[f] for p, f in faces])
-    lows = np.array([pieces[p].shapes[f].min(axis=0) for p, f in faces]) - tolerance
-    highs = np.array([pieces[p].shapes[f].max(axis=0) for p, f in faces]) + tolerance
+    frame = _frame(normals[0])
+    local = [_in_plane(pieces[p].shapes[f], frame) for p, f in faces]
+    lows = np.array([face.min(axis=0) for face in local]).reshape(len(faces), -1) - tolerance
+    highs = np.array([face.max(axis=0) for face in local]).reshape(len(faces), -1) + tolerance
     positive = normals @ normals[0] > 0.0
     plus, minus = np.flatnonzero(positive), np.flatnonzero(~positive)
     if not len(plus) or not len(minus):
-        return []
+        return [], local
     opposite = normals[plus] @ normals[minus].T < -_OPPOSITE
     coincident = np.abs(offsets[plus][:, None] + offsets[minus][None, :]) <= tolerance
     boxes = np.all(
@@ -96,7 +148,7 @@ def _pairs_on_joint(
         axis=2,
     )
     rows, columns = np.nonzero(opposite & coincident & boxes)
-    return [(*faces[plus[i]], *faces[minus[j]]) for i, j in zip(rows, columns, strict=True)]
+    return [(int(plus[i]), int(minus[j])) for i, j in zip(rows, columns, strict=True)], local
 
 
 def find_contacts(
@@ -106,12 +158,14 @@ def find_contacts(
     positive measure, keyed by (piece id, face), its area and its free area."""
     contacts: list[Contact] = []
     covered: dict[tuple[int, int], float] = defaultdict(float)
+    least = {(p.id, face): _threshold(shape, tolerance) for p in pieces for face, shape in p.shapes.items()}
     for faces in _joint_faces(pieces).values():
-        for pa, fa, pb, fb in _pairs_on_joint(pieces, faces, tolerance):
+        pairs, local = _pairs_on_joint(pieces, faces, tolerance)
+        for i, j in pairs:
+            (pa, fa), (pb, fb) = faces[i], faces[j]
             a, b = pieces[pa], pieces[pb]
-            area = _overlap(a, fa, b, fb)
-            measure = min(shape_measure(a.shapes[fa]), shape_measure(b.shapes[fb]))
-            if area <= _threshold(measure, a.dimension, tolerance):
+            area = _overlap(local[i], local[j])
+            if area <= min(least[(a.id, fa)], least[(b.id, fb)]):
                 continue
             covered[(a.id, fa)] += area
             covered[(b.id, fb)] += area
@@ -128,7 +182,7 @@ def find_contacts(
                     contacts.append(Contact(piece.id, face, None, measure))
             else:
                 free = measure - covered.get((piece.id, face), 0.0)
-                if free <= _threshold(measure, piece.dimension, tolerance):
+                if free <= least[(piece.id, face)]:
                     free = 0.0
             cover[(piece.id, face)] = FaceCover(measure, free)
     contacts.sort(key=lambda c: (c.piece, c.face, -1 if c.neighbour is None else c.neighbour))
