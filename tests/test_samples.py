@@ -32,6 +32,12 @@ EXPECTED = [
     ("vajont-2d", "non-persistent", (53, 13, 61), 0.05),
     ("vajont-2d", "min-size", (52, 13, 57), 0.05),
     ("table3-box", "min-size", (2498, 0, 0), 0.04),
+    ("planar-slide-2d", "persistent", (4, 0, 2), 0.0),
+    ("wedge-slope-3d", "persistent", (4, 0, 4), 0.0),
+    ("tunnel-roof-3d", "persistent", (39, 8, 7), 0.0),
+    ("kim-tunnel-2d", "persistent", (632, 83, 66), 0.0),
+    ("kim-tunnel-2d", "non-persistent", (195, 48, 19), 0.0),
+    ("kim-tunnel-2d", "min-size", (104, 32, 13), 0.0),
 ]
 
 
@@ -164,12 +170,14 @@ def test_the_joints_generate_writes_slice_as_listed_to_the_same_blocks(name, mod
     document["settings"] = {**document.get("settings", {}), "sequence": "as-listed"}
     explicit = parse_project(document, "joints.rockslice.json")
     assert explicit.joint_sets == [] and len(explicit.joints) == len(project.joints)
-    # Table 3 and persistent Hudson stop at 600 blocks here (the others never reach it): the same
+    # Table 3, persistent Hudson and persistent Kim with a tunnel stop at 600 blocks here (the others
+    # never reach it): the same
     # stop, at the same step and block, in both runs shows the same joints in the same order.
     overrides = {"mode": mode, "max_blocks": 600}
     original, replayed = run_project(project, overrides), run_project(explicit, overrides)
     assert bool(original.stopped) == (
-        name == "table3-box" or (name, mode) == ("hudson-limestone-3d", "persistent")
+        name == "table3-box"
+        or (name, mode) in {("hudson-limestone-3d", "persistent"), ("kim-tunnel-2d", "persistent")}
     )
     assert original.stopped == replayed.stopped
     assert (original.cluster_count, original.removed_count) == (

@@ -176,11 +176,10 @@ def _free_faces(field: Field) -> tuple[str, ...]:
 
 def _check_free_faces(field: Field, dimension: int, names: tuple[str, ...]) -> None:
     """Every free face is a face of a ``dimension``-D domain (``north`` is not one in 2-D)."""
+    faces = DOMAIN_FACES[dimension]
     for item, name in zip(field.items(), names, strict=True):
-        if name not in DOMAIN_FACES[dimension]:
-            item.fail(
-                f"is not a face of a {dimension}-D domain; expected one of {', '.join(DOMAIN_FACES[dimension])}"
-            )
+        if name not in faces:
+            item.fail(f"is not a face of a {dimension}-D domain; expected one of {', '.join(faces)}")
 
 
 def _box(field: Field, dimension: int) -> tuple[np.ndarray, np.ndarray]:
