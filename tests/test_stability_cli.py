@@ -28,7 +28,7 @@ def run(capsys, *argv) -> tuple[int, str, str]:
 def _counts(source: Path, out: str) -> tuple:
     match = re.fullmatch(re.escape(str(source)) + ": " + LINE + "\n", out)
     assert match, out
-    return tuple(int(g) for g in match.groups()[:4]) + (float(match.group(5)), match.group(6))
+    return (*(int(g) for g in match.groups()[:4]), float(match.group(5)), match.group(6))
 
 
 def test_summary_line_counts_the_planar_slide(capsys):
