@@ -185,6 +185,68 @@ def modes_compared() -> None:
     window.close_discarding()
 
 
+def _colour_by_stability(window: MainWindow) -> None:
+    window.options.set(redundant_faces="off")
+    window.view_bar.colour_by.setCurrentIndex(window.view_bar.colour_by.findData("stability"))
+    _settle(window)
+
+
+def _key_block(window: MainWindow) -> int:
+    analysis = window.session.stability()
+    keys = [b for b in analysis.bodies.values() if b.stability_class == "key-block"]
+    return min(keys, key=lambda body: body.factor_of_safety).members[0]
+
+
+def stability_wedge() -> None:
+    """Issue 18: the wedge on a slope coloured by stability, the key block picked, its FS written out."""
+    window = _window("wedge-slope-3d")
+    _colour_by_stability(window)
+    window.session.select(block=_key_block(window))
+    window.block_dock.raise_()
+    window.block_view.view_iso()
+    _save(window, "stability-wedge-3d.png")
+    window.close_discarding()
+
+
+def stability_planar() -> None:
+    """Issue 18: the planar slide coloured by stability, the slab picked, its arrow down the bedding."""
+    window = _window("planar-slide-2d")
+    _colour_by_stability(window)
+    window.session.select(block=_key_block(window))
+    window.block_dock.raise_()
+    _save(window, "stability-planar-2d.png")
+    window.close_discarding()
+
+
+def release_roof() -> None:
+    """Issue 18: the tunnel roof's tetrahedron released, falling out of the roof (a kinematic picture)."""
+    window = _window("tunnel-roof-3d")
+    _colour_by_stability(window)
+    window.session.select(block=_key_block(window))
+    window.block_view.view_north()
+    window.release.toggle()
+    window.release.animation.setCurrentTime(window.release.animation.duration())
+    _save(window, "stability-release-roof-3d.png")
+    window.close_discarding()
+
+
+def stability_compared() -> None:
+    """Issue 18: Kim's section with a tunnel, coloured by stability, in the three modes."""
+    window = _window("kim-tunnel-2d")
+    window.compare_modes()
+    comparison = window.comparison
+    comparison.resize(1800, 700)
+    comparison.view_bar.colour_by.setCurrentIndex(comparison.view_bar.colour_by.findData("stability"))
+    while comparison.step_bar is None:
+        QCoreApplication.processEvents()
+        time.sleep(0.02)
+    for _ in range(20):
+        QCoreApplication.processEvents()
+    comparison.grab().save(str(OUT / "stability-compare-kim-tunnel.png"))
+    print(f"wrote {OUT / 'stability-compare-kim-tunnel.png'}")
+    window.close_discarding()
+
+
 PICTURES = {
     "hudson": hudson,
     "vajont": vajont,
@@ -194,6 +256,10 @@ PICTURES = {
     "refused": refused,
     "presentation": presentation,
     "compare": modes_compared,
+    "wedge": stability_wedge,
+    "planar": stability_planar,
+    "release": release_roof,
+    "keyblocks": stability_compared,
 }
 
 

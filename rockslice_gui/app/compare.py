@@ -83,6 +83,9 @@ class ModeColumn(QWidget):
         font.setBold(True)
         self.title.setFont(font)
         self.title.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.key_blocks = QLabel()  # the paper's point after Fig. 23: what can fall, in this mode
+        self.key_blocks.setObjectName("key-blocks")
+        self.key_blocks.setAlignment(Qt.AlignmentFlag.AlignCenter)
         self.note = QLabel()  # what the mode does, like the paper's caption of Fig. 23, or a warning
         self.note.setWordWrap(True)
         self.note.setAlignment(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop)
@@ -96,6 +99,7 @@ class ModeColumn(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
         layout.addWidget(self.title)
+        layout.addWidget(self.key_blocks)
         layout.addWidget(self.note)
         layout.addWidget(self.view, 1)
         layout.addWidget(self.status)
@@ -147,7 +151,23 @@ class ModeColumn(QWidget):
                 "blocks. Set a Min. diameter in the slicing toolbar to compare."
             )
         self._say(warning or self.description, warning=bool(warning))
+        self.key_blocks.setText("" if result is None else "key blocks: analysing…")
+        if result is not None:
+            QTimer.singleShot(0, self._show_key_blocks)  # after the blocks are drawn
         self._show_step()
+
+    def _show_key_blocks(self) -> None:
+        """The key blocks (FS < 1) of the finished rock mass and their volume (``core.stability``)."""
+        analysis = self.session.stability()
+        if analysis is None:
+            return
+        summary = analysis.summary()
+        unit = "m³" if analysis.dimension == 3 else "m²"
+        count, volume = summary["key_block"], summary["key_block_volume"]
+        self.key_blocks.setText(
+            f"{count} key block{'' if count == 1 else 's'} (FS < 1), {volume:.3g} {unit};"
+            f" {summary['exposed']} exposed, {summary['removable']} removable"
+        )
 
     @property
     def description(self) -> str:

@@ -34,6 +34,7 @@ from .compare import ModeComparison
 from .exports import ViewExports
 from .files import FileActions
 from .recovery import Autosave
+from .release import Release
 from .session import Session
 
 __all__ = ["MainWindow"]
@@ -209,6 +210,8 @@ class MainWindow(QMainWindow):
             "Full screen, large text and thick lines, only the view and the step bar"
         )
         self.presentation_action.toggled.connect(self.set_presentation)
+        self.release = Release(self.session, self.options, self)
+        view_menu.addAction(self.release.action)
         self.compare_action = view_menu.addAction("&Compare modes…", self.compare_modes)
         self.compare_action.setShortcut("Ctrl+Shift+M")
         self.compare_action.setStatusTip(

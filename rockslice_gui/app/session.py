@@ -23,6 +23,7 @@ from ..core.files.project import Project
 from ..core.slicing.block_shapes import BlockShapes
 from ..core.slicing.progress import Progress
 from ..core.slicing.result import SliceResult
+from ..core.stability.analysis import StabilityResult, analyse_result
 from ..core.validation.errors import InputError
 from .runner import Outcome, SliceRunner
 
@@ -53,6 +54,7 @@ class Session(QObject):
     outcome_changed = Signal()  # a new result (and shapes) to show
     step_changed = Signal(int)
     selection_changed = Signal()
+    stability_changed = Signal()  # the stability of the result shown has just been computed
 
     def __init__(self, document: ProjectDocument | None = None, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -63,6 +65,7 @@ class Session(QObject):
         self.runner.cancelled.connect(self.slicing_cancelled)
         self.runner.failed.connect(self.slicing_failed)
         self.outcome: Outcome | None = None
+        self._stability: tuple[Outcome, StabilityResult] | None = None
         self.step = 0
         self.selection = Selection()
         self.last_progress: Progress | None = None
@@ -84,6 +87,26 @@ class Session(QObject):
     @property
     def shapes(self) -> BlockShapes | None:
         return None if self.outcome is None else self.outcome.shapes
+
+    @property
+    def stability_known(self) -> bool:
+        """Whether ``stability()`` is computed for the result shown (so costs nothing now)."""
+        return self.outcome is not None and self._stability is not None and self._stability[0] is self.outcome
+
+    def stability(self) -> StabilityResult | None:
+        """Which final blocks can fall out (``core.stability``), with the project's free faces and
+        unit weight: computed on first use for each result shown, then kept."""
+        outcome = self.outcome
+        if outcome is None:
+            return None
+        if self._stability is None or self._stability[0] is not outcome:
+            project = self.project
+            analysis = analyse_result(
+                outcome.run.result, project.free_faces, project.unit_weight, geometry=outcome.shapes.geometry
+            )
+            self._stability = (outcome, analysis)
+            self.stability_changed.emit()
+        return self._stability[1]
 
     @property
     def busy(self) -> bool:

@@ -2,7 +2,9 @@
 
 Shown for the block the session has selected, as it is after the session's step: volume (area
 in 2-D), inscribed radius (Eq. 18), bounding radius (Eq. 17), aspect ratio, whether it is a
-boundary block or in a cluster, the step it was born and the joints whose faces bound it.
+boundary block or in a cluster, the step it was born and the joints whose faces bound it. Once
+the stability of the final blocks is known (colour by stability, *Release*, Compare modes), a
+final block also shows its class, mode, direction and factor of safety written out.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from ..bundled import explain
 from ..core.editing.replay import joint_names
 from ..core.geometry.joint import FaceKind
 from ..core.lp.highs import LPSolver
+from ..core.stability.report import factor_of_safety_text
 
 __all__ = ["BlockInfo"]
 
@@ -25,6 +28,9 @@ _ROWS = (
     ("born", "Made at step"),
     ("boundary block", "Boundary block"),
     ("cluster", "Cluster"),
+    ("stability", "Stability"),
+    ("direction", "Direction"),
+    ("factor of safety", "Factor of safety"),
 )
 
 
@@ -54,6 +60,7 @@ class BlockInfo(QWidget):
         session.selection_changed.connect(self.refresh)
         session.outcome_changed.connect(self.refresh)
         session.step_changed.connect(lambda _: self.refresh())
+        session.stability_changed.connect(self.refresh)
         self.refresh()
 
     def refresh(self) -> None:
@@ -91,6 +98,7 @@ class BlockInfo(QWidget):
         self.values["born"].setText(f"{block.born}{parent}")
         self.values["boundary block"].setText("yes (never cut again)" if block.boundary else "no")
         self.values["cluster"].setText("—" if block.cluster is None else str(block.cluster))
+        self._show_stability(block_id, alive and session.step == result.last_step)
         names = joint_names(session.project) if len(result.joints) == len(session.project.joints) else []
         faces = block.faces
         for face in range(len(faces)):
@@ -102,3 +110,29 @@ class BlockInfo(QWidget):
             self.faces.addTopLevelItem(item)
         for column in range(5):
             self.faces.resizeColumnToContents(column)
+
+    def _show_stability(self, block_id: int, final: bool) -> None:
+        """Class, mode, direction and FS of a final block, if the analysis is known."""
+        session = self.session
+        rows = ("stability", "direction", "factor of safety")
+        if not final or not session.stability_known:
+            hint = (
+                "of the final blocks: colour by stability" if not final else "colour by stability to see it"
+            )
+            self.values["stability"].setText(hint)
+            for term in rows[1:]:
+                self.values[term].setText("—")
+            return
+        analysis = session.stability()
+        if block_id not in analysis.classes():
+            for term in rows:
+                self.values[term].setText("—")
+            return
+        body = analysis.body_of(block_id)
+        mode = "" if body.mode is None else f", {body.mode.name.replace('-', ' ')}"
+        self.values["stability"].setText(f"{body.stability_class.replace('-', ' ')}{mode}")
+        direction = body.direction
+        self.values["direction"].setText(
+            "—" if direction is None else "(" + ", ".join(f"{v:+.3f}" for v in direction) + ")"
+        )
+        self.values["factor of safety"].setText(factor_of_safety_text(body, analysis.dimension))

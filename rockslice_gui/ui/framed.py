@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QTimer
 
-from ..viz.frame import Frame
+from ..viz.frame import Arrow, Frame, direction_arrow, release_offsets
 from ..viz.selection import BlockMarks
 
 __all__ = ["FramedView"]
@@ -85,9 +85,31 @@ class FramedView:
             return None
         transition = None if self.player is None else self.player.transition
         options = self.options
+        final = session.step == session.result.last_step
+        wants = final and (options.colour_by == "stability" or options.release > 0.0)
+        analysis = session.stability() if wants else None
         return Frame.of(
-            session.result, session.shapes, session.step, options.colour_by, transition, options.show_marks
+            session.result,
+            session.shapes,
+            session.step,
+            options.colour_by,
+            transition,
+            options.show_marks,
+            classes=None if analysis is None else analysis.classes(),
+            release=None
+            if analysis is None
+            else release_offsets(analysis, options.release, session.result.tolerances.length),
         )
+
+    def picked_arrow(self) -> Arrow | None:
+        """The picked block's direction (``direction_arrow``) when its stability is known and the
+        final step is shown; ``None`` otherwise."""
+        session, picked, frame = self.session, self.session.selection.block, self.frame
+        if frame is None or picked is None or not session.stability_known:
+            return None
+        if session.step != session.result.last_step or picked not in set(frame.moment.ids.tolist()):
+            return None
+        return direction_arrow(session.stability(), picked, frame.offsets)
 
     def _mark_picked(self) -> None:
         session, picked, frame = self.session, self.session.selection.block, self._frame

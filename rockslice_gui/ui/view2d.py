@@ -22,7 +22,7 @@ from PySide6.QtWidgets import QWidget
 from ..core.editing.replay import REFUSAL_WORDS
 from ..core.geometry.joint import FaceKind
 from ..core.geometry.vertices import BlockGeometry
-from ..viz.colours import MARKS, faded, hex_rgb, joint_colour, step_joint_colour, viridis
+from ..viz.colours import ARROW, MARKS, faded, hex_rgb, joint_colour, step_joint_colour, viridis
 from ..viz.frame import bounding_sphere
 from ..viz.meshes import drawn_joint, drawn_joints, joint_segments_2d
 from ..viz.selection import face_chord
@@ -318,6 +318,7 @@ class SectionView(FramedView, QWidget):
                     centre, radius = sphere
                     painter.setPen(self._pen(QColor(colour), 2.0))
                     painter.drawEllipse(QPointF(float(centre[0]), float(centre[1])), radius, radius)
+        self._paint_arrow(painter)
         if marks.witness is not None:
             scale = abs(painter.transform().m11()) or 1.0
             size = 7.0 / scale
@@ -325,6 +326,19 @@ class SectionView(FramedView, QWidget):
             painter.setPen(self._pen(QColor(MARKS["witness"]), 2.5))
             painter.drawLine(QPointF(x - size, y - size), QPointF(x + size, y + size))
             painter.drawLine(QPointF(x - size, y + size), QPointF(x + size, y - size))
+
+    def _paint_arrow(self, painter: QPainter) -> None:
+        """The picked block's direction (its mode's, or how it can be lifted out): a dark arrow."""
+        arrow = self.picked_arrow()
+        if arrow is None:
+            return
+        start, end = arrow.start[:2], arrow.start[:2] + arrow.vector[:2]
+        back = -arrow.vector[:2] * 0.25
+        side = np.array([-back[1], back[0]]) * 0.5
+        painter.setPen(self._pen(QColor(ARROW), 3.0))
+        painter.drawLine(QPointF(*start), QPointF(*end))
+        painter.drawLine(QPointF(*end), QPointF(*(end + back + side)))
+        painter.drawLine(QPointF(*end), QPointF(*(end + back - side)))
 
     def _paint_domain(self, painter: QPainter) -> None:
         project = self.session.project

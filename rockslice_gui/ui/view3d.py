@@ -19,7 +19,7 @@ from pyvistaqt import QtInteractor
 
 from ..core.geometry.joint import FaceKind
 from ..viz.blockmesh import BlockSurfaces, geometry_arrays
-from ..viz.colours import MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, step_joint_colour
+from ..viz.colours import ARROW, MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, step_joint_colour
 from ..viz.dashes import dashed_polydata
 from ..viz.frame import bounding_sphere
 from ..viz.meshes import drawn_joints, joint_polydata
@@ -311,6 +311,16 @@ class BlockView3D(FramedView, QWidget):
                 reset_camera=False,
             )
         self._draw_over("witness", witness, MARKS["witness"])
+        arrow = self.picked_arrow()
+        self._draw_over(
+            "direction",
+            None
+            if arrow is None
+            else pv.Arrow(
+                start=arrow.start, direction=arrow.vector, scale=float(np.linalg.norm(arrow.vector))
+            ),
+            ARROW,
+        )
         self._draw_over("block-spheres", spheres, "#1b9e77", self._line_width(1.5))
 
     def _draw_spheres(self) -> None:

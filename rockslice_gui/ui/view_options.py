@@ -23,7 +23,8 @@ class ViewOptions(QObject):
     """``colour_by`` (one of ``SCHEMES``), ``show_joints``, ``explode`` (0-1), ``clip_axis`` and
     ``clip_at`` (0-1); for the step player ``show_marks`` (the step's marks), ``show_spheres``
     (Fig. 18's bounding spheres), ``line_scale`` (presentation mode's thicker lines),
-    ``redundant_faces`` (``REDUNDANT_FACES``) and ``show_block_spheres`` (Fig. 17)."""
+    ``redundant_faces`` (``REDUNDANT_FACES``) and ``show_block_spheres`` (Fig. 17); ``release``
+    (0-1) is how far the *Release* picture has moved the key blocks out."""
 
     changed = Signal()
 
@@ -39,6 +40,7 @@ class ViewOptions(QObject):
         self.show_block_spheres = False  # the picked block's inscribed and bounding spheres (Fig. 17)
         self.show_spheres = False  # bounding circles / spheres of the blocks the joint was tested on
         self.line_scale = 1.0  # thicker lines for presentation mode
+        self.release = 0.0  # how far the Release picture has moved the key blocks out (0-1)
 
     def set(self, **values: object) -> None:
         """Change some options (``set(colour_by="volume")``) and tell the views once."""

@@ -11,7 +11,12 @@ from .view_options import CLIP_AXES, ViewOptions
 
 __all__ = ["ViewBar"]
 
-_SCHEME_TITLES = {"block": "each block", "cluster": "cluster", "volume": "volume (log)"}
+_SCHEME_TITLES = {
+    "block": "each block",
+    "cluster": "cluster",
+    "volume": "volume (log)",
+    "stability": "stability (key blocks red)",
+}
 _STANDARD_VIEWS = (("Plan", "plan"), ("Look N", "north"), ("Look E", "east"), ("3-D", "iso"))
 
 
@@ -28,7 +33,10 @@ class ViewBar(QToolBar):
         self.colour_by = QComboBox()
         for scheme, title in _SCHEME_TITLES.items():
             self.colour_by.addItem(title, scheme)
-        self.colour_by.setToolTip("Each block its own colour, blocks of a cluster alike (Fig. 24), or volume")
+        self.colour_by.setToolTip(
+            "Each block its own colour, blocks of a cluster alike (Fig. 24), volume, or stability: key"
+            " blocks red, potential key blocks orange, safe-removable yellow, locked grey (last step)"
+        )
         self.colour_by.currentIndexChanged.connect(
             lambda _: options.set(colour_by=self.colour_by.currentData())
         )

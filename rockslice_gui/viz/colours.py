@@ -6,6 +6,9 @@
   (section 3.4, Fig. 24c); blocks in no cluster are a light stone colour.
 * ``volume``: viridis over log10 of the volume, its range from the 2nd to the 98th percentile so
   that one crumb of 1e-8 m³ (non-persistent Hudson has one) cannot flatten the scale.
+* ``stability``: Goodman & Shi's classes of the final blocks (``core.stability``): key blocks
+  red, potential key blocks orange, safe-removable yellow, locked grey; blocks of an earlier
+  step, which the analysis does not judge, stone.
 
 Boundary blocks (section 3.4) are grey in every scheme. Colours are ``uint8`` RGB rows.
 """
@@ -17,24 +20,36 @@ from collections.abc import Sequence
 import numpy as np
 
 __all__ = [
+    "ARROW",
     "BOUNDARY_GREY",
     "MARKS",
     "SCHEMES",
+    "STABILITY_COLOURS",
     "STEP_JOINT",
     "block_colours",
     "cluster_colours",
     "faded",
     "hex_rgb",
     "joint_colour",
+    "stability_colours",
     "step_joint_colour",
     "viridis",
     "volume_colours",
     "volume_range",
 ]
 
-SCHEMES = ("block", "cluster", "volume")
+SCHEMES = ("block", "cluster", "volume", "stability")
 BOUNDARY_GREY = np.array([170, 170, 170], dtype=np.uint8)
 _STONE = np.array([222, 214, 198], dtype=np.uint8)
+STABILITY_COLOURS = {
+    "key-block": np.array([214, 39, 40], dtype=np.uint8),
+    "potential-key-block": np.array([255, 140, 30], dtype=np.uint8),
+    "safe-removable": np.array([240, 215, 60], dtype=np.uint8),
+    "non-removable": np.array([150, 150, 150], dtype=np.uint8),
+}
+"""Colour by stability: red, orange, yellow, grey (the issue's and the README's legend)."""
+ARROW = "#1f3b73"
+"""The picked block's direction (its mode's): a dark blue arrow over every colour above."""
 
 # A qualitative palette of muted, light colours (ColorBrewer Set3 and Pastel1, reordered so that
 # consecutive ids differ strongly); black edges read well on every one of them.
@@ -148,3 +163,13 @@ def volume_colours(volumes: np.ndarray, log_range: tuple[float, float] | None = 
     low, high = volume_range(volumes) if log_range is None else log_range
     logs = np.log10(np.maximum(volumes, np.finfo(float).tiny))
     return viridis((logs - low) / (high - low))
+
+
+def stability_colours(ids: np.ndarray, classes: dict[int, str] | None) -> np.ndarray:
+    """Each block's class colour (``STABILITY_COLOURS``); stone for a block with no class."""
+    classes = classes or {}
+    colours = np.tile(_STONE, (len(ids), 1))
+    for row, block in enumerate(ids):
+        if int(block) in classes:
+            colours[row] = STABILITY_COLOURS[classes[int(block)]]
+    return colours

@@ -29,10 +29,24 @@ from ..core.editing.replay import StepStory
 from ..core.geometry.vertices import BlockGeometry
 from ..core.slicing.block_shapes import BlockShapes
 from ..core.slicing.result import SliceResult
+from ..core.stability.analysis import StabilityResult
 from .colours import cluster_colours
 from .scene import Moment
 
-__all__ = ["Frame", "Transition", "bounding_sphere", "bump", "snap"]
+__all__ = [
+    "RELEASE_DISTANCE",
+    "Arrow",
+    "Frame",
+    "Transition",
+    "bounding_sphere",
+    "bump",
+    "direction_arrow",
+    "release_offsets",
+    "snap",
+]
+
+RELEASE_DISTANCE = 0.1
+"""How far the *Release* picture moves a key block at its end, as a fraction of the domain's diagonal."""
 
 _PART = 0.15
 """How far apart a cut block's children move, as a fraction of the block's half-diagonal..."""
@@ -112,11 +126,17 @@ class Frame:
         scheme: str,
         transition: Transition | None = None,
         marks: bool = True,
+        classes: dict[int, str] | None = None,
+        release: dict[int, np.ndarray] | None = None,
     ) -> Frame:
-        """The frame at rest on ``step``, or of the ``transition`` under way."""
+        """The frame at rest on ``step``, or of the ``transition`` under way. ``classes`` colour the
+        ``stability`` scheme; ``release`` moves blocks (by id) out along their directions, at rest
+        only: the *Release* picture of the key blocks (a kinematic picture, not a simulation)."""
         if transition is None or transition.phase >= 1.0:
             story = StepStory.of(result, step)
-            frame = cls(Moment.of(result, shapes, step, scheme), story)
+            frame = cls(Moment.of(result, shapes, step, scheme, classes), story)
+            if release:
+                frame.offsets.update(release)
             if marks:
                 frame._mark()
             return frame
@@ -124,10 +144,12 @@ class Frame:
         phase = transition.event_phase
         story = StepStory.of(result, event)
         if story.kind == "excavation":
-            frame = cls(Moment.of(result, shapes, event - 1, scheme), story)
+            frame = cls(Moment.of(result, shapes, event - 1, scheme, classes), story)
             frame.fading = {block: 1.0 - phase for block in story.removed}
             return frame
-        frame = cls(Moment.of(result, shapes, event, scheme), story, joint_opacity=min(1.0, 3.0 * phase))
+        frame = cls(
+            Moment.of(result, shapes, event, scheme, classes), story, joint_opacity=min(1.0, 3.0 * phase)
+        )
         if story.kind == "cluster":
             frame._blend(phase)
         elif story.kind == "joint":
@@ -215,3 +237,41 @@ def bounding_sphere(
         return None
     lower, upper = geometry.vertices.min(axis=0), geometry.vertices.max(axis=0)
     return (lower + upper) / 2.0, 0.5 * float(np.linalg.norm(upper - lower))
+
+
+def release_offsets(analysis: StabilityResult, amount: float, length: float) -> dict[int, np.ndarray]:
+    """Where the *Release* picture has moved each key block (by id) when it is ``amount`` (0-1) done:
+    along its mode's direction, eased, up to ``RELEASE_DISTANCE`` of ``length`` (a cluster as one)."""
+    travel = RELEASE_DISTANCE * length * (1.0 - math.cos(math.pi * min(max(amount, 0.0), 1.0))) / 2.0
+    offsets = {}
+    for body in analysis.bodies.values():
+        if body.stability_class == "key-block" and travel > 0.0:
+            for member in body.members:
+                offsets[member] = travel * np.asarray(body.direction, dtype=float)
+    return offsets
+
+
+@dataclass(frozen=True)
+class Arrow:
+    """The picked block's direction drawn in a view: from ``start`` along ``vector`` (its length)."""
+
+    start: np.ndarray
+    vector: np.ndarray
+
+
+def direction_arrow(analysis: StabilityResult, block: int, offsets: dict[int, np.ndarray]) -> Arrow | None:
+    """An arrow from the centroid of the block's body (where the frame has moved it) along the
+    body's direction — its mode's, or the removal direction of a safe-removable one — as long as
+    the body's size (its volume's cube root, area's square root in 2-D); ``None`` for a
+    block that cannot move."""
+    if block not in analysis.classes():
+        return None
+    body = analysis.body_of(block)
+    if body.direction is None:
+        return None
+    pieces = {piece.id: piece for piece in analysis.pieces if piece.id in body.members}
+    volume = sum(piece.volume for piece in pieces.values())
+    centroid = sum(piece.volume * piece.centroid for piece in pieces.values()) / volume
+    size = volume ** (1.0 / analysis.dimension)
+    start = centroid + offsets.get(block, 0.0)
+    return Arrow(start=np.asarray(start, dtype=float), vector=size * np.asarray(body.direction))

@@ -14,7 +14,14 @@ import numpy as np
 from ..core.slicing.block_shapes import BlockShapes
 from ..core.slicing.result import SliceResult
 from ..core.slicing.steplog import ClusterStep
-from .colours import BOUNDARY_GREY, block_colours, cluster_colours, volume_colours, volume_range
+from .colours import (
+    BOUNDARY_GREY,
+    block_colours,
+    cluster_colours,
+    stability_colours,
+    volume_colours,
+    volume_range,
+)
 
 __all__ = ["Moment"]
 
@@ -36,21 +43,31 @@ class Moment:
     log_range: tuple[float, float]
 
     @classmethod
-    def of(cls, result: SliceResult, shapes: BlockShapes, step: int, scheme: str) -> Moment:
+    def of(
+        cls,
+        result: SliceResult,
+        shapes: BlockShapes,
+        step: int,
+        scheme: str,
+        classes: dict[int, str] | None = None,
+    ) -> Moment:
+        """``classes`` (block id to stability class) colours the ``stability`` scheme."""
         blocks = [b for b in result.alive_after(step) if shapes.geometry(b.id) is not None]
         ids = np.array([b.id for b in blocks], dtype=np.int64)
         volumes = np.array([shapes.geometry(b.id).volume for b in blocks], dtype=float)
         log_range = volume_range(volumes)
         if scheme == "volume":
             colours = volume_colours(volumes, log_range)
+        elif scheme == "stability":
+            colours = stability_colours(ids, classes if step == result.last_step else None)
         elif scheme == "cluster":
             joined = step >= _cluster_step(result)  # a block is in its cluster from the cluster step on
             colours = cluster_colours([b.cluster if joined else None for b in blocks])
         else:
             colours = block_colours(ids)
-        boundary = np.array([b.boundary for b in blocks], dtype=bool)
         colours = colours.reshape(-1, 3).copy()
-        colours[boundary] = BOUNDARY_GREY
+        if scheme != "stability":  # there a boundary block is simply locked
+            colours[np.array([b.boundary for b in blocks], dtype=bool)] = BOUNDARY_GREY
         return cls(step, ids, colours, volumes, log_range)
 
     def colour_of(self, block_id: int) -> np.ndarray | None:

@@ -18,12 +18,13 @@ from __future__ import annotations
 
 import time
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
+from ..geometry.vertices import BlockGeometry
 from ..lp.removability import RemovabilityLP
 from ..slicing.result import SliceResult
 from .contacts import Contact, FaceCover, find_contacts
@@ -94,6 +95,11 @@ class StabilityResult:
         """How many blocks (pieces) are of the class: a cluster's members all share its class."""
         by_piece = self._body_by_piece
         return sum(1 for p in self.pieces if self.bodies[by_piece[p.id]].stability_class == stability_class)
+
+    def classes(self) -> dict[int, str]:
+        """Each block's class, by block id (a cluster's members share theirs)."""
+        by_piece = self._body_by_piece
+        return {piece.id: self.bodies[by_piece[piece.id]].stability_class for piece in self.pieces}
 
     def summary(self) -> dict[str, float | int]:
         """The counts of ``rockslice stability``'s line, block by block (a cluster's members each
@@ -217,11 +223,12 @@ def analyse_result(
     free_faces: tuple[str, ...] = (),
     unit_weight: float = DEFAULT_UNIT_WEIGHT,
     pieces: Sequence[Piece] | None = None,
+    geometry: Callable[[int], BlockGeometry | None] | None = None,
 ) -> StabilityResult:
     """The stability of a slicing result's final blocks, the named domain faces free
-    (``pieces`` if they are already built from it)."""
+    (``pieces`` if they are already built from it; ``geometry`` as ``pieces_of`` takes it)."""
     started = time.perf_counter()
     if pieces is None:
-        pieces = pieces_of(result, domain_face_normals(result.dimension, free_faces))
+        pieces = pieces_of(result, domain_face_normals(result.dimension, free_faces), geometry)
     analysis = analyse_pieces(pieces, gravity_of(result.dimension), unit_weight, result.tolerances.vertex)
     return StabilityResult(**{**analysis.__dict__, "seconds": time.perf_counter() - started})

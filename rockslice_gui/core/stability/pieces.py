@@ -16,6 +16,7 @@ taken to continue beyond it, and it is a contact with that rock.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -104,10 +105,11 @@ def piece_from_geometry(
 def pieces_of(
     result: SliceResult,
     free_normals: np.ndarray | None = None,
-    geometries: dict[int, BlockGeometry] | None = None,
+    geometry: Callable[[int], BlockGeometry | None] | None = None,
 ) -> list[Piece]:
-    """The final blocks of ``result`` as pieces, clusters as bodies (``geometries`` by block id
-    if they are already known)."""
+    """The final blocks of ``result`` as pieces, clusters as bodies. ``geometry`` gives a block's
+    geometry by id if it is known elsewhere (the window's ``BlockShapes``); a block it has none
+    for (flat at the vertex tolerance) is left out."""
     blocks = result.final_blocks()
     first_member: dict[int, int] = {}
     for block in blocks:
@@ -115,11 +117,13 @@ def pieces_of(
             first_member.setdefault(block.cluster, block.id)
     pieces = []
     for block in blocks:
-        geometry = geometries[block.id] if geometries is not None else geometry_of(block, result.tolerances)
+        shape = geometry_of(block, result.tolerances) if geometry is None else geometry(block.id)
+        if shape is None:
+            continue
         body = block.id if block.cluster is None else first_member[block.cluster]
         pieces.append(
             piece_from_geometry(
-                block.id, block.faces, geometry, body=body, fixed=block.boundary, free_normals=free_normals
+                block.id, block.faces, shape, body=body, fixed=block.boundary, free_normals=free_normals
             )
         )
     return pieces
