@@ -1,0 +1,106 @@
+"""Which blocks can fall, in the window: colour by stability, the picked block's FS written out
+and its arrow, View ▸ Release key blocks, and the key blocks per mode in Compare modes — driven as
+a lecturer would, checked on the model and on the picture."""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import Qt
+from test_compare import _compare
+from test_window import _image
+
+from rockslice_gui.app.release import DURATION
+from rockslice_gui.viz.colours import ARROW, STABILITY_COLOURS, hex_rgb
+from rockslice_gui.viz.frame import RELEASE_DISTANCE
+
+SLAB = (21.0, 14.0)  # inside the planar slide's slab (face, bedding, crack)
+BELOW = (25.0, 5.0)  # the rock below the bedding
+
+
+def _colour_by_stability(qtbot, bar) -> None:
+    combo = bar.colour_by
+    qtbot.mouseClick(combo, Qt.MouseButton.LeftButton)
+    combo.setCurrentIndex(combo.findData("stability"))
+    combo.hidePopup()
+
+
+def _pixel(view, world) -> np.ndarray:
+    view.flush()
+    point = view.screen_point(*world)
+    return _image(view)[int(point.y()), int(point.x())]
+
+
+def _click(qtbot, view, world) -> None:
+    point = view.screen_point(*world).toPoint()
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=point)
+
+
+def _slab_id(window) -> int:
+    view = window.section_view
+    return view.block_at(view.screen_point(*SLAB))
+
+
+def test_colour_by_stability_paints_the_key_block_red_and_the_locked_rock_grey(open_window, qtbot):
+    window = open_window("planar-slide-2d")
+    view = window.section_view
+    _colour_by_stability(qtbot, window.view_bar)
+    assert window.options.colour_by == "stability"
+    moment = view.moment
+    slab = _slab_id(window)
+    assert np.array_equal(moment.colour_of(slab), STABILITY_COLOURS["key-block"])
+    assert np.array_equal(_pixel(view, SLAB), STABILITY_COLOURS["key-block"])
+    assert np.array_equal(_pixel(view, BELOW), STABILITY_COLOURS["non-removable"])
+    assert np.array_equal(_pixel(view, (33.0, 18.0)), STABILITY_COLOURS["safe-removable"])  # behind the crack
+
+
+def test_the_picked_key_block_shows_its_mode_its_fs_written_out_and_an_arrow(open_window, qtbot):
+    window = open_window("planar-slide-2d")
+    view = window.section_view
+    _colour_by_stability(qtbot, window.view_bar)
+    _click(qtbot, view, SLAB)
+    assert window.session.selection.block == _slab_id(window)
+    values = window.block_info.values
+    assert values["stability"].text() == "key block, sliding one face"
+    assert values["direction"].text() == "(-0.866, -0.500)"
+    text = values["factor of safety"].text()
+    assert "N₁ = 2,938 kN/m, φ₁ = 25°, c₁A₁ = 208 kN/m" in text and text.endswith("→ FS = 0.93")
+    arrow = view.picked_arrow()
+    assert arrow is not None and np.allclose(arrow.vector / np.linalg.norm(arrow.vector), [-0.866025, -0.5])
+    # the arrow is drawn: its dark blue along the shaft, halfway, over the red slab or the void
+    middle = arrow.start + 0.5 * arrow.vector
+    assert np.abs(_pixel(view, middle).astype(int) - hex_rgb(ARROW).astype(int)).max() <= 40
+
+
+def test_release_slides_the_key_block_out_along_its_direction_and_back(open_window, qtbot):
+    window = open_window("planar-slide-2d")
+    view = window.section_view
+    session = window.session
+    _colour_by_stability(qtbot, window.view_bar)
+    slab = _slab_id(window)
+    view_menu = next(a.menu() for a in window.menuBar().actions() if a.text() == "&View")
+    action = next(a for a in view_menu.actions() if a.text() == "Re&lease key blocks")
+    assert action is window.release.action and action.shortcut().toString() == "Ctrl+Shift+L"
+    action.trigger()
+    assert window.release.animation.state() == window.release.animation.State.Running
+    qtbot.waitUntil(lambda: window.options.release == 1.0, timeout=DURATION * 4)
+    offsets = view.frame.offsets
+    travel = RELEASE_DISTANCE * session.result.tolerances.length
+    assert set(offsets) == {slab}  # only the key block moves
+    assert np.allclose(offsets[slab], travel * np.array([-np.cos(np.radians(30)), -np.sin(np.radians(30))]))
+    # where the slab met the crack is now void (white): it has slid out over the slope
+    assert np.array_equal(_pixel(view, (29.0, 19.0)), [255, 255, 255])
+    moved = (SLAB[0] + offsets[slab][0], SLAB[1] + offsets[slab][1])
+    assert np.array_equal(_pixel(view, moved), STABILITY_COLOURS["key-block"])
+    window.release.action.trigger()  # again: back in place
+    assert window.options.release == 0.0 and not view.frame.offsets
+    assert np.array_equal(_pixel(view, SLAB), STABILITY_COLOURS["key-block"])
+
+
+def test_compare_modes_gives_each_modes_key_blocks_of_kims_tunnel(open_window, qtbot):
+    window = open_window("kim-tunnel-2d")
+    comparison = _compare(qtbot, window)
+    labels = {column.mode: column.key_blocks for column in comparison.columns}
+    qtbot.waitUntil(lambda: all("analysing" not in label.text() for label in labels.values()), timeout=60000)
+    assert labels["persistent"].text().startswith("5 key blocks (FS < 1), 0.612 m²")
+    assert labels["non-persistent"].text().startswith("3 key blocks (FS < 1), 0.316 m²")
+    assert labels["min-size"].text().startswith("2 key blocks (FS < 1), 0.282 m²")
