@@ -47,10 +47,12 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QWidget
 
 from rockslice_gui.core.rockmass.density import DENSITY_METHODS, DensityGrid, contour_segments, pole_density
+from rockslice_gui.core.rockmass.markland import MarklandNet, line_axis
 from rockslice_gui.core.rockmass.stereonet import (
     PROJECTIONS,
     StereonetContent,
     StereonetSet,
+    axes_xy,
     fisher_cone_angle,
     great_circle,
     plane_at,
@@ -62,6 +64,8 @@ from rockslice_gui.core.rockmass.stereonet import (
     small_circle,
     von_mises_half_width,
 )
+
+from .markland_layer import markland_legend, paint_markland
 
 __all__ = ["StereonetWidget"]
 
@@ -161,6 +165,8 @@ class StereonetWidget(QWidget):
         self._net_lines: list[np.ndarray] = []
         self._density: tuple[DensityGrid, QImage, list[np.ndarray]] | None = None
         self._polygons: dict[int, tuple[np.ndarray, tuple[float, float, float], QPolygonF]] = {}
+        self._markland: list[MarklandNet] = []
+        self._markland_lines: list[tuple[np.ndarray, bool]] = []
         self._rebuild()
 
     # --- the interface the window uses ------------------------------------------------------------
@@ -178,6 +184,20 @@ class StereonetWidget(QWidget):
 
     def content(self) -> StereonetContent:
         return self._content
+
+    def set_markland(self, nets: list[MarklandNet], lines: list[tuple[float, float, bool]] = ()) -> None:
+        """Draw Markland's test for these slope faces and the lines of intersection ``(trend,
+        plunge, passes the wedge test)`` (``markland_layer``); ``[]`` for none."""
+        self._markland = list(nets)
+        self._markland_lines = [
+            (np.array([x, y]), sliding)
+            for trend, plunge, sliding in lines
+            for x, y in [axes_xy(np.array(line_axis(trend, plunge)), self._projection)]
+        ]
+        self.update()
+
+    def markland(self) -> list[MarklandNet]:
+        return self._markland
 
     def set_selected_set(self, index: int | None) -> None:
         """Emphasise this set (``None`` or -1: none). Emits nothing: this is the table's selection."""
@@ -505,6 +525,7 @@ class StereonetWidget(QWidget):
             painter.setPen(QPen(_NET_LINE, 1.0))
             for line in self._net_lines:
                 self._polyline(painter, line)
+        paint_markland(painter, self._polyline, self._markland, self._markland_lines)
         for shape in self._shapes:  # cones under the traces
             painter.setPen(QPen(shape.colour, 2.0, Qt.PenStyle.DashLine))
             for line in shape.cone:
@@ -758,6 +779,7 @@ class StereonetWidget(QWidget):
         caption = [_NAMES[self._projection], "lower hemisphere"]
         if any(shape.cone for shape in self._shapes):
             caption.append("dashed: 95 % Fisher cone")
+        caption += markland_legend(self._markland)
         self._corner_text(painter, caption, "bottom-left", small)
         density = self._density_layer()
         if density is not None and density[0].levels:

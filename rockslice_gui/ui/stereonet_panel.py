@@ -15,10 +15,15 @@ import math
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
 
 from ..core.editing import edits
+from ..core.geometry.joint import FaceKind
+from ..core.rockmass.markland import intersections, markland_net, slope_faces, wedge_sliding
 from ..core.rockmass.stereonet import stereonet_content
 from .stereonet import StereonetWidget
 
 __all__ = ["StereonetPanel"]
+
+_MOST_PLANES = 12
+"""Markland's crosses: the lines of intersection of at most this many joint orientations (66 lines)."""
 
 
 class StereonetPanel(QWidget):
@@ -33,9 +38,7 @@ class StereonetPanel(QWidget):
         self.projection.addItem("Schmidt", "equal-area")
         self.projection.addItem("Wulff", "equal-angle")
         self.projection.setToolTip("Equal-area (Schmidt) or equal-angle (Wulff) net, lower hemisphere")
-        self.projection.currentIndexChanged.connect(
-            lambda _: self.net.set_projection(self.projection.currentData())
-        )
+        self.projection.currentIndexChanged.connect(self._projection_changed)
         self.grid = QCheckBox("10° net")
         self.grid.toggled.connect(self.net.set_net_visible)
         self.contours = QComboBox()
@@ -77,7 +80,30 @@ class StereonetPanel(QWidget):
         for widget in self.three_d:
             widget.setVisible(project.dimension == 3)
         self.net.set_content(stereonet_content(project))
+        nets = self._markland(project)
+        kinds = (FaceKind.CONSTRUCTION, FaceKind.BOUNDARY)
+        planes = [
+            (j.orientation["dip"], j.orientation["dip_direction"])
+            for j in project.joints
+            if j.kind not in kinds
+        ]
+        lines = intersections(planes[:_MOST_PLANES]) if nets else []
+        self.net.set_markland(
+            nets,
+            [(t, p, any(wedge_sliding(t, p, net.face, net.friction) for net in nets)) for t, p in lines],
+        )
         self.net.set_selected_set(self.session.selection.joint_set)
+
+    def _markland(self, project) -> list:
+        """Markland's test for the project's slope faces (3-D), with its joints' least friction."""
+        kinds = (FaceKind.CONSTRUCTION, FaceKind.BOUNDARY)
+        friction = [joint.friction for joint in project.joints if joint.kind not in kinds]
+        faces = slope_faces(project.joints) if project.dimension == 3 and friction else []
+        return [markland_net(face, min(friction), self.net.projection()) for face in faces]
+
+    def _projection_changed(self, _index: int) -> None:
+        self.net.set_projection(self.projection.currentData())
+        self.show_project()  # Markland's curves are drawn in the projection
 
     def _clicked(self, index: int) -> None:
         self.session.select(joint_set=index if 0 <= index < len(self.session.project.joint_sets) else None)
