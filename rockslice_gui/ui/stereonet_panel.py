@@ -81,13 +81,7 @@ class StereonetPanel(QWidget):
             widget.setVisible(project.dimension == 3)
         self.net.set_content(stereonet_content(project))
         nets = self._markland(project)
-        kinds = (FaceKind.CONSTRUCTION, FaceKind.BOUNDARY)
-        planes = [
-            (j.orientation["dip"], j.orientation["dip_direction"])
-            for j in project.joints
-            if j.kind not in kinds
-        ]
-        lines = intersections(planes[:_MOST_PLANES]) if nets else []
+        lines = self._intersections(project) if nets else []
         self.net.set_markland(
             nets,
             [(t, p, any(wedge_sliding(t, p, net.face, net.friction) for net in nets)) for t, p in lines],
@@ -100,6 +94,17 @@ class StereonetPanel(QWidget):
         friction = [joint.friction for joint in project.joints if joint.kind not in kinds]
         faces = slope_faces(project.joints) if project.dimension == 3 and friction else []
         return [markland_net(face, min(friction), self.net.projection()) for face in faces]
+
+    @staticmethod
+    def _intersections(project) -> list[tuple[float, float]]:
+        """The lines of intersection of the first ``_MOST_PLANES`` distinct joint orientations (3-D)."""
+        kinds = (FaceKind.CONSTRUCTION, FaceKind.BOUNDARY)
+        planes = dict.fromkeys(
+            (joint.orientation["dip"], joint.orientation["dip_direction"])
+            for joint in project.joints
+            if joint.kind not in kinds
+        )
+        return intersections(list(planes)[:_MOST_PLANES])
 
     def _projection_changed(self, _index: int) -> None:
         self.net.set_projection(self.projection.currentData())
