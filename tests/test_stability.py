@@ -322,3 +322,26 @@ def test_no_direction_pushes_into_a_contact_and_an_lp_apart_agrees_on_removabili
             assert np.linalg.norm(body.direction) == pytest.approx(1.0)
         if not body.fixed:
             assert body.removable == _independently_removable(normals, analysis.dimension)
+
+
+def test_a_block_falling_between_vertical_faces_is_held_by_their_cohesion_only():
+    """A column over an opening falls sliding on its four vertical joints: they carry no normal
+    force, so FS = sum c A / W (0 without cohesion, the textbooks' falling block)."""
+    cohesion = 5.0
+    document = _document(
+        3,
+        [3, 3, 3],
+        [{"dip": 90, "dip_direction": 0, "point": [x, 1, 1], "cohesion": cohesion} for x in (1, 2)]
+        + [{"dip": 90, "dip_direction": 90, "point": [1, y, 1], "cohesion": cohesion} for y in (1, 2)]
+        + [{"dip": 0, "dip_direction": 0, "point": [1, 1, 2]}],
+        [{"min": [0, 0, 2], "max": [3, 3, 3]}],  # the opening below z = 2 (z down)
+    )
+    _, analysis = _analyse(document)
+    column = _body_at(analysis, np.array([1.5, 1.5, 1.0]))
+    weight = UNIT_WEIGHT * 1 * 1 * 2
+    assert column.mode.name == "falling" and column.direction == pytest.approx([0, 0, 1])
+    assert len(column.mode.planes) == 4 and column.mode.normal_forces == pytest.approx([0.0] * 4, abs=1e-9)
+    assert column.mode.factor_of_safety == pytest.approx(4 * cohesion * (1 * 2) / weight, rel=1e-9)
+    assert column.stability_class == "key-block"  # 0.77
+    corner = _body_at(analysis, np.array([0.5, 0.5, 1.0]))  # two of its sides are the model's
+    assert corner.mode.factor_of_safety == pytest.approx(2 * cohesion * 2 / weight, rel=1e-9)
