@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from rockslice_gui.core.files.project import load_project, run_project
+from rockslice_gui.core.geometry.joint import FaceKind
 from rockslice_gui.core.stability.analysis import analyse_result
 
 SAMPLES = Path(__file__).resolve().parents[1] / "samples"
@@ -87,3 +88,25 @@ def test_kim_tunnel_frees_fewer_key_blocks_as_the_model_has_fewer_fractures():
     volumes = [found[m]["key_block_volume"] for m in KIM_TUNNEL]
     assert keys == sorted(keys, reverse=True) and len(set(keys)) == 3
     assert volumes == sorted(volumes, reverse=True)
+
+
+def test_a_cluster_moves_as_one_its_inner_faces_are_no_contacts():
+    """Section 3.4: the blocks a construction joint split are one concave block again."""
+    _, analysis = _analysis("kim-tunnel-2d", "non-persistent")
+    body = {piece.id: piece.body for piece in analysis.pieces}
+    clusters = [b for b in analysis.bodies.values() if len(b.members) > 1]
+    assert len(clusters) == 48  # the description's 48 clusters
+    assert all(body[c.piece] != body[c.neighbour] for c in analysis.contacts if c.neighbour is not None)
+    classes = analysis.classes()
+    assert all(len({classes[m] for m in cluster.members}) == 1 for cluster in clusters)
+    # the construction faces between a cluster's members are covered by each other: not free
+    pieces = {piece.id: piece for piece in analysis.pieces}
+    inner = 0
+    for cluster in clusters:
+        for member in cluster.members:
+            faces = pieces[member].faces
+            for face in pieces[member].shapes:
+                touching = {c.neighbour for c in analysis.contacts if (c.piece, c.face) == (member, face)}
+                if faces.kinds[face] == FaceKind.CONSTRUCTION and not touching:
+                    inner += analysis.cover[(member, face)].free_area == 0.0
+    assert inner > 0
