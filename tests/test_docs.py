@@ -374,6 +374,17 @@ QUOTES: dict[str, Any] = {
     "is a device, not a file": Call(lambda folder, capsys, monkeypatch: _refusal("/dev/zero")),
     "must contain a JSON object {...} at the top level": _hostile("a list"),
     "rockslice: joints.json: cannot write (No space left on device)": Call(_full_disk),
+    # rockslice stability (README) and the window's block panel
+    "…: 632 blocks, 43 exposed, 14 removable, 5 key blocks (FS < 1), key-block volume 0.612 m²"
+    " (per metre), …": Cli("rockslice stability samples/kim-tunnel-2d.rockslice.json --mode persistent"),
+    "N₁ = 2,938 kN/m, φ₁ = 25°, c₁A₁ = 208 kN/m;": Window(
+        "test_stability_window.py::test_the_picked_key_block_shows_its_mode_its_fs_written_out_and_an_arrow",
+        path="",
+    ),
+    "W·s = 1,696 kN/m → FS = 0.93": Window(
+        "test_stability_window.py::test_the_picked_key_block_shows_its_mode_its_fs_written_out_and_an_arrow",
+        path="",
+    ),
     "…/mine.rockslice.json: cannot write (Permission denied). The file on disk is unchanged.": Window(
         "test_window_robust.py::test_a_save_into_a_read_only_folder_says_so_and_keeps_the_old_file",
         path=f"{ELLIPSIS}/mine.rockslice.json",

@@ -62,8 +62,8 @@ def test_the_picked_key_block_shows_its_mode_its_fs_written_out_and_an_arrow(ope
     values = window.block_info.values
     assert values["stability"].text() == "key block, sliding one face"
     assert values["direction"].text() == "(-0.866, -0.500)"
-    text = values["factor of safety"].text()
-    assert "N₁ = 2,938 kN/m, φ₁ = 25°, c₁A₁ = 208 kN/m" in text and text.endswith("→ FS = 0.93")
+    lines = values["factor of safety"].text().split("\n")
+    assert lines == ["N₁ = 2,938 kN/m, φ₁ = 25°, c₁A₁ = 208 kN/m;", "W·s = 1,696 kN/m → FS = 0.93"]
     arrow = view.picked_arrow()
     assert arrow is not None and np.allclose(arrow.vector / np.linalg.norm(arrow.vector), [-0.866025, -0.5])
     # the arrow is drawn: its dark blue along the shaft, halfway, over the red slab or the void
