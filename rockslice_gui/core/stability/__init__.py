@@ -11,7 +11,8 @@ here is, like the slicer's, a small problem over a block's faces:
 * ``modes``: the limit-equilibrium modes under gravity (falling, sliding on one face, sliding on
   two faces; Londe, Hoek & Bray, Wyllie & Mah) and the factor of safety;
 * ``analysis``: all of it for a slicing result, block by block — removability by the LP layer's
-  ``core.lp.removability`` (``n_i . d <= 0`` for every contact) — with Goodman & Shi's classes.
+  ``core.lp.removability`` (``n_i . d <= 0`` for every contact) — with Goodman & Shi's classes;
+* ``report``: a body's factor of safety written out with its numbers.
 
 The room imports only ``core.validation``, ``core.geometry``, ``core.lp`` and ``core.slicing``;
 ``core.rockmass`` and ``core.files`` sit above it.

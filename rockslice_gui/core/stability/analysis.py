@@ -19,7 +19,7 @@ from __future__ import annotations
 import time
 from collections import defaultdict
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -231,4 +231,4 @@ def analyse_result(
     if pieces is None:
         pieces = pieces_of(result, domain_face_normals(result.dimension, free_faces), geometry)
     analysis = analyse_pieces(pieces, gravity_of(result.dimension), unit_weight, result.tolerances.vertex)
-    return StabilityResult(**{**analysis.__dict__, "seconds": time.perf_counter() - started})
+    return replace(analysis, seconds=time.perf_counter() - started)  # the pieces' geometry included
