@@ -17,11 +17,13 @@ SLAB = (21.0, 14.0)  # inside the planar slide's slab (face, bedding, crack)
 BELOW = (25.0, 5.0)  # the rock below the bedding
 
 
-def _colour_by_stability(qtbot, bar) -> None:
-    combo = bar.colour_by
+def _colour_by_stability(qtbot, window) -> None:
+    """Choose Colour by stability; the analysis runs in the background: wait for it."""
+    combo = window.view_bar.colour_by
     qtbot.mouseClick(combo, Qt.MouseButton.LeftButton)
     combo.setCurrentIndex(combo.findData("stability"))
     combo.hidePopup()
+    qtbot.waitUntil(lambda: window.session.stability_known, timeout=30_000)
 
 
 def _pixel(view, world) -> np.ndarray:
@@ -40,10 +42,26 @@ def _slab_id(window) -> int:
     return view.block_at(view.screen_point(*SLAB))
 
 
+def test_the_analysis_runs_behind_the_window_which_draws_it_when_it_arrives(open_window, qtbot):
+    """Table 3's 2,498 blocks take seconds to analyse: the GUI thread never waits for them."""
+    window = open_window("planar-slide-2d")
+    combo = window.view_bar.colour_by
+    combo.setCurrentIndex(combo.findData("stability"))
+    assert not window.session.stability_known  # asked for, not computed in this thread
+    assert not np.array_equal(_pixel(window.section_view, SLAB), STABILITY_COLOURS["key-block"])
+    window.release.action.trigger()  # before the analysis is in: the blocks go once it is
+    running = window.release.animation.State.Running
+    assert window.release.released and window.release.animation.state() != running
+    qtbot.waitUntil(lambda: window.session.stability_known, timeout=30_000)
+    assert window.release.animation.state() == running
+    window.release.action.trigger()  # back in place
+    assert np.array_equal(_pixel(window.section_view, SLAB), STABILITY_COLOURS["key-block"])
+
+
 def test_colour_by_stability_paints_the_key_block_red_and_the_locked_rock_grey(open_window, qtbot):
     window = open_window("planar-slide-2d")
     view = window.section_view
-    _colour_by_stability(qtbot, window.view_bar)
+    _colour_by_stability(qtbot, window)
     assert window.options.colour_by == "stability"
     moment = view.moment
     slab = _slab_id(window)
@@ -56,7 +74,7 @@ def test_colour_by_stability_paints_the_key_block_red_and_the_locked_rock_grey(o
 def test_the_picked_key_block_shows_its_mode_its_fs_written_out_and_an_arrow(open_window, qtbot):
     window = open_window("planar-slide-2d")
     view = window.section_view
-    _colour_by_stability(qtbot, window.view_bar)
+    _colour_by_stability(qtbot, window)
     _click(qtbot, view, SLAB)
     assert window.session.selection.block == _slab_id(window)
     values = window.block_info.values
@@ -75,7 +93,7 @@ def test_release_slides_the_key_block_out_along_its_direction_and_back(open_wind
     window = open_window("planar-slide-2d")
     view = window.section_view
     session = window.session
-    _colour_by_stability(qtbot, window.view_bar)
+    _colour_by_stability(qtbot, window)
     slab = _slab_id(window)
     view_menu = next(a.menu() for a in window.menuBar().actions() if a.text() == "&View")
     action = next(a for a in view_menu.actions() if a.text() == "Re&lease key blocks")

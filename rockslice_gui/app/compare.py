@@ -68,6 +68,7 @@ class ModeColumn(QWidget):
         tree = copy.deepcopy(document.tree)
         tree.setdefault("settings", {})["mode"] = mode
         self.session = Session(ProjectDocument(tree, document.path, read_only=True), self)
+        self.session.stability_changed.connect(self._show_key_blocks)
         self.player = StepPlayer(self.session, self)
         self.failure = ""
         if self.session.project.dimension == 3:
@@ -153,14 +154,14 @@ class ModeColumn(QWidget):
         self._say(warning or self.description, warning=bool(warning))
         self.key_blocks.setText("" if result is None else "key blocks: analysing…")
         if result is not None:
-            QTimer.singleShot(0, self._show_key_blocks)  # after the blocks are drawn
+            self.session.request_stability()  # in the background: _show_key_blocks when known
         self._show_step()
 
     def _show_key_blocks(self) -> None:
         """The key blocks (FS < 1) of the finished rock mass and their volume (``core.stability``)."""
-        analysis = self.session.stability()
-        if analysis is None:
+        if not self.session.stability_known:
             return
+        analysis = self.session.stability()
         summary = analysis.summary()
         unit = "m³" if analysis.dimension == 3 else "m²"
         count, volume = summary["key_block"], summary["key_block_volume"]

@@ -40,11 +40,19 @@ class Release(QObject):
         self.animation.setStartValue(0.0)
         self.animation.setEndValue(1.0)
         self.animation.valueChanged.connect(lambda value: options.set(release=float(value)))
+        self._start_when_known = False  # triggered before the analysis was in
         session.outcome_changed.connect(self.reset)
+        session.stability_changed.connect(self._analysis_in)
 
     @property
     def released(self) -> bool:
-        return self.options.release > 0.0
+        """Out, on the way out, or waiting for the analysis to go."""
+        return self.options.release > 0.0 or self._start_when_known
+
+    def _analysis_in(self) -> None:
+        if self._start_when_known:
+            self._start_when_known = False
+            self.animation.start()
 
     def toggle(self) -> None:
         """Release the key blocks, or put them back if they are out (or on their way)."""
@@ -56,10 +64,14 @@ class Release(QObject):
             return
         if session.step != session.result.last_step:
             session.set_step(session.result.last_step)
-        session.stability()  # analysed now, before the first frame moves
-        self.animation.start()
+        if session.stability_known:
+            self.animation.start()
+            return
+        self._start_when_known = True  # the first frame moves once the analysis is in
+        session.request_stability()
 
     def reset(self) -> None:
+        self._start_when_known = False
         self.animation.stop()
         if self.options.release:
             self.options.set(release=0.0)

@@ -12,6 +12,7 @@ result keeps the step where the user left it, or shows the last step if that is 
 from __future__ import annotations
 
 import os
+import threading
 from dataclasses import dataclass, replace
 
 from PySide6.QtCore import QObject, Signal
@@ -55,6 +56,7 @@ class Session(QObject):
     step_changed = Signal(int)
     selection_changed = Signal()
     stability_changed = Signal()  # the stability of the result shown has just been computed
+    _stability_done = Signal(object, object)  # Outcome, StabilityResult (worker thread -> GUI thread)
 
     def __init__(self, document: ProjectDocument | None = None, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -66,6 +68,8 @@ class Session(QObject):
         self.runner.failed.connect(self.slicing_failed)
         self.outcome: Outcome | None = None
         self._stability: tuple[Outcome, StabilityResult] | None = None
+        self._stability_wanted: Outcome | None = None  # the outcome being analysed in the background
+        self._stability_done.connect(self._on_stability_done)
         self.step = 0
         self.selection = Selection()
         self.last_progress: Progress | None = None
@@ -95,18 +99,43 @@ class Session(QObject):
 
     def stability(self) -> StabilityResult | None:
         """Which final blocks can fall out (``core.stability``), with the project's free faces and
-        unit weight: computed on first use for each result shown, then kept."""
+        unit weight: computed now, in this thread, unless known for the result shown, then kept.
+        The views ask ``request_stability`` instead, so the window never waits for it."""
         outcome = self.outcome
         if outcome is None:
             return None
-        if self._stability is None or self._stability[0] is not outcome:
-            project = self.project
-            analysis = analyse_result(
-                outcome.run.result, project.free_faces, project.unit_weight, geometry=outcome.shapes.geometry
-            )
-            self._stability = (outcome, analysis)
-            self.stability_changed.emit()
+        if not self.stability_known:
+            self._store_stability(outcome, self._analyse(outcome))
         return self._stability[1]
+
+    def request_stability(self) -> None:
+        """Analyse the result shown in a worker thread unless it is known or under way;
+        ``stability_changed`` says when it is known (Table 3: seconds, the window stays live)."""
+        outcome = self.outcome
+        if outcome is None or self.stability_known or self._stability_wanted is outcome:
+            return
+        self._stability_wanted = outcome
+        threading.Thread(
+            target=lambda: self._stability_done.emit(outcome, self._analyse(outcome)),
+            name="rockslice-stability",
+            daemon=True,
+        ).start()
+
+    def _analyse(self, outcome: Outcome) -> StabilityResult:
+        project = self.project
+        return analyse_result(
+            outcome.run.result, project.free_faces, project.unit_weight, geometry=outcome.shapes.geometry
+        )
+
+    def _on_stability_done(self, outcome: Outcome, analysis: StabilityResult) -> None:
+        if self._stability_wanted is outcome:
+            self._stability_wanted = None
+        if outcome is self.outcome and not self.stability_known:
+            self._store_stability(outcome, analysis)
+
+    def _store_stability(self, outcome: Outcome, analysis: StabilityResult) -> None:
+        self._stability = (outcome, analysis)
+        self.stability_changed.emit()
 
     @property
     def busy(self) -> bool:

@@ -33,6 +33,7 @@ class FramedView:
         self._beat.setSingleShot(True)
         self._beat.setInterval(0)
         self._beat.timeout.connect(self._draw_now)
+        self.session.stability_changed.connect(self.refresh)  # a requested analysis arrived
 
     def refresh(self) -> None:
         """The frame is out of date: compute it when read, draw it at the next turn of the loop."""
@@ -87,7 +88,11 @@ class FramedView:
         options = self.options
         final = session.step == session.result.last_step
         wants = final and (options.colour_by == "stability" or options.release > 0.0)
-        analysis = session.stability() if wants else None
+        analysis = None
+        if wants and session.stability_known:
+            analysis = session.stability()
+        elif wants:
+            session.request_stability()  # drawn again on stability_changed
         return Frame.of(
             session.result,
             session.shapes,
