@@ -11,7 +11,10 @@ Prints a table of medians:
   step's blocks and marks); **cancel**: how soon a long slice stops after Cancel;
 * **pole drag on Hudson**: a set's mean pole dragged across the stereonet at 60 mouse moves a
   second for a few seconds, as a lecturer would; how many re-sliced pictures reach the screen
-  per second, and how long the last one takes to arrive after the mouse stops.
+  per second, and how long the last one takes to arrive after the mouse stops;
+* **longest GUI stall on Table 3**: a 20 ms timer's worst gap while a set's dip is edited in
+  the table, while the mode is switched (Ctrl+2, Ctrl+3; Ctrl+1 for its first seconds, then
+  cancelled) and when each result arrives: how long the window could not answer the mouse.
 
 Timings on these shared 2-core machines move by tens of percent between runs: read the medians.
 """
@@ -132,6 +135,77 @@ def cancelling() -> list[tuple[str, str]]:
     return [("cancel a long slice (Table 3, persistent): until idle", f"{1000 * (stopped - clicked):.0f} ms")]
 
 
+class _StallWatch:
+    """A 20 ms timer on the GUI thread; ``worst`` is its longest gap beyond 20 ms since ``reset``."""
+
+    def __init__(self) -> None:
+        self.timer = QTimer(interval=20)
+        self.timer.timeout.connect(self._tick)
+        self.last = time.perf_counter()
+        self.worst = 0.0
+        self.timer.start()
+
+    def _tick(self) -> None:
+        now = time.perf_counter()
+        self.worst = max(self.worst, now - self.last - 0.020)
+        self.last = now
+
+    def reset(self) -> None:
+        QCoreApplication.processEvents()
+        self.last = time.perf_counter()
+        self.worst = 0.0
+
+    def run_for(self, seconds: float) -> None:
+        ends = time.perf_counter() + seconds
+        while time.perf_counter() < ends:
+            QCoreApplication.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 10)
+
+
+def stalls() -> list[tuple[str, str]]:
+    """The longest the GUI thread is blocked on Table 3 by an edit, a mode switch and its result."""
+    window = _window("table3-box")
+    session = window.session
+    watch = _StallWatch()
+    rows = []
+
+    def until_idle() -> tuple[float, float]:
+        """The worst gap until the result is shown, and the worst once it has arrived."""
+        while session.busy or session.stale:
+            watch.run_for(0.05)
+        before = watch.worst
+        watch.worst = 0.0
+        watch.run_for(0.5)  # the result drawn, the tables and the stereonet following it
+        return before, watch.worst
+
+    def measure(name: str, action) -> None:
+        watch.reset()
+        action()
+        during, after = until_idle()
+        rows.append((f"longest GUI stall, Table 3: {name}", f"{1000 * during:.0f} ms"))
+        rows.append((f"longest GUI stall, Table 3: {name}, result", f"{1000 * after:.0f} ms"))
+
+    table = window.sets_panel.model
+    dip = table.index(0, table.column("dip"))
+    measure(
+        "edit set A's dip in the table",
+        lambda: table.setData(dip, table.data(dip, Qt.ItemDataRole.EditRole) + 1),
+    )
+    measure("mode switch Ctrl+2", window.mode_bar.mode_actions["non-persistent"].trigger)
+    measure("mode switch Ctrl+3", window.mode_bar.mode_actions["min-size"].trigger)
+    watch.reset()
+    window.mode_bar.mode_actions["persistent"].trigger()
+    watch.run_for(3.0)
+    rows.append(
+        ("longest GUI stall, Table 3: mode switch Ctrl+1 (its first 3 s)", f"{1000 * watch.worst:.0f} ms")
+    )
+    session.cancel()
+    while session.busy:
+        watch.run_for(0.05)
+    watch.timer.stop()
+    window.close_discarding()
+    return rows
+
+
 def pole_drag(seconds: float) -> list[tuple[str, str]]:
     """Drag set 3's mean pole on the real stereonet widget (mouse press, moves, release)."""
     window = _window("hudson-limestone-3d")
@@ -197,9 +271,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=15, help="frames timed for each median")
     parser.add_argument("--drag-seconds", type=float, default=5.0, help="how long the drag lasts")
+    parser.add_argument("--only", choices=("stalls",), help="only this part")
     args = parser.parse_args()
     application()
-    rows = frames(args.repeats) + stepping(args.repeats) + cancelling() + pole_drag(args.drag_seconds)
+    if args.only == "stalls":
+        rows = stalls()
+    else:
+        rows = (
+            frames(args.repeats)
+            + stepping(args.repeats)
+            + cancelling()
+            + stalls()
+            + pole_drag(args.drag_seconds)
+        )
     width = max(len(name) for name, _ in rows)
     print(f"{'measure':<{width}}  median")
     print(f"{'-' * width}  ------")

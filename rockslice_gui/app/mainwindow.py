@@ -24,6 +24,7 @@ from ..ui.inspector import LPInspector
 from ..ui.modebar import ModeBar
 from ..ui.panels import JointSetsPanel, JointsPanel
 from ..ui.player import StepPlayer
+from ..ui.presentation_hint import PresentationHint
 from ..ui.slicestatus import SliceStatus, SlicingBanner
 from ..ui.stepbar import StepBar
 from ..ui.stereonet_panel import StereonetPanel
@@ -209,6 +210,8 @@ class MainWindow(QMainWindow):
             "Full screen, large text and thick lines, only the view and the step bar"
         )
         self.presentation_action.toggled.connect(self.set_presentation)
+        self.addActions([self.presentation_action, self.cancel_action])  # they work without the menu bar
+        self.presentation_hint = PresentationHint(self)
         self.compare_action = view_menu.addAction("&Compare modes…", self.compare_modes)
         self.compare_action.setShortcut("Ctrl+Shift+M")
         self.compare_action.setStatusTip(
@@ -279,7 +282,9 @@ class MainWindow(QMainWindow):
             self.options.set(line_scale=2.0)
             self.step_bar.set_text_scale(1.8)
             self.showFullScreen()
+            self.presentation_hint.set_active(True)
         else:
+            self.presentation_hint.set_active(False)
             self.restoreState(self._saved_layout)
             self._saved_layout = None
             for widget in chrome:

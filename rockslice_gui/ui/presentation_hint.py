@@ -1,0 +1,61 @@
+"""The "Esc: leave" hint of presentation mode: shown for a moment whenever the mouse moves.
+
+Presentation mode hides the menu bar, so a lecturer who forgot the key needs to be told how out
+(F11 or Esc). While ``active``, any mouse move over the application shows this small label in
+the top right corner of its window for ``SHOWN_MS``; it never takes a click or the focus.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer
+from PySide6.QtWidgets import QApplication, QLabel, QWidget
+
+__all__ = ["SHOWN_MS", "PresentationHint"]
+
+SHOWN_MS = 2500
+"""How long the hint stays after the mouse last moved."""
+
+
+class PresentationHint(QLabel):
+    """A label over ``window`` that appears on mouse moves while ``set_active(True)``."""
+
+    def __init__(self, window: QWidget) -> None:
+        super().__init__("Esc or F11: leave presentation mode", window)
+        self.setObjectName("presentation-hint")
+        self.setStyleSheet(
+            "QLabel#presentation-hint { background: rgba(30, 30, 30, 200); color: white;"
+            " padding: 6px 12px; border-radius: 6px; font-size: 14pt; }"
+        )
+        self.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents)
+        self.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.hide()
+        self.active = False
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.setInterval(SHOWN_MS)
+        self._timer.timeout.connect(self.hide)
+
+    def set_active(self, on: bool) -> None:
+        if on == self.active:
+            return
+        self.active = on
+        application = QApplication.instance()
+        if on:
+            application.installEventFilter(self)
+        else:
+            application.removeEventFilter(self)
+            self._timer.stop()
+            self.hide()
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.MouseMove:
+            self._show_now()
+        return False
+
+    def _show_now(self) -> None:
+        window = self.parentWidget()
+        self.adjustSize()
+        self.move(window.width() - self.width() - 16, 16)
+        self.raise_()
+        self.show()
+        self._timer.start()
