@@ -4,13 +4,8 @@ picture."""
 
 from __future__ import annotations
 
-import numpy as np
 from PySide6.QtCore import QPoint, Qt
 from PySide6.QtTest import QTest
-
-from rockslice_gui.core import edits
-
-from helpers import wait_for_result
 
 
 def _activate(qtbot, window) -> None:

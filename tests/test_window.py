@@ -89,17 +89,22 @@ def test_a_value_the_file_would_refuse_is_refused_with_the_loaders_reason(open_w
     model = window.sets_panel.model
     heard: list[str] = []
     session.edit_refused.connect(heard.append)
-    _edit_cell(qtbot, window.sets_panel.table, 1, model.column("dip"), "95")
+    table = window.sets_panel.table
+    centre = table.visualRect(model.index(1, model.column("dip"))).center()
+    qtbot.mouseClick(table.viewport(), Qt.MouseButton.LeftButton, pos=centre)
+    qtbot.mouseDClick(table.viewport(), Qt.MouseButton.LeftButton, pos=centre)
+    editor = next(w for w in table.viewport().findChildren(QAbstractSpinBox) if w.isVisible())
+    editor.selectAll()
+    qtbot.keyClicks(editor, "95")
+    qtbot.keyClick(editor, Qt.Key.Key_Return)
     with pytest.raises(Exception) as loader:
         parse_project(edited(tree, ("joint_sets", 1, "dip"), 95), session.document.source)
-    assert (
-        heard
-        == [str(loader.value)]
-        == ["hudson-limestone-3d.rockslice.json: joint_sets[1].dip: 95 is not in [0, 90]"]
-    )
+    assert str(loader.value) == "hudson-limestone-3d.rockslice.json: joint_sets[1].dip: 95 is not in [0, 90]"
+    assert heard == ["Row 2, Dip: 95 is not in [0, 90]"]  # the loader's reason, in the table's words
     assert session.document.tree == tree and not session.document.modified
     assert window.statusBar().currentMessage() == f"Not changed: {heard[0]}"
     assert model.data(model.index(1, model.column("dip"))) == "86°"
+    assert editor.isVisible()  # still open, to be corrected
 
 
 def test_the_polygon_editors_reach_the_files_limit_of_sides_and_no_further(qtbot):

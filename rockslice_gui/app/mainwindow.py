@@ -9,6 +9,7 @@ from __future__ import annotations
 from PySide6.QtCore import QSize, Qt
 from PySide6.QtGui import QAction, QActionGroup, QCloseEvent, QIcon, QKeySequence
 from PySide6.QtWidgets import (
+    QAbstractItemView,
     QDockWidget,
     QMainWindow,
     QMessageBox,
@@ -42,6 +43,12 @@ __all__ = ["MainWindow"]
 APP_NAME = "rockslice"
 
 
+def _ancestors(widget: QWidget | None):
+    while widget is not None:
+        yield widget
+        widget = widget.parentWidget()
+
+
 class MainWindow(QMainWindow):
     """The rockslice window over one ``Session``."""
 
@@ -66,6 +73,7 @@ class MainWindow(QMainWindow):
         self.session.modified_changed.connect(self.setWindowModified)
         self.session.history_changed.connect(self._relabel_history)
         self.session.edit_refused.connect(self._refused)
+        self.session.project_changed.connect(self._accepted)
         self._new_document()
         self._relabel_history()
         self.resize(1600, 1000)
@@ -251,10 +259,19 @@ class MainWindow(QMainWindow):
         self.redo_action.setEnabled(stack.can_redo)
 
     def _refused(self, message: str) -> None:
-        """An edit the file loader refuses: say why, where the user is looking."""
+        """An edit the file loader refuses: say why, where the user is looking (a table says it
+        beside the cell itself)."""
         self.statusBar().showMessage(f"Not changed: {message}", 10000)
         focus = self.focusWidget() or self
-        QToolTip.showText(focus.mapToGlobal(focus.rect().center()), f"Not changed: {message}", focus)
+        in_table = any(isinstance(w, QAbstractItemView) for w in _ancestors(focus))
+        if not in_table:
+            QToolTip.showText(focus.mapToGlobal(focus.rect().center()), f"Not changed: {message}", focus)
+
+    def _accepted(self) -> None:
+        """An edit went in: an earlier refusal no longer applies."""
+        if self.statusBar().currentMessage().startswith("Not changed"):
+            self.statusBar().clearMessage()
+            QToolTip.hideText()
 
     def _standard_view(self, name: str) -> None:
         if name == "fit":

@@ -12,6 +12,7 @@ result keeps the step where the user left it, or shows the last step if that is 
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from PySide6.QtCore import QObject, Signal
@@ -136,16 +137,20 @@ class Session(QObject):
             self.modified_changed.emit(self._modified)
 
     # ---- editing ---------------------------------------------------------------------------
-    def edit(self, command: Command, supersede: bool = True) -> bool:
+    def edit(
+        self, command: Command, supersede: bool = True, describe: Callable[[str], str] | None = None
+    ) -> bool:
         """Make an edit and re-slice; ``False`` (and ``edit_refused``) if the project would be invalid.
 
         ``supersede=False`` is for continuous gestures (a pole drag): the running slice is not
-        cancelled, and only the newest waiting request survives.
+        cancelled, and only the newest waiting request survives. ``describe`` turns the loader's
+        message into the words of the widget that made the edit (a table's row and column).
         """
         try:
             self.stack.do(command)
         except InputError as error:
-            self.edit_refused.emit(str(error))
+            message = str(error)
+            self.edit_refused.emit(message if describe is None else describe(message))
             return False
         self._after_edit(supersede)
         return True

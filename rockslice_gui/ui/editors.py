@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from typing import Any, ClassVar
 
-from PySide6.QtCore import QAbstractItemModel, QModelIndex, QPersistentModelIndex, Qt, Signal
+from PySide6.QtCore import QAbstractItemModel, QEvent, QModelIndex, QObject, QPersistentModelIndex, Qt, Signal
 from PySide6.QtGui import QColor, QValidator
 from PySide6.QtWidgets import (
     QAbstractSpinBox,
@@ -23,6 +23,7 @@ from PySide6.QtWidgets import (
     QDoubleSpinBox,
     QGridLayout,
     QHBoxLayout,
+    QLabel,
     QLineEdit,
     QPushButton,
     QSpinBox,
@@ -135,14 +136,16 @@ class NumberEditor(QDoubleSpinBox):
     def set_number(self, value: float | None) -> None:
         self.setValue(self.minimum() if value is None else float(value))
 
-    def number(self) -> float | None:
+    def number(self) -> float | str | None:
+        """The number typed; what was typed, as text, if it is not a number (the project then
+        refuses it with its reason, instead of the old value coming back without a word)."""
         core = self._core(self.text())
         if self._none_text and core == self._none_text:
             return None
         try:
             value = float(core)
         except ValueError:
-            value = self.value()
+            return core
         return int(value) if value.is_integer() and abs(value) < 2**53 else value
 
 
@@ -375,11 +378,61 @@ class ColourEditor(QWidget):
 
 
 class FieldDelegate(QStyledItemDelegate):
-    """Creates the editor a column asks for (``model.columns[i].editor``) and moves values through it."""
+    """Creates the editor a column asks for (``model.columns[i].editor``) and moves values through it.
+
+    Enter (or Tab) commits the value; a value the project refuses keeps the editor open with the
+    reason beside the cell (``message``, the model's ``refusal``), so it can be corrected at once.
+    """
 
     def __init__(self, dimension: int, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.dimension = dimension
+        self._cells: dict[QWidget, QPersistentModelIndex] = {}
+        self.message = QLabel(parent.viewport() if hasattr(parent, "viewport") else parent)
+        self.message.setObjectName("refusal")
+        self.message.setWordWrap(True)
+        self.message.setStyleSheet(
+            "QLabel#refusal { background: #fff0f0; color: #a50f15; border: 1px solid #cb181d;"
+            " padding: 3px 6px; }"
+        )
+        self.message.hide()
+
+    def eventFilter(self, editor: QObject, event: QEvent) -> bool:
+        """Enter, Return, Tab: commit; keep the editor open if the value is refused."""
+        keys = (Qt.Key.Key_Return, Qt.Key.Key_Enter, Qt.Key.Key_Tab, Qt.Key.Key_Backtab)
+        if event.type() == QEvent.Type.KeyPress and event.key() in keys and editor in self._cells:
+            index = self._cells[editor]
+            model = index.model()
+            if index.isValid() and not model.setData(index, self._value(editor), Qt.ItemDataRole.EditRole):
+                self._say(editor, index, getattr(model, "refusal", ""))
+                return True
+            self.message.hide()
+            hint = {
+                Qt.Key.Key_Tab: QStyledItemDelegate.EndEditHint.EditNextItem,
+                Qt.Key.Key_Backtab: QStyledItemDelegate.EndEditHint.EditPreviousItem,
+            }.get(event.key(), QStyledItemDelegate.EndEditHint.NoHint)
+            self.closeEditor.emit(editor, hint)
+            return True
+        return super().eventFilter(editor, event)
+
+    def _say(self, editor: QWidget, index: _Index, text: str) -> None:
+        """The refusal beside the cell: right of the editor, or under it if there is no room."""
+        self.message.setText(text or "Not changed")
+        area = self.message.parentWidget()
+        self.message.setMaximumWidth(max(160, area.width() // 2))
+        self.message.adjustSize()
+        place = editor.geometry()
+        x, y = place.right() + 4, place.top()
+        if x + self.message.width() > area.width():
+            x, y = max(0, min(place.left(), area.width() - self.message.width())), place.bottom() + 2
+        self.message.move(x, y)
+        self.message.raise_()
+        self.message.show()
+
+    def destroyEditor(self, editor: QWidget, index: _Index) -> None:
+        self._cells.pop(editor, None)
+        self.message.hide()
+        super().destroyEditor(editor, index)
 
     def createEditor(self, parent: QWidget, option: QStyleOptionViewItem, index: _Index) -> QWidget:
         kind = index.model().columns[index.column()].editor
@@ -398,9 +451,9 @@ class FieldDelegate(QStyledItemDelegate):
             "kind": lambda: self._choices(parent, list(KIND_CHOICES)),
             "colour": lambda: self._colour_editor(parent),
         }
-        if kind in editors:
-            return editors[kind]()
-        return QLineEdit(parent)
+        editor = editors[kind]() if kind in editors else QLineEdit(parent)
+        self._cells[editor] = QPersistentModelIndex(index)
+        return editor
 
     def _choices(self, parent: QWidget, items: list[str]) -> QComboBox:
         box = QComboBox(parent)
@@ -424,16 +477,18 @@ class FieldDelegate(QStyledItemDelegate):
         else:
             editor.set_value(value)
 
-    def setModelData(self, editor: QWidget, model: QAbstractItemModel, index: _Index) -> None:
+    @staticmethod
+    def _value(editor: QWidget) -> Any:
         if isinstance(editor, NumberEditor):
-            value: Any = editor.number()
-        elif isinstance(editor, QComboBox):
-            value = editor.currentText()
-        elif isinstance(editor, QLineEdit):
-            value = editor.text()
-        else:
-            value = editor.value()
-        model.setData(index, value, Qt.ItemDataRole.EditRole)
+            return editor.number()
+        if isinstance(editor, QComboBox):
+            return editor.currentText()
+        if isinstance(editor, QLineEdit):
+            return editor.text()
+        return editor.value()
+
+    def setModelData(self, editor: QWidget, model: QAbstractItemModel, index: _Index) -> None:
+        model.setData(index, self._value(editor), Qt.ItemDataRole.EditRole)
 
     def updateEditorGeometry(self, editor: QWidget, option: QStyleOptionViewItem, index: _Index) -> None:
         rect = option.rect

@@ -3,7 +3,9 @@
 Explicit joints are the file's ``joints``, edited in place like the joint sets (every value
 checked by the file loader, every edit undoable). Generated joints are shown read-only, tinted
 with their set's colour: to change them, edit their set. Row ``i`` is joint ``i`` of the project
-(``Project.joints``), the index the step log names joints by.
+(``Project.joints``), the index the step log names joints by. The generated rows are loaded as
+the view scrolls to them (``CHUNK`` at a time), so an edit or a mode switch repaints a hundred
+rows, never a thousand.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt, QTimer
+from PySide6.QtCore import QModelIndex, QPersistentModelIndex, Qt, QTimer
 from PySide6.QtGui import QColor
 
 from ..bundled import explain
@@ -23,11 +25,16 @@ from ..core.joint import Joint
 from ..core.project import Project
 from ..core.replay import joint_names
 from .editors import kind_choice, kind_fields
+from .table_model import ProjectTableModel
 
-__all__ = ["JointTableModel", "extent_text"]
+__all__ = ["CHUNK", "JointTableModel", "extent_text"]
 
 _Index = QModelIndex | QPersistentModelIndex
 _NEUTRAL = "#7f7f7f"
+
+CHUNK = 100
+"""Generated joints are loaded this many rows at a time, as the view scrolls to them: Table 3's
+1,036 would otherwise all be measured for the columns' widths at every edit and mode switch."""
 
 
 def extent_text(extent: dict[str, Any] | None) -> str:
@@ -174,29 +181,36 @@ def _columns(dimension: int) -> tuple[_Column, ...]:
     )
 
 
-class JointTableModel(QAbstractTableModel):
-    """Every joint of ``session``'s project: explicit ones editable, generated ones read-only."""
+class JointTableModel(ProjectTableModel):
+    """Every joint of ``session``'s project: explicit ones editable, generated ones read-only,
+    loaded ``CHUNK`` rows at a time as the view scrolls to them (see the module docstring)."""
 
     def __init__(self, session, parent=None) -> None:  # session: app.session.Session
-        super().__init__(parent)
-        self.session = session
-        self.columns = _columns(session.project.dimension)
-        self._rows = len(session.project.joints)
+        super().__init__(session, parent)
         self._repaint = QTimer(self)
         self._repaint.setSingleShot(True)
         self._repaint.setInterval(150)
-        self._repaint.timeout.connect(self._values_changed)
-        session.document_replaced.connect(self._reset)
-        session.project_changed.connect(self._refresh)
+        self._repaint.timeout.connect(super()._values_changed)
 
-    def rowCount(self, parent: _Index = QModelIndex()) -> int:  # noqa: B008 (Qt's default argument)
-        return 0 if parent.isValid() else self._rows
+    def _columns(self) -> tuple[_Column, ...]:
+        return _columns(self.session.project.dimension)
 
-    def columnCount(self, parent: _Index = QModelIndex()) -> int:  # noqa: B008
-        return 0 if parent.isValid() else len(self.columns)
+    def _count(self) -> int:
+        return len(self.session.project.joints)
 
-    def column(self, key: str) -> int:
-        return next(i for i, column in enumerate(self.columns) if column.key == key)
+    def _first_rows(self, count: int) -> int:
+        return min(count, self.session.project.explicit_count + CHUNK)
+
+    def canFetchMore(self, parent: _Index = QModelIndex()) -> bool:  # noqa: B008
+        return not parent.isValid() and self._rows < self._total
+
+    def fetchMore(self, parent: _Index = QModelIndex()) -> None:  # noqa: B008
+        if parent.isValid() or self._rows >= self._total:
+            return
+        more = min(CHUNK, self._total - self._rows)
+        self.beginInsertRows(QModelIndex(), self._rows, self._rows + more - 1)
+        self._rows += more
+        self.endInsertRows()
 
     def is_explicit(self, row: int) -> bool:
         return row < self.session.project.explicit_count
@@ -231,16 +245,6 @@ class JointTableModel(QAbstractTableModel):
             return explain(column.term)
         return None
 
-    def headerData(
-        self, section: int, orientation: Qt.Orientation, role: int = Qt.ItemDataRole.DisplayRole
-    ) -> Any:
-        if orientation == Qt.Orientation.Horizontal and 0 <= section < len(self.columns):
-            if role == Qt.ItemDataRole.DisplayRole:
-                return self.columns[section].title
-            if role == Qt.ItemDataRole.ToolTipRole:
-                return explain(self.columns[section].term)
-        return None
-
     def flags(self, index: _Index) -> Qt.ItemFlag:
         if not index.isValid():
             return Qt.ItemFlag.NoItemFlags
@@ -249,29 +253,11 @@ class JointTableModel(QAbstractTableModel):
             flags |= Qt.ItemFlag.ItemIsEditable
         return flags
 
-    def setData(self, index: _Index, value: Any, role: int = Qt.ItemDataRole.EditRole) -> bool:
-        if role != Qt.ItemDataRole.EditRole or not (self.flags(index) & Qt.ItemFlag.ItemIsEditable):
-            return False
-        if value == self.data(index, Qt.ItemDataRole.EditRole):
-            return True
-        make = self.columns[index.column()].makes
-        return self.session.edit(make(self.session.document, index.row(), value))
-
     def _reset(self) -> None:
-        self.beginResetModel()
-        self.columns = _columns(self.session.project.dimension)
-        self._rows = len(self.session.project.joints)
-        self.endResetModel()
-
-    def _refresh(self) -> None:
-        """A new row count at once; new values are repainted a moment later, once for a burst of
-        edits (a pole drag changes hundreds of joints on every mouse move)."""
-        if len(self.session.project.joints) != self._rows:
-            self._repaint.stop()
-            self._reset()
-        else:
-            self._repaint.start()
+        self._repaint.stop()
+        super()._reset()
 
     def _values_changed(self) -> None:
-        if self._rows:
-            self.dataChanged.emit(self.index(0, 0), self.index(self._rows - 1, len(self.columns) - 1))
+        """New values are repainted a moment later, once for a burst of edits (a pole drag
+        changes hundreds of joints on every mouse move)."""
+        self._repaint.start()

@@ -2,8 +2,8 @@
 
 The model holds no copy of the project: every cell is read from the session's document, and
 every edit becomes an undoable command (``core.edits``) that the document validates with the
-file loader, so a value the file would refuse never enters the project (``Session.edit``
-reports the loader's message instead). The row order is the genesis sequence (section 2.5).
+file loader, so a value the file would refuse never enters the project (``ui.table_model``
+says why, in the table's words). The row order is the genesis sequence (section 2.5).
 
 Each column knows how to show its field, which value its editor starts from, and which command
 a new value makes; ``ui.editors`` gives each kind of column an editor that fits.
@@ -15,7 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt
+from PySide6.QtCore import QModelIndex, QPersistentModelIndex, Qt
 from PySide6.QtGui import QColor
 
 from ..bundled import explain
@@ -24,6 +24,7 @@ from ..core.commands import ABSENT, Command
 from ..core.document import ProjectDocument
 from ..core.jointsets import JointSet
 from .editors import kind_choice, kind_fields
+from .table_model import ProjectTableModel
 
 __all__ = ["JointSetColumn", "JointSetTableModel", "placement_text", "size_text"]
 
@@ -234,27 +235,14 @@ def _columns(dimension: int) -> tuple[JointSetColumn, ...]:
     )
 
 
-class JointSetTableModel(QAbstractTableModel):
+class JointSetTableModel(ProjectTableModel):
     """The joint sets of ``session``'s project (see the module docstring)."""
 
-    def __init__(self, session, parent=None) -> None:  # session: app.session.Session
-        super().__init__(parent)
-        self.session = session
-        self.columns = _columns(session.project.dimension)
-        self._rows = len(session.project.joint_sets)
-        session.document_replaced.connect(self._reset)
-        session.project_changed.connect(self._refresh)
+    def _columns(self) -> tuple[JointSetColumn, ...]:
+        return _columns(self.session.project.dimension)
 
-    # ---- reading ---------------------------------------------------------------------------
-    def rowCount(self, parent: _Index = QModelIndex()) -> int:  # noqa: B008 (Qt's default argument)
-        return 0 if parent.isValid() else self._rows
-
-    def columnCount(self, parent: _Index = QModelIndex()) -> int:  # noqa: B008
-        return 0 if parent.isValid() else len(self.columns)
-
-    def column(self, key: str) -> int:
-        """The column number of a field (``"dip"``, ``"placement"``, ...)."""
-        return next(i for i, column in enumerate(self.columns) if column.key == key)
+    def _count(self) -> int:
+        return len(self.session.project.joint_sets)
 
     def _entry(self, row: int) -> tuple[dict[str, Any], JointSet]:
         return self.session.document.tree["joint_sets"][row], self.session.project.joint_sets[row]
@@ -286,50 +274,7 @@ class JointSetTableModel(QAbstractTableModel):
             return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
         return None
 
-    def headerData(
-        self, section: int, orientation: Qt.Orientation, role: int = Qt.ItemDataRole.DisplayRole
-    ) -> Any:
-        if orientation == Qt.Orientation.Horizontal and 0 <= section < len(self.columns):
-            if role == Qt.ItemDataRole.DisplayRole:
-                return self.columns[section].title
-            if role == Qt.ItemDataRole.ToolTipRole:
-                return explain(self.columns[section].term)
-        if (
-            orientation == Qt.Orientation.Vertical
-            and role == Qt.ItemDataRole.DisplayRole
-            and 0 <= section < self._rows
-        ):
-            return str(section + 1)
-        return None
-
     def flags(self, index: _Index) -> Qt.ItemFlag:
         if not index.isValid():
             return Qt.ItemFlag.NoItemFlags
         return Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEditable
-
-    # ---- editing ---------------------------------------------------------------------------
-    def command_for(self, index: _Index, value: Any) -> Command:
-        """The command that puts ``value`` into the cell ``index`` (not run)."""
-        return self.columns[index.column()].makes(self.session.document, index.row(), value)
-
-    def setData(self, index: _Index, value: Any, role: int = Qt.ItemDataRole.EditRole) -> bool:
-        """Edit the project; ``False`` if the loader refuses the value (the session says why)."""
-        if role != Qt.ItemDataRole.EditRole or not index.isValid():
-            return False
-        if value == self.data(index, Qt.ItemDataRole.EditRole):
-            return True
-        return self.session.edit(self.command_for(index, value))
-
-    # ---- following the project -----------------------------------------------------------------
-    def _reset(self) -> None:
-        self.beginResetModel()
-        self.columns = _columns(self.session.project.dimension)
-        self._rows = len(self.session.project.joint_sets)
-        self.endResetModel()
-
-    def _refresh(self) -> None:
-        rows = len(self.session.project.joint_sets)
-        if rows != self._rows:
-            self._reset()
-        elif rows:
-            self.dataChanged.emit(self.index(0, 0), self.index(rows - 1, len(self.columns) - 1))

@@ -28,6 +28,9 @@ from .jointset_table import JointSetTableModel
 
 __all__ = ["JointSetsPanel", "JointsPanel"]
 
+_MEASURED_ROWS = 40
+"""The rows a column's width is measured from (the rows shown, then others up to this many)."""
+
 
 def _table(model, dimension: int) -> QTableView:
     view = QTableView()
@@ -42,6 +45,7 @@ def _table(model, dimension: int) -> QTableView:
     )
     view.setAlternatingRowColors(True)
     view.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+    view.horizontalHeader().setResizeContentsPrecision(_MEASURED_ROWS)
     view.horizontalHeader().setStretchLastSection(True)
     view.verticalHeader().setDefaultSectionSize(24)
     return view
