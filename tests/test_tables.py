@@ -80,15 +80,12 @@ def test_a_mode_switch_on_table_3_measures_a_few_rows_not_a_thousand(open_window
     total = len(window.session.project.joints)
     assert total > 1000 and model.rowCount() == window.session.project.explicit_count + CHUNK
     calls = [0]
-    data = JointTableModel.data
 
-    def counted(self, index, role=Qt.ItemDataRole.DisplayRole):
+    def counted(index, role=Qt.ItemDataRole.DisplayRole):
         calls[0] += 1
-        return data(self, index, role)
+        return JointTableModel.data(model, index, role)
 
-    monkeypatch.setattr(
-        model, "data", lambda index, role=Qt.ItemDataRole.DisplayRole: counted(model, index, role)
-    )
+    monkeypatch.setattr(model, "data", counted)  # Qt's calls of the model's data() are counted
     window.activateWindow()
     qtbot.waitUntil(window.isActiveWindow)
     for key in (Qt.Key.Key_2, Qt.Key.Key_3):
@@ -101,7 +98,6 @@ def test_a_mode_switch_on_table_3_measures_a_few_rows_not_a_thousand(open_window
         table.scrollToBottom()
         qtbot.wait(10)
     assert model.rowCount() == total
+    generated = window.session.project.generated_joints
     last = model.index(total - 1, model.column("name"))
-    assert model.data(last) == "C-" + str(
-        sum(j.joint_set == 2 for j in window.session.project.generated_joints)
-    )
+    assert model.data(last) == f"C-{sum(j.joint_set == 2 for j in generated)}"
