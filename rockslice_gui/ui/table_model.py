@@ -18,7 +18,7 @@ from typing import Any
 from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt, Signal
 
 from ..bundled import explain
-from ..core.commands import Command
+from ..core.editing.commands import Command
 
 __all__ = ["ProjectTableModel", "loader_reason"]
 
