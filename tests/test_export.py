@@ -15,7 +15,7 @@ from test_window import _view_image
 
 from rockslice_gui.app.exports import Animation, AnimationDialog
 from rockslice_gui.core.editing.replay import StepStory
-from rockslice_gui.ui.exporter import animation_frames, view_frame
+from rockslice_gui.ui.exporter import animation_frames, caption_strip, view_frame
 
 
 def _difference(a: np.ndarray, b: np.ndarray) -> float:
@@ -75,6 +75,7 @@ def test_a_gif_of_steps_2_to_6_has_the_frames_asked_for_each_step_where_it_belon
     shown = session.step
     before = _view_image(window)
     path = tmp_path / "kim.gif"
+    window.view_exports.captions.setChecked(False)  # the view alone, to compare with the view
     assert window.view_exports.write_animation(
         path, Animation(2, 6, per_step=3, fps=10, width=640, height=400)
     )
@@ -162,6 +163,7 @@ def test_the_picture_of_the_view_has_the_size_asked_and_looks_like_the_view(
     window.player.go_to(3)
     shown = _view_image(window)
     path = tmp_path / "view.png"
+    window.view_exports.captions.setChecked(False)  # the view alone, to compare with the view
     assert window.view_exports.write_picture(path, 2)
     picture = imageio.imread(path)
     assert picture.shape == (2 * shown.shape[0], 2 * shown.shape[1], 3)
@@ -203,12 +205,17 @@ def test_the_file_menu_asks_the_size_and_the_path_and_writes_them(open_window, t
     step = window.session.step
     assert asked == [f"classroom-2d-step{step}.png"]
     view = window.section_view
-    assert imageio.imread(tmp_path / asked[0]).shape == (3 * view.height(), 3 * view.width(), 3)
+    picture = imageio.imread(tmp_path / asked[0])  # the view, and under it the step's caption
+    strip = caption_strip(3 * view.width(), window.step_bar.caption.text())
+    assert picture.shape == (3 * view.height() + len(strip), 3 * view.width(), 3)
+    assert np.array_equal(picture[3 * view.height() :], strip)
     monkeypatch.setattr(AnimationDialog, "exec", lambda dialog: QDialog.DialogCode.Accepted)
     actions["&Animation of the steps (GIF/MP4)…"].trigger()
     assert asked[1] == f"classroom-2d-steps0-{step}.gif"
     frames = imageio.imread(tmp_path / asked[1], index=None)
     assert frames.shape[1:] == (800, 1280, 3)  # the dialog's defaults: all the steps, 6 frames each
+    last = frames[-1][800 - len(caption_strip(1280, "")) :]  # the last step's caption under its picture
+    assert _difference(last, caption_strip(1280, window.step_bar.caption.text(), len(last))) < 3.0
     total = sum(imageio.immeta(tmp_path / asked[1], index=i)["duration"] for i in range(len(frames)))
     # a GIF counts time in hundredths of a second: each stored frame may lose up to 10 ms
     assert 0 <= 1000 * Animation(0, step).seconds - total <= 10 * len(frames)

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 from PySide6.QtCore import QObject, Qt
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import (
@@ -29,9 +30,11 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from ..core.editing.replay import StepStory, joint_names
 from ..ui.exporter import (
     ANIMATION_SUFFIXES,
     animation_frames,
+    caption_strip,
     record_animation,
     view_picture,
     write_picture,
@@ -152,6 +155,21 @@ class ViewExports(QObject):
         self.animation = QAction("&Animation of the steps (GIF/MP4)…", window)
         self.animation.setStatusTip("A range of steps, each cut animated, as an animated GIF or an MP4 video")
         self.animation.triggered.connect(self.export_animation)
+        self.captions = QAction("Step &caption on pictures and animations", window)
+        self.captions.setCheckable(True)
+        self.captions.setChecked(True)
+        self.captions.setStatusTip("Write the step's caption under each exported picture, for handouts")
+
+    def caption(self, step: int) -> str:
+        """The step bar's caption of ``step``: what it did, in the paper's words."""
+        session = self.session
+        return StepStory.of(session.result, step).caption(
+            joint_names(session.project), session.project.set_labels
+        )
+
+    def _caption(self):
+        """The caption of a step for the files written, or ``None`` when captions are off."""
+        return self.caption if self.captions.isChecked() and self.session.result is not None else None
 
     # ---- the picture ----------------------------------------------------------------------------
     def export_picture(self) -> None:
@@ -173,7 +191,17 @@ class ViewExports(QObject):
         if path.suffix.lower() != ".png":
             path = path.with_suffix(".png")
         view = self.current_view()
-        return self.files.write(path, lambda: write_picture(path, view_picture(view, scale)))
+        caption = self._caption()
+
+        def write() -> None:
+            picture = view_picture(view, scale)
+            if caption is not None:
+                picture = np.concatenate(
+                    [picture, caption_strip(picture.shape[1], caption(self.session.step))]
+                )
+            write_picture(path, picture)
+
+        return self.files.write(path, write)
 
     # ---- the animation ----------------------------------------------------------------------------
     def export_animation(self) -> None:
@@ -225,7 +253,9 @@ class ViewExports(QObject):
         def record() -> bool:
             frames = animation_frames(animation.first, animation.last, animation.per_step)
             size = (animation.width, animation.height)
-            return record_animation(self.player, view, frames, path, size, animation.fps, advance)
+            return record_animation(
+                self.player, view, frames, path, size, animation.fps, advance, self._caption()
+            )
 
         try:
             written = self.files.write(path, record)

@@ -170,7 +170,9 @@ class MainWindow(QMainWindow):
         export.addActions([self.files.export_json, self.files.export_csv, self.files.export_vtk])
         export.addSeparator()
         self.view_exports = ViewExports(self.files, self.player, self.views.currentWidget, self)
-        export.addActions([self.view_exports.picture, self.view_exports.animation])
+        export.addActions(
+            [self.view_exports.picture, self.view_exports.animation, self.view_exports.captions]
+        )
         file_menu.addSeparator()
         quit_action = file_menu.addAction("&Quit")
         quit_action.setShortcut(QKeySequence.StandardKey.Quit)

@@ -9,13 +9,18 @@ and scripts both use this).
   ``last`` holds: ``per_step`` frames for each step, the animation into it (the player's
   ``Transition``) at ``1/per_step, 2/per_step, …, 1``; the last is the step at rest.
 * ``view_frame(view, size)``: the view as drawn now, laid out for a frame of ``size`` pixels.
-* ``record_animation(player, view, frames, path, size, fps)``: moves the ``player`` to each
-  frame (``StepPlayer.hold``, so the in-between frames are the ones the player animates), takes
-  the ``view``'s ``view_frame`` and writes an animated GIF (Pillow through imageio) or an MP4
-  (ffmpeg through imageio-ffmpeg), chosen by the file's suffix. Between two frames the Qt
-  event loop runs, so the window stays responsive; ``progress`` can stop the recording, and a
-  stopped or failed recording leaves no file (a temporary file is renamed into place at the end,
-  ``core.files.jsonfile.atomic_path``). The player is back on the step it was on when it ends.
+* ``caption_strip(width, text)``: a white strip with the step's caption, for handouts: the text
+  is made smaller (and wrapped onto two lines) until it fits, never clipped.
+* ``record_animation(player, view, frames, path, size, fps, caption=...)``: moves the ``player``
+  to each frame (``StepPlayer.hold``, so the in-between frames are the ones the player
+  animates), has the view draw it at once (a view draws at its next beat, ``FramedView``: a
+  frame grabbed before that would be the step before), takes the ``view``'s ``view_frame``
+  (with the step's caption under it when ``caption`` is given) and writes an animated GIF
+  (Pillow through imageio) or an MP4 (ffmpeg through imageio-ffmpeg), chosen by the file's
+  suffix. Between two frames the Qt event loop runs, so the window stays responsive;
+  ``progress`` can stop the recording, and a stopped or failed recording leaves no file (a
+  temporary file is renamed into place at the end, ``core.files.jsonfile.atomic_path``). The
+  player is back on the step it was on when it ends.
 
 A GIF is Pillow's: it holds every frame (one byte a pixel) until the file is written, and merges
 a frame identical to the one before it into that frame, lengthening it, so the animation's timing
@@ -33,8 +38,8 @@ from pathlib import Path
 import imageio.v2 as imageio_v2
 import imageio.v3 as imageio
 import numpy as np
-from PySide6.QtCore import QCoreApplication
-from PySide6.QtGui import QColor, QImage
+from PySide6.QtCore import QCoreApplication, QRect, Qt
+from PySide6.QtGui import QColor, QFont, QImage, QPainter
 from PySide6.QtWidgets import QWidget
 
 from ..core.files.jsonfile import atomic_path
@@ -44,6 +49,7 @@ __all__ = [
     "ANIMATION_SUFFIXES",
     "FrameAt",
     "animation_frames",
+    "caption_strip",
     "even_size",
     "image_array",
     "record_animation",
@@ -95,11 +101,43 @@ def view_picture(view: QWidget, scale: int = 1) -> np.ndarray:
     """The 2-D or 3-D block view as drawn now, ``scale`` times its size in pixels (RGB array)."""
     if scale < 1:
         raise ValueError(f"a picture's scale is a whole number from 1, not {scale}")
+    _draw_pending(view)
     plotter = getattr(view, "plotter", None)
     if plotter is None:
         return _painted(view, scale)
     plotter.render()
     return np.asarray(plotter.screenshot(None, return_img=True, scale=int(scale)))[..., :3].copy()
+
+
+def _draw_pending(view: QWidget) -> None:
+    """Draw the picture the view owes (its frame changed since it last drew), now."""
+    flush = getattr(view, "flush", None)
+    if flush is not None:
+        flush()
+
+
+def caption_strip(width: int, text: str, height: int | None = None) -> np.ndarray:
+    """A white ``width`` × ``height`` strip (default: a fourteenth of the width, at least 26
+    pixels) with ``text`` centred in dark grey; the font shrinks, and the text wraps onto a
+    second line, until it fits."""
+    height = max(26, round(width / 14)) if height is None else int(height)
+    image = QImage(int(width), height, QImage.Format.Format_RGB32)
+    image.fill(QColor("white"))
+    painter = QPainter(image)
+    painter.setRenderHint(QPainter.RenderHint.TextAntialiasing)
+    painter.setPen(QColor("#222222"))
+    area = QRect(8, 2, int(width) - 16, height - 4)
+    flags = int(Qt.AlignmentFlag.AlignCenter | Qt.TextFlag.TextWordWrap)
+    font = QFont(painter.font())
+    for pixels in range(max(8, round(height * 0.5)), 6, -1):
+        font.setPixelSize(pixels)
+        painter.setFont(font)
+        needed = painter.boundingRect(area, flags, text)
+        if needed.width() <= area.width() and needed.height() <= area.height():
+            break
+    painter.drawText(area, flags, text)
+    painter.end()
+    return image_array(image)
 
 
 def write_picture(path: str | Path, picture: np.ndarray) -> None:
@@ -118,6 +156,7 @@ def view_frame(view: QWidget, size: tuple[int, int]) -> np.ndarray:
     own back at once, before the screen is redrawn.
     """
     width, height = int(size[0]), int(size[1])
+    _draw_pending(view)
     plotter = getattr(view, "plotter", None)
     if plotter is not None:
         image = plotter.screenshot(None, return_img=True, window_size=(width, height))
@@ -204,9 +243,12 @@ def record_animation(
     size: tuple[int, int],
     fps: float,
     progress: Callable[[int, int], bool] | None = None,
+    caption: Callable[[int], str] | None = None,
 ) -> bool:
     """Draw ``frames`` of the ``player``'s ``view`` at ``size`` (``view_frame``) and write them to
-    ``path`` (``.gif`` or ``.mp4``) at ``fps`` frames a second; see the module docstring. An MP4's
+    ``path`` (``.gif`` or ``.mp4``) at ``fps`` frames a second; see the module docstring. With
+    ``caption`` (step -> text) each frame is the view above a ``caption_strip`` of its step, the
+    two ``size`` together. An MP4's
     size is rounded down to even numbers (``even_size``). ``progress(done, total)`` is called after each frame
     and may return False to stop: then no file is written (an existing one is left as it was) and
     the result is False. The player ends on the step it was on."""
@@ -224,9 +266,15 @@ def record_animation(
             atomic_path(path, suffix=f".tmp{suffix}") as temporary,
             _frame_writer(temporary, suffix, fps) as append,
         ):
+            strip_height = max(26, round(size[0] / 14))
             for done, frame in enumerate(frames, start=1):
                 player.hold(frame.step, frame.progress)
-                append(view_frame(view, size))
+                if caption is None:
+                    append(view_frame(view, size))
+                else:
+                    strip = caption_strip(size[0], caption(frame.step), strip_height)
+                    above = view_frame(view, (size[0], size[1] - strip_height))
+                    append(np.concatenate([above, strip]))
                 if progress is not None and not progress(done, len(frames)):
                     raise _Stopped
                 QCoreApplication.processEvents()

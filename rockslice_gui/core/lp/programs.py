@@ -96,7 +96,6 @@ def intersection_lp(
     )
 
 
-
 RAY_MARGIN = 10.0
 """How far past the redundancy threshold a ray must prove a face, so that rounding in the ray
 test and in the LP it replaces cannot tell the two apart."""

@@ -22,7 +22,6 @@ DENSITY_METHODS = ("kamb", "1%")
 __all__ = ["DENSITY_METHODS", "DensityGrid", "contour_segments", "counting_area", "pole_density"]
 
 
-
 @dataclass(frozen=True, eq=False)
 class DensityGrid:
     """Pole density on a square grid of the net.
