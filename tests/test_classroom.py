@@ -10,7 +10,16 @@ from PySide6.QtCore import QPoint, Qt
 from PySide6.QtTest import QTest
 
 from rockslice_gui.app.exports import Animation
+from rockslice_gui.core.editing import edits
 from rockslice_gui.ui.exporter import view_frame
+
+from helpers import wait_for_result
+
+
+def _image(widget) -> np.ndarray:
+    image = widget.grab().toImage().convertToFormat(widget.grab().toImage().Format.Format_RGB888)
+    rows = np.frombuffer(bytes(image.constBits()), dtype=np.uint8).reshape(image.height(), -1)
+    return rows[:, : image.width() * 3].reshape(image.height(), image.width(), 3).copy()
 
 
 def _activate(qtbot, window) -> None:
@@ -66,3 +75,83 @@ def test_every_frame_of_a_3d_animation_is_its_own_step(open_window, qtbot, tmp_p
         others = [_difference(frame, pictures[k]) for k in pictures if k != step]
         assert own < 2.0 and own < min(others), f"frame {step} is not step {step}'s picture"
     assert window.session.step == 8
+
+
+def _menu_action(window, *path: str):
+    """The action at a menu path of the menu bar, by the texts shown (without the & marks)."""
+    actions = window.menuBar().actions()
+    for name in path:
+        action = next(a for a in actions if a.text().replace("&", "") == name)
+        actions = action.menu().actions() if action.menu() is not None else []
+    return action
+
+
+def test_after_a_mode_switch_next_refusal_finds_the_first_and_says_so(open_window, qtbot):
+    window = open_window("kim-2d")
+    window.player.set_animate(False)
+    session = window.session
+    assert session.step == session.result.last_step
+    _activate(qtbot, window)
+    qtbot.keyClick(window, Qt.Key.Key_3, Qt.KeyboardModifier.ControlModifier)
+    wait_for_result(qtbot, window)
+    last = session.result.last_step
+    assert session.project.settings.mode == "min-size" and session.step == last
+    jump = next(
+        a for a in window.step_bar.jumps.menu().actions() if a.text() == "Next step that refuses a cut"
+    )
+    jump.trigger()
+    assert session.step == 7
+    note = window.step_bar.note
+    assert note.isVisible()
+    assert note.text() == f"No step after step {last} refuses a cut: the first one is step 7."
+    window.player.back()
+    assert session.step == 6 and not note.isVisible()
+
+
+def test_a_refusal_s_reason_stays_on_screen_at_rest_in_2d_and_3d(open_window, qtbot):
+    window = open_window("kim-2d")
+    session, view = window.session, window.section_view
+    session.edit(edits.set_setting(session.document, "mode", "min-size"))
+    wait_for_result(qtbot, window)
+    window.player.set_animate(False)
+    window.player.go_to(7)
+    reason = "child inscribed diameters 0.2382 and 0.7196; min_size is 0.4"
+    assert view.frame.reason.startswith(reason) and not view.frame.animating
+    image = _image(view)
+    box = view.reason_box(f"Refused: {view.frame.reason}")
+    red = image[int(box.top()) + 2 : int(box.bottom()) - 2, int(box.left()) + 2 : int(box.right()) - 2]
+    assert np.mean(np.all(np.abs(red.astype(int) - (203, 24, 29)) < 60, axis=-1)) > 0.5
+    window.options.set(show_block_spheres=True)
+    session.select(block=6)  # the refused block: the spheres of its would-be children (Eq. 18)
+    marks = view.picked_marks
+    assert sorted(round(2 * r, 4) for _, r in marks.would_be) == [0.2382, 0.7196]
+    window = open_window("classroom-3d")
+    session, view = window.session, window.block_view
+    session.edit(edits.set_setting(session.document, "mode", "min-size"))
+    session.edit(edits.set_setting(session.document, "min_size", 1.8))
+    wait_for_result(qtbot, window)
+    window.player.set_animate(False)
+    window.player.first()
+    assert window.player.jump("refusal")
+    view.flush()
+    assert view.reason_lines() and view.reason_lines()[0].startswith("Refused: child inscribed diameters")
+    assert "reason" in view.plotter.actors and view.plotter.actors["reason"].GetVisibility()
+
+
+def test_a_picked_block_stays_the_block_in_the_same_place_after_a_re_slice(open_window, qtbot):
+    window = open_window("classroom-2d")
+    session, view = window.session, window.section_view
+    window.player.set_animate(False)
+    window.player.go_to(6)
+    top_left = view.screen_point(0.5, 5.5).toPoint()
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=top_left)
+    picked = session.selection.block
+    centre = session.result.blocks[picked].chebyshev_centre
+    _activate(qtbot, window)
+    qtbot.keyClick(window, Qt.Key.Key_1, Qt.KeyboardModifier.ControlModifier)
+    wait_for_result(qtbot, window)
+    now = session.selection.block
+    assert now is not None and now in {b.id for b in session.result.alive_after(session.step)}
+    faces = session.result.blocks[now].faces
+    assert np.all(faces.normals @ centre <= faces.offsets + 1e-9), "the pick moved to another place"
+    assert view.block_at(top_left) == now

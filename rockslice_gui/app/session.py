@@ -6,7 +6,8 @@ goes through ``edit``: a refused one is reported with the loader's message (``ed
 and changes nothing; an accepted one re-slices in the background from the first step it changed.
 
 The step shown (``step``) is the one the views draw: "the blocks alive after step k". A new
-result keeps the step where the user left it, or shows the last step if that is where they were.
+result keeps the step where the user left it, or shows the last step if that is where they were;
+a picked block stays picked as the block of the new result in the same place (or none).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
+import numpy as np
 from PySide6.QtCore import QObject, Signal
 
 from ..bundled import Sample
@@ -37,6 +39,26 @@ class Selection:
     joint_set: int | None = None
     joint: int | None = None
     block: int | None = None
+
+
+def _same_place(before: SliceResult | None, block_id: int, after: SliceResult, step: int) -> int | None:
+    """The block alive after ``step`` of ``after`` that holds the centre of block ``block_id`` of
+    ``before`` (its Chebyshev centre, Eq. 18, or the middle of its extents): a re-slice may give
+    the same id to another block, so a pick follows the place, not the number. ``None`` if no
+    block of ``after`` holds it (or ``before`` does not know the block)."""
+    if before is None or block_id >= len(before.blocks):
+        return None
+    old = before.blocks[block_id]
+    point = old.chebyshev_centre if old.chebyshev_centre is not None else old.sphere_centre
+    if point is None:
+        return None
+    point = np.asarray(point, dtype=float)
+    slack = 1e-9 * after.tolerances.length
+    for block in after.alive_after(step):
+        faces = block.faces
+        if np.all(faces.normals @ point <= faces.offsets + slack):
+            return block.id
+    return None
 
 
 class Session(QObject):
@@ -207,8 +229,9 @@ class Session(QObject):
         step = last if at_end else min(self.step, last)
         moved = step != self.step
         self.step = step
-        if self.selection.block is not None and self.selection.block >= len(outcome.run.result.blocks):
-            self.selection = replace(self.selection, block=None)
+        if self.selection.block is not None:
+            picked = _same_place(previous, self.selection.block, outcome.run.result, step)
+            self.selection = replace(self.selection, block=picked)
         self.outcome_changed.emit()  # views redraw at the new step; step_changed is for moves in time
         if moved:
             self.step_changed.emit(step)

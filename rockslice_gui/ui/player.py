@@ -19,6 +19,8 @@ __all__ = ["SPEEDS", "StepPlayer"]
 SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
 """Playback speeds offered, in steps per second."""
 
+_JUMP_WORDS = {"cut": "cuts a block", "refusal": "refuses a cut", "warning": "warns"}
+
 _BASE_DURATION_MS = 650
 """How long one step's animation takes at 1 step a second (shorter at faster speeds)."""
 
@@ -29,6 +31,7 @@ class StepPlayer(QObject):
     frame_changed = Signal()  # redraw: the transition moved, or ended
     playing_changed = Signal(bool)
     settings_changed = Signal()  # speed or animation switched
+    said = Signal(str)  # a jump that had to start again from the other end, or found nothing
 
     def __init__(self, session, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -107,14 +110,26 @@ class StepPlayer(QObject):
         self.go_to(self.last_step)
 
     def jump(self, what: str, backwards: bool = False) -> bool:
-        """Go to the next (or previous) step that cuts, refuses or warns; False if there is none."""
+        """Go to the next (or previous) step that cuts, refuses or warns; with none after (before)
+        the step shown, to the first (last) of the run, and say so (``said``): after a mode switch
+        the window shows the last step, and "next refusal" must still find the first one. False,
+        and said, if no step does."""
         result = self.session.result
         if result is None:
             return False
-        target = next_step(result, self.session.step, what, backwards)
+        step = self.session.step
+        target = next_step(result, step, what, backwards)
+        words = _JUMP_WORDS[what]
+        if target is not None:
+            self.go_to(target)
+            return True
+        target = next_step(result, result.last_step + 1 if backwards else 0, what, backwards)
         if target is None:
+            self.said.emit(f"No step {words}.")
             return False
         self.go_to(target)
+        where, which = ("before", "last") if backwards else ("after", "first")
+        self.said.emit(f"No step {where} step {step} {words}: the {which} one is step {target}.")
         return True
 
     # ---- playing ---------------------------------------------------------------------------

@@ -152,6 +152,13 @@ class StepBar(QWidget):
         self.explanation.setWordWrap(True)
         self.explanation.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
         self._fix_explanation_height()
+        self.note = QLabel(self)  # what a jump found, until the step changes again
+        self.note.setObjectName("note")
+        self.note.setStyleSheet("QLabel#note { color: #1f4e79; font-style: italic; }")
+        self.note.setWordWrap(True)
+        self.note.hide()
+        self._note_step = -1
+        player.said.connect(self._say)
         controls = QHBoxLayout()
         controls.setContentsMargins(4, 2, 4, 0)
         for widget in (self.first, self.back, self.play, self.forward, self.last):
@@ -167,6 +174,7 @@ class StepBar(QWidget):
         heading.addWidget(self.badge)
         heading.addWidget(self.caption, 1)
         layout.addLayout(heading)
+        layout.addWidget(self.note)
         layout.addWidget(self.explanation)
         self._names: list[str] = []
         session.outcome_changed.connect(self._new_result)
@@ -219,6 +227,11 @@ class StepBar(QWidget):
             self.timeline.set_marks(refused, warned)
         self._show_step()
 
+    def _say(self, text: str) -> None:
+        self.note.setText(text)
+        self.note.show()
+        self._note_step = self.session.step
+
     def _dragged(self, value: int) -> None:
         if value != self.session.step:
             self.player.go_to(value)
@@ -231,6 +244,8 @@ class StepBar(QWidget):
             self.explanation.setText("")
             return
         step = session.step
+        if step != self._note_step:
+            self.note.hide()
         self.timeline.blockSignals(True)
         self.timeline.setValue(step)
         self.timeline.blockSignals(False)

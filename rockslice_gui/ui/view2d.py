@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QPainter, QPen, QPolygonF, QTransform
+from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QTransform
 from PySide6.QtWidgets import QWidget
 
 from ..core.editing.replay import REFUSAL_WORDS
@@ -313,7 +313,9 @@ class SectionView(FramedView, QWidget):
             return
         painter.setBrush(Qt.BrushStyle.NoBrush)
         if self.options.show_block_spheres and alive:
-            for sphere, colour in ((marks.inscribed, "#1b9e77"), (marks.bounding, "#7570b3")):
+            inscribed = marks.would_be or (marks.inscribed,)  # a refused cut: its children's, Eq. 18
+            shown = [(sphere, "#1b9e77") for sphere in inscribed] + [(marks.bounding, "#7570b3")]
+            for sphere, colour in shown:
                 if sphere is not None:
                     centre, radius = sphere
                     painter.setPen(self._pen(QColor(colour), 2.0))
@@ -368,12 +370,21 @@ class SectionView(FramedView, QWidget):
             painter.setPen(QColor(MARKS["refused"]))
             painter.drawText(at + QPointF(6, -6), text)
         if frame.reason:
-            painter.setPen(QColor("white"))
-            box = QRectF(12, 34, self.width() - 24, 26)
-            painter.fillRect(box, QColor(203, 24, 29, 220))
-            painter.drawText(
-                box.adjusted(8, 0, -8, 0), Qt.AlignmentFlag.AlignVCenter, f"Refused: {frame.reason}"
-            )
+            self._paint_banner(painter, f"Refused: {frame.reason}")
+
+    def reason_box(self, text: str) -> QRectF:
+        """Where the refusal's banner goes: across the top, as many lines high as its text needs."""
+        flags = int(Qt.AlignmentFlag.AlignVCenter | Qt.TextFlag.TextWordWrap)
+        width = self.width() - 40
+        needed = QFontMetricsF(self._font()).boundingRect(QRectF(0, 0, width, 1e4), flags, text)
+        return QRectF(12, 34, self.width() - 24, needed.height() + 8)
+
+    def _paint_banner(self, painter: QPainter, text: str) -> None:
+        box = self.reason_box(text)
+        painter.fillRect(box, QColor(203, 24, 29, 220))
+        painter.setPen(QColor("white"))
+        flags = int(Qt.AlignmentFlag.AlignVCenter | Qt.TextFlag.TextWordWrap)
+        painter.drawText(box.adjusted(8, 0, -8, 0), flags, text)
 
     def _paint_scale(self, painter: QPainter, transform: QTransform) -> None:
         """A scale bar of a round length, bottom left, and the axes' directions."""

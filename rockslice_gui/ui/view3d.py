@@ -10,6 +10,8 @@ selection is outlined.
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 import pyvista as pv
 import vtk
@@ -150,6 +152,7 @@ class BlockView3D(FramedView, QWidget):
         self._draw_step_joint()
         self._draw_spheres()
         self._draw_picked()
+        self._draw_reason()
         self._apply_clip()
         self._draw_selection(render=False)
         if not self._camera_set:
@@ -254,6 +257,31 @@ class BlockView3D(FramedView, QWidget):
         edges = mesh.extract_feature_edges(boundary_edges=True, feature_edges=False, manifold_edges=False)
         self._draw_over("step-joint-edge", edges, colour, self._line_width(3), strength)
 
+    def reason_lines(self) -> list[str]:
+        """Why the step refused a cut, as the lines drawn across the top of the view (wrapped to
+        its width: VTK's text does not wrap), or none."""
+        reason = self.frame.reason if self.frame is not None else ""
+        if not reason:
+            return []
+        columns = max(20, int(self.width() / (0.62 * self._reason_points() * 1.33)))
+        return textwrap.wrap(f"Refused: {reason}", columns)
+
+    def _reason_points(self) -> int:
+        return round(13 * max(1.0, 0.8 * self.options.line_scale))
+
+    def _draw_reason(self) -> None:
+        self.plotter.remove_actor("reason", render=False)
+        lines = self.reason_lines()
+        if lines:
+            self.plotter.add_text(
+                "\n".join(lines),
+                position="upper_left",
+                font_size=self._reason_points(),
+                color=MARKS["refused"],
+                name="reason",
+                render=False,
+            )
+
     def marked_blocks(self) -> list[int]:
         """The blocks whose redundant faces are drawn dashed (``ViewOptions.redundant_faces``; in
         "all", the first ``_MOST_MARKED``)."""
@@ -296,7 +324,8 @@ class BlockView3D(FramedView, QWidget):
             witness = pv.Sphere(radius=dash * 0.6, center=marks.witness)
         if marks is not None and alive:
             if self.options.show_block_spheres:
-                shown = [s for s in (marks.inscribed, marks.bounding) if s is not None]
+                inscribed = marks.would_be or (marks.inscribed,)  # a refused cut: its children's, Eq. 18
+                shown = [s for s in (*inscribed, marks.bounding) if s is not None]
                 spheres = sphere_circles([c for c, _ in shown], [r for _, r in shown])
             centroid = shapes.geometry(picked).centroid
             self.plotter.add_point_labels(

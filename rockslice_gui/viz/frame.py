@@ -32,7 +32,7 @@ from ..core.slicing.result import SliceResult
 from .colours import cluster_colours
 from .scene import Moment
 
-__all__ = ["Frame", "Transition", "bounding_sphere", "bump", "snap"]
+__all__ = ["Frame", "Transition", "bounding_sphere", "bump", "refusal_reason", "snap"]
 
 _PART = 0.15
 """How far apart a cut block's children move, as a fraction of the block's half-diagonal..."""
@@ -86,7 +86,8 @@ class Frame:
     ``ghosts`` are shapes that are not blocks (a refused cut's halves) with their own offsets;
     ``roles`` maps the marked blocks to ``made``, ``tested``, ``refused`` or ``culled``;
     ``joint_opacity`` is how strongly the step's joint is drawn; ``hidden`` blocks are not drawn
-    (a refused block while its ghost halves stand in for it).
+    (a refused block while its ghost halves stand in for it); ``reason`` is why the step refused
+    a cut, shown across the view as long as the step is (``refusal_reason``).
     """
 
     moment: Moment
@@ -116,7 +117,7 @@ class Frame:
         """The frame at rest on ``step``, or of the ``transition`` under way."""
         if transition is None or transition.phase >= 1.0:
             story = StepStory.of(result, step)
-            frame = cls(Moment.of(result, shapes, step, scheme), story)
+            frame = cls(Moment.of(result, shapes, step, scheme), story, reason=refusal_reason(story))
             if marks:
                 frame._mark()
             return frame
@@ -127,7 +128,12 @@ class Frame:
             frame = cls(Moment.of(result, shapes, event - 1, scheme), story)
             frame.fading = {block: 1.0 - phase for block in story.removed}
             return frame
-        frame = cls(Moment.of(result, shapes, event, scheme), story, joint_opacity=min(1.0, 3.0 * phase))
+        frame = cls(
+            Moment.of(result, shapes, event, scheme),
+            story,
+            joint_opacity=min(1.0, 3.0 * phase),
+            reason=refusal_reason(story),
+        )
         if story.kind == "cluster":
             frame._blend(phase)
         elif story.kind == "joint":
@@ -155,8 +161,6 @@ class Frame:
             self.hidden.add(refusal.block)
             for half, side in zip(halves, (-1.0, 1.0), strict=True):
                 self.ghosts.append((half, side * parted * reach * normal))
-        if self.story.refusals:
-            self.reason = self.story.refusals[0].detail
 
     @staticmethod
     def _reach(result: SliceResult, geometry: BlockGeometry | None) -> float:
@@ -193,6 +197,16 @@ class Frame:
                 self.roles[block] = "tested"
             else:
                 self.roles[block] = "culled"
+
+
+def refusal_reason(story: StepStory) -> str:
+    """Why the step refused its cut, for as long as the step is shown: the first refusal's reason
+    ("child inscribed diameters 0.2382 and 0.7196; min_size is 0.4") and how many more."""
+    if story.kind != "joint" or not story.refusals:
+        return ""
+    first = story.refusals[0]
+    more = len(story.refusals) - 1
+    return f"{first.detail} (block {first.block})" + (f", and {more} more" if more else "")
 
 
 def _half_diagonal(geometry: BlockGeometry | None) -> float:

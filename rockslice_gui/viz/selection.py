@@ -3,7 +3,9 @@
 * Redundant faces (Eq. 8, Fig. 9): each as its plane (line) drawn dashed across the block's
   neighbourhood — a chord (2-D) or a circle (3-D) of the plane inside the block's bounding sphere
   enlarged by ``REACH``, since a redundant face does not touch the block at all.
-* The inscribed sphere (Eq. 18) and the bounding sphere (Eq. 17) of Fig. 17, on demand.
+* The inscribed sphere (Eq. 18) and the bounding sphere (Eq. 17) of Fig. 17, on demand; for a
+  block whose cut the step refused, the inscribed spheres of the two children it would have had
+  (``would_be``), the ones the minimum size was tested on.
 * The witness point of the step's LP (Eq. 7 / 16) that decided about the block (or, for a block the
   step made, about its parent), when an LP was solved.
 
@@ -17,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.editing.replay import lp_decision
+from ..core.lp.highs import LPSolver
 from ..core.slicing.block_shapes import BlockShapes
 from ..core.slicing.result import SliceResult
 from .frame import bounding_sphere
@@ -37,6 +40,7 @@ class BlockMarks:
     bounding: tuple[np.ndarray, float] | None
     inscribed: tuple[np.ndarray, float] | None
     witness: np.ndarray | None
+    would_be: tuple[tuple[np.ndarray, float], ...] = ()
 
     @property
     def summary(self) -> str:
@@ -52,11 +56,13 @@ class BlockMarks:
         inscribed = None
         if block.chebyshev_centre is not None:
             inscribed = (np.asarray(block.chebyshev_centre), float(block.inscribed_radius))
-        witness = None
+        witness, would_be = None, ()
         if 0 < step <= result.last_step:
             decision = lp_decision(result, step, block_id)
             if decision.solve is not None and decision.solve.status == "optimal":
                 witness = np.asarray(decision.solve.point, dtype=float)  # the LP of the block or its parent
+            if decision.verdict == "refused" and decision.block == block_id:
+                would_be = _children_spheres(result, step, block_id)
         return cls(
             block_id,
             len(block.faces),
@@ -64,7 +70,21 @@ class BlockMarks:
             bounding_sphere(result, shapes, block_id),
             inscribed,
             witness,
+            would_be,
         )
+
+
+def _children_spheres(result: SliceResult, step: int, block_id: int) -> tuple[tuple[np.ndarray, float], ...]:
+    """The inscribed spheres (Eq. 18) of the two children a refused cut would have made."""
+    joint = next(j for j in result.joints if j.index == result.steps[step - 1].joint)
+    faces = result.blocks[block_id].faces
+    solver = LPSolver(result.tolerances)
+    spheres = []
+    for sign in (1.0, -1.0):
+        centre = solver.chebyshev(faces.with_joint_face(joint, sign))
+        if centre.status == "optimal":
+            spheres.append((np.asarray(centre.point, dtype=float), float(centre.objective)))
+    return tuple(spheres)
 
 
 def _neighbourhood(bounding: tuple[np.ndarray, float], normal: np.ndarray, offset: float):
