@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import imageio.v3 as imageio
 import numpy as np
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QPoint, QPointF, QRectF, Qt
 from PySide6.QtTest import QTest
 
 from rockslice_gui.app.exports import Animation
 from rockslice_gui.core.editing import edits
 from rockslice_gui.ui.exporter import view_frame
+from rockslice_gui.viz.colours import MARKS
 
 from helpers import wait_for_result
 
@@ -155,3 +156,95 @@ def test_a_picked_block_stays_the_block_in_the_same_place_after_a_re_slice(open_
     faces = session.result.blocks[now].faces
     assert np.all(faces.normals @ centre <= faces.offsets + 1e-9), "the pick moved to another place"
     assert view.block_at(top_left) == now
+
+
+def _colour_near(image: np.ndarray, point, colour: str, radius: int = 2) -> bool:
+    """Whether a pixel within ``radius`` of ``point`` has ``colour`` (within a small margin)."""
+    rgb = np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)])
+    x, y = round(point.x()), round(point.y())
+    patch = image[max(0, y - radius) : y + radius + 1, max(0, x - radius) : x + radius + 1].astype(int)
+    return bool(np.any(np.all(np.abs(patch - rgb) < 40, axis=-1)))
+
+
+def test_a_culled_block_says_which_volume_culled_it_and_that_volume_is_drawn(open_window, qtbot):
+    from rockslice_gui.core.editing.replay import StepStory, culling_test
+
+    window = open_window("classroom-2d")
+    session, view = window.session, window.section_view
+    window.player.set_animate(False)
+    _menu_action(window, "View", "Bounding spheres (Fig. 18)").trigger()
+    assert window.options.show_spheres
+    window.player.go_to(2)
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=view.screen_point(5.0, 1.0).toPoint())
+    decision = window.inspector.decision
+    assert decision.verdict == "culled" and decision.block == 1
+    assert "bounding box lies 2 m to one side of the joint's plane" in decision.text
+    assert "the box rules it out" in decision.text
+    assert view.culled_volumes() == {1: "box"}  # the box is drawn, hatched, not the sphere
+    image = _image(view)
+    inside = view.screen_point(2.0, 1.0)
+    assert not _colour_near(image, inside, "#ffffff", 0)
+    result = session.result
+    seen = set()
+    for step in range(2, 6):
+        window.player.go_to(step)
+        joint = StepStory.of(result, step).joint
+        for block, volume in view.culled_volumes().items():
+            test, _ = culling_test(result.blocks[block], joint, result.settings)
+            seen.add(volume)
+            assert volume == ("box" if test.endswith("box") else "sphere")
+            if volume == "sphere":  # a drawn sphere never crosses the joint beside "culled"
+                b = result.blocks[block]
+                assert abs(float(b.sphere_centre @ joint.normal) - joint.offset) > b.sphere_radius
+    assert seen == {"box", "sphere"}
+
+
+def test_redundant_faces_are_long_orange_dashes_near_the_block_named_by_their_joint(open_window, qtbot):
+    window = open_window("classroom-2d")
+    session, view = window.session, window.section_view
+    window.player.set_animate(False)
+    _activate(qtbot, window)
+    qtbot.keyClick(view, Qt.Key.Key_End)
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=view.screen_point(1.5, 3.0).toPoint())
+    block = session.result.blocks[session.selection.block]
+    assert view.picked_marks.summary == "7 faces, 3 redundant"
+    chords = [(face, ends) for b, face, ends in view.redundant_chords() if b == block.id]
+    assert [face for face, _ in chords] == list(view.picked_marks.redundant)
+    image = _image(view)
+    transform = view.world_to_screen()
+    for face, (a, b) in chords:
+        normal, offset = block.faces.normals[face], block.faces.offsets[face]
+        assert np.allclose([normal @ a, normal @ b], offset)  # on the face's line
+        assert np.linalg.norm(b - a) >= 2 * block.sphere_radius  # long enough to be seen
+        foot = (a + b) / 2
+        assert np.linalg.norm(foot - block.sphere_centre) <= abs(offset - normal @ block.sphere_centre) + 1e-9
+        shown = sum(
+            _colour_near(image, transform.map(QPointF(*(a + t * (b - a)))), MARKS["redundant"])
+            for t in np.linspace(0.05, 0.95, 12)
+        )
+        assert shown >= 4, f"face {face}'s dashes are not seen"
+        assert f"face {face}" in view.label_boxes
+        assert view.label_boxes[f"face {face}"].intersects(QRectF(view.rect()))
+
+
+def test_labels_never_cover_the_witness_the_joint_or_the_picked_block(open_window, qtbot):
+    from rockslice_gui.viz.colours import step_joint_colour
+
+    window = open_window("classroom-2d")
+    session, view = window.session, window.section_view
+    window.player.set_animate(False)
+    window.player.go_to(6)
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=view.screen_point(2.25, 5.0).toPoint())
+    assert session.selection.block == 27 and view.picked_marks.summary == "8 faces, 4 redundant"
+    _image(view)  # painted: the labels placed
+    transform = view.world_to_screen()
+    label = view.label_boxes["summary"]
+    witness = transform.map(QPointF(*view.picked.witness))
+    assert not label.adjusted(-6, -6, 6, 6).contains(witness)
+    assert not transform.map(view._shape(27)).boundingRect().intersects(label)
+    trace = [transform.map(QPointF(1.5, y)) for y in np.linspace(4.25, 5.75, 30)]
+    assert not any(label.contains(p) for p in trace)
+    image = _image(view)
+    colour = step_joint_colour(session.project, session.result.joints[5])
+    middle = transform.map(QPointF(1.5, 5.1))
+    assert _colour_near(image, middle, colour, 1), "the J6 trace is hidden under the selection outline"

@@ -15,11 +15,11 @@ the view draws the player's animation frames.
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QPointF, QRectF, QSizeF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QTransform
 from PySide6.QtWidgets import QWidget
 
-from ..core.editing.replay import REFUSAL_WORDS
+from ..core.editing.replay import REFUSAL_WORDS, culling_test, joint_names
 from ..core.geometry.joint import FaceKind
 from ..core.geometry.vertices import BlockGeometry
 from ..viz.colours import MARKS, faded, hex_rgb, joint_colour, step_joint_colour, viridis
@@ -45,6 +45,19 @@ def _polygon_of(geometry: BlockGeometry, offset: np.ndarray | None = None) -> QP
     if offset is not None:
         corners = corners + offset[:2]
     return QPolygonF([QPointF(float(x), float(y)) for x, y in corners])
+
+
+def _covers(box: QRectF, thing) -> bool:
+    """Whether a label's box covers a rectangle, a segment (two points) or a polygon (pixels)."""
+    if isinstance(thing, QRectF):
+        return box.intersects(thing)
+    if isinstance(thing, QPolygonF):
+        return thing.intersects(QPolygonF(box))
+    a, b = thing
+    for t in np.linspace(0.0, 1.0, 200):
+        if box.contains(a + (b - a) * float(t)):
+            return True
+    return False
 
 
 class SectionView(FramedView, QWidget):
@@ -140,12 +153,12 @@ class SectionView(FramedView, QWidget):
             self._paint_construction(painter)
             self._paint_joints(painter)
             self._paint_marks(painter)
-            self._paint_step_joint(painter)
             if self.options.show_spheres:
                 self._paint_spheres(painter)
         self._paint_domain(painter)
         self._paint_selection(painter)
         if self.frame is not None:
+            self._paint_step_joint(painter)  # over the picked block's outline: the class sees the joint
             self._paint_redundant(painter)
             self._paint_picked(painter)
         painter.resetTransform()
@@ -253,17 +266,39 @@ class SectionView(FramedView, QWidget):
                 if block_role == role and block_id not in frame.hidden:
                     painter.drawPolygon(self._shape(block_id))
 
+    def culled_volumes(self) -> dict[int, str]:
+        """For each block the step culled, the bounding volume drawn for it: the one whose test
+        ruled it out (``"sphere"`` or ``"box"``, ``core.editing.replay.culling_test``)."""
+        frame, result = self.frame, self.session.result
+        if frame is None or frame.story.kind != "joint":
+            return {}
+        joint, volumes = frame.story.joint, {}
+        for block_id, role in frame.roles.items():
+            if role == "culled":
+                test, _ = culling_test(result.blocks[block_id], joint, result.settings)
+                volumes[block_id] = "box" if test.endswith("box") else "sphere"
+        return volumes
+
     def _paint_spheres(self, painter: QPainter) -> None:
-        """Bounding circles of the blocks the joint was tested on (blue) and culled (grey), and the
-        joint's own circle when it is non-persistent (Fig. 18)."""
+        """Bounding circles of the blocks the joint was tested on (blue); for those it culled (grey,
+        dashed) the volume that culled them, circle or box; and the joint's own circle when it is
+        non-persistent (Fig. 18)."""
         frame, result, shapes = self.frame, self.session.result, self.session.shapes
+        grey = QColor(MARKS["culled"]).darker(140)
+        for block_id, volume in self.culled_volumes().items():
+            block = result.blocks[block_id]
+            if volume == "box" and block.lower is not None:  # hatched: its box ruled it out
+                painter.setPen(self._pen(grey, 2.0, Qt.PenStyle.DashLine))
+                painter.setBrush(QBrush(grey, Qt.BrushStyle.BDiagPattern))
+                painter.drawRect(QRectF(QPointF(*block.lower[:2]), QPointF(*block.upper[:2])))
+            elif (sphere := bounding_sphere(result, shapes, block_id)) is not None:
+                painter.setPen(self._pen(QColor(MARKS["culled"]), 1.2, Qt.PenStyle.DashLine))
+                painter.setBrush(Qt.BrushStyle.NoBrush)
+                centre, radius = sphere
+                painter.drawEllipse(QPointF(float(centre[0]), float(centre[1])), radius, radius)
         painter.setBrush(Qt.BrushStyle.NoBrush)
-        for role, style in (
-            ("culled", Qt.PenStyle.DashLine),
-            ("tested", Qt.PenStyle.SolidLine),
-            ("refused", Qt.PenStyle.SolidLine),
-        ):
-            painter.setPen(self._pen(QColor(MARKS[role]), 1.2, style))
+        for role in ("tested", "refused"):
+            painter.setPen(self._pen(QColor(MARKS[role]), 1.2))
             for block_id, block_role in frame.roles.items():
                 if block_role == role and (sphere := bounding_sphere(result, shapes, block_id)) is not None:
                     centre, radius = sphere
@@ -293,17 +328,33 @@ class SectionView(FramedView, QWidget):
         shapes = self.session.shapes
         return [(b, int(f)) for b in self.marked_blocks() for f in np.flatnonzero(shapes.redundant_faces(b))]
 
-    def _paint_redundant(self, painter: QPainter) -> None:
-        """Each redundant face as its line across the block's neighbourhood, dashed (Fig. 9)."""
+    def redundant_chords(self) -> list[tuple[int, int, np.ndarray]]:
+        """``(block, face, ends)``: each dashed face's line across its block's neighbourhood."""
         result, shapes = self.session.result, self.session.shapes
-        pen = self._pen(QColor("#111111"), 2.2, Qt.PenStyle.CustomDashLine)
-        pen.setDashPattern([5.0, 3.5])
-        painter.setPen(pen)
+        chords = []
         for block, face in self.dashed_faces():
-            sphere = bounding_sphere(result, shapes, block)
             faces = result.blocks[block].faces
             offset = self.frame.offsets.get(block, np.zeros(2))[:2]
-            a, b = face_chord(sphere, faces.normals[face], float(faces.offsets[face])) + offset
+            ends = face_chord(
+                bounding_sphere(result, shapes, block), faces.normals[face], float(faces.offsets[face])
+            )
+            chords.append((block, face, ends + offset))
+        return chords
+
+    def _face_name(self, block: int, face: int) -> str:
+        joint = int(self.session.result.blocks[block].faces.joints[face])
+        if joint < 0:
+            return "domain"
+        names = joint_names(self.session.project)
+        return names[joint] if joint < len(names) else f"#{joint + 1}"
+
+    def _paint_redundant(self, painter: QPainter) -> None:
+        """Each redundant face as its line across the block's neighbourhood, dashed in a colour no
+        edge has (Fig. 9); the picked block's are named by their joint (``_paint_labels``)."""
+        pen = self._pen(QColor(MARKS["redundant"]), 2.6, Qt.PenStyle.CustomDashLine)
+        pen.setDashPattern([4.0, 2.5])
+        painter.setPen(pen)
+        for _, _, (a, b) in self.redundant_chords():
             painter.drawLine(QPointF(*a), QPointF(*b))
 
     def _paint_picked(self, painter: QPainter) -> None:
@@ -349,28 +400,92 @@ class SectionView(FramedView, QWidget):
         return font
 
     def _paint_labels(self, painter: QPainter, transform: QTransform) -> None:
-        """A refused cut's reason beside its block, during the animation across the top, and the
-        picked block's face count ("7 faces, 3 redundant")."""
+        """The picked block's face count ("7 faces, 3 redundant") and its redundant faces' joints,
+        a refused cut's reason beside its block, the step's refusal across the top: each label
+        placed where it covers neither the witness point, the step's joint nor the picked block
+        (``label_boxes``)."""
         frame = self.frame
         painter.setFont(self._font())
+        metrics = QFontMetricsF(painter.font())
+        self.label_boxes: dict[str, QRectF] = {}
+        keep_clear = self._keep_clear(transform)
         marks = self.picked_marks
         if marks is not None:
-            geometry = self.session.shapes.geometry(marks.block)
-            at = transform.map(QPointF(*geometry.centroid[:2]))
-            box = QRectF(at.x() - 90, at.y() - 12, 180, 24)
-            painter.fillRect(box, QColor(255, 255, 255, 200))
+            box = self._place(metrics, marks.summary, self._shape(marks.block), transform, keep_clear)
+            painter.fillRect(box, QColor(255, 255, 255, 215))
             painter.setPen(QColor("#111111"))
             painter.drawText(box, Qt.AlignmentFlag.AlignCenter, marks.summary)
+            self.label_boxes["summary"] = box
+            keep_clear.append(box)
+            painter.setPen(QColor(MARKS["redundant"]).darker(130))
+            view = QRectF(self.rect()).adjusted(2, 2, -2, -2)
+            for block, face, ends in self.redundant_chords():
+                if block != marks.block:
+                    continue
+                name = self._face_name(block, face)
+                size = metrics.size(0, name) + QSizeF(6, 2)
+                a, b = (transform.map(QPointF(*end)) for end in ends)
+                at = a + (b - a) * 0.85  # near one end of the dashes, beside them
+                box = QRectF(at + QPointF(4, -size.height() - 2), size)
+                box.moveLeft(min(max(box.left(), view.left()), view.right() - box.width()))
+                box.moveTop(min(max(box.top(), view.top()), view.bottom() - box.height()))
+                painter.drawText(box, Qt.AlignmentFlag.AlignCenter, name)
+                self.label_boxes[f"face {face}"] = box
         for refusal in frame.story.refusals if frame.roles else ():
-            geometry = self.session.shapes.geometry(refusal.block)
-            if geometry is None:
+            if self.session.shapes.geometry(refusal.block) is None:
                 continue
-            at = transform.map(QPointF(*geometry.centroid[:2]))
             text = f"refused: {REFUSAL_WORDS.get(refusal.reason, refusal.reason)}"
+            box = self._place(metrics, text, self._shape(refusal.block), transform, keep_clear)
             painter.setPen(QColor(MARKS["refused"]))
-            painter.drawText(at + QPointF(6, -6), text)
+            painter.drawText(box, Qt.AlignmentFlag.AlignCenter, text)
+            self.label_boxes[f"refused {refusal.block}"] = box
+            keep_clear.append(box)
         if frame.reason:
             self._paint_banner(painter, f"Refused: {frame.reason}")
+
+    def _keep_clear(self, transform: QTransform) -> list:
+        """What labels must not cover, in pixels: the witness point, the step's joint, the picked
+        block (its polygon)."""
+        clear: list = []
+        marks = self.picked
+        if marks is not None and marks.witness is not None:
+            at = transform.map(QPointF(*marks.witness[:2]))
+            clear.append(QRectF(at.x() - 9, at.y() - 9, 18, 18))
+        story = self.frame.story
+        if story.kind == "joint" and self.options.show_marks:
+            project = self.session.project
+            joint = drawn_joint(story.joint, story.persistent)
+            for _, (a, b) in joint_segments_2d([joint], project.domain_lower, project.domain_upper):
+                clear.append((transform.map(QPointF(*a)), transform.map(QPointF(*b))))
+        if self.picked_marks is not None:
+            clear.append(transform.map(self._shape(self.picked_marks.block)))
+        return clear
+
+    def _place(
+        self, metrics: QFontMetricsF, text: str, shape: QPolygonF, transform: QTransform, clear
+    ) -> QRectF:
+        """A box for ``text`` beside ``shape`` (above, below, right or left of it, then further
+        out) that stays in the view and covers nothing in ``clear``; the least bad one if none."""
+        size = metrics.size(0, text) + QSizeF(10, 6)
+        around = transform.map(shape).boundingRect()
+        middle = around.center()
+        best, fewest = None, None
+        for gap in (4.0, 24.0, 48.0):
+            for x, y in (
+                (middle.x() - size.width() / 2, around.top() - gap - size.height()),
+                (middle.x() - size.width() / 2, around.bottom() + gap),
+                (around.right() + gap, middle.y() - size.height() / 2),
+                (around.left() - gap - size.width(), middle.y() - size.height() / 2),
+            ):
+                box = QRectF(QPointF(x, y), size)
+                if not QRectF(self.rect()).contains(box):
+                    continue
+                hits = sum(_covers(box, thing) for thing in clear)
+                if hits == 0:
+                    return box
+                if fewest is None or hits < fewest:
+                    best, fewest = box, hits
+        return best if best is not None else QRectF(QPointF(middle.x() - size.width() / 2, middle.y()), size)
 
     def reason_box(self, text: str) -> QRectF:
         """Where the refusal's banner goes: across the top, as many lines high as its text needs."""

@@ -314,7 +314,10 @@ class BlockView3D(FramedView, QWidget):
             offset = self.frame.offsets.get(block)
             loops.append(loop if offset is None else loop + offset)
         self._draw_over(
-            "redundant", dashed_polydata(loops, dash, 0.7 * dash) if loops else None, "#222222", 2.0
+            "redundant",
+            dashed_polydata(loops, dash, 0.7 * dash) if loops else None,
+            MARKS["redundant"],
+            self._line_width(3.0),
         )
         picked = self.session.selection.block
         marks, alive = self.picked, self.picked_marks is not None

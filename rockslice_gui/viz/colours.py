@@ -73,6 +73,7 @@ MARKS = {
     "culled": "#9e9e9e",  # ruled out by bounding volumes, no LP (Fig. 18)
     "selected": "#111111",  # the block the user picked
     "witness": "#000000",  # the LP's witness point
+    "redundant": "#ff7f00",  # a redundant face (Eq. 8), dashed: no edge or block is drawn orange
 }
 """How the step player marks blocks: outline colours (culled blocks are faded instead)."""
 

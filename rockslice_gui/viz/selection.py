@@ -88,9 +88,12 @@ def _children_spheres(result: SliceResult, step: int, block_id: int) -> tuple[tu
 
 
 def _neighbourhood(bounding: tuple[np.ndarray, float], normal: np.ndarray, offset: float):
+    """The foot of the face's plane nearest the block's centre and how far the plane is drawn
+    either side of it: across the block's neighbourhood, or, for a face far from the block, a
+    piece long enough to be seen there (never a dot)."""
     centre, radius = bounding
-    reach = REACH * radius
     distance = float(offset - normal @ centre)
+    reach = max(REACH * radius, abs(distance) + 0.75 * radius)
     foot = centre + distance * normal
     across = np.sqrt(max(reach**2 - distance**2, (0.35 * reach) ** 2))
     return foot, across

@@ -27,6 +27,7 @@ __all__ = [
     "REFUSAL_WORDS",
     "LPDecision",
     "StepStory",
+    "culling_test",
     "joint_names",
     "lp_decision",
     "next_step",
@@ -189,13 +190,17 @@ class StepStory:
             return (
                 "Eq. 8 asks, face by face, whether the block reaches beyond the face's plane without it: "
                 f"if not, the face is redundant. {self.redundant} of the {self.faces} faces of the final "
-                "blocks are redundant; they are drawn dashed."
+                "blocks are redundant: pick a block to see its own dashed (View ▸ Redundant faces ▸ "
+                "Of every block shows them all)."
             )
         joint = self._joint_words(names, set_names)
         lp = "Eq. 7, its whole plane" if self.persistent else "Eq. 16, its plane within its polygon's edges"
-        parts = [f"Joint {joint[len('joint ') :]} meets the {self.candidates} blocks alive."]
+        parts = [f"Joint {joint[len('joint ') :]} meets the {_plural(self.candidates, 'block')} alive."]
         if self.culled:
-            parts.append(f"{self.culled} are too far to reach (bounding spheres, Fig. 18): no LP.")
+            verb = "is" if self.culled == 1 else "are"
+            parts.append(
+                f"{self.culled} {verb} too far to reach (bounding spheres or boxes, Fig. 18): no LP."
+            )
         if self.tested:
             parts.append(
                 f"For {len(self.tested)} an LP ({lp}) looks for a point of the joint inside the block."
@@ -259,30 +264,45 @@ class LPDecision:
     cut: Cut | None = None
 
 
-def why_culled(block, joint: Joint, settings) -> str:
-    """Which bounding-volume test (Fig. 18) rules the block out, with the gap it leaves."""
+def culling_test(block, joint: Joint, settings) -> tuple[str, str]:
+    """Which bounding-volume test (Fig. 18) rules the block out, and its words with the gap it
+    leaves: ``("sphere", ...)`` (the plane clear of the block's bounding sphere, Fig. 18b),
+    ``("box", ...)`` (the plane passes beside its bounding box, while the sphere reaches it),
+    ``("joint sphere", ...)`` (Fig. 18a), ``("polygon box", ...)``; ``("", ...)`` if none does
+    (the block was ruled out with its parent). The order is the slicer's (``core.lp.culling``)."""
     if block.lower is None:
-        return "its bounding volumes were not measured"
+        return "", "its bounding volumes were not measured"
     lower, upper = np.asarray(block.lower), np.asarray(block.upper)
     centre, radius = (lower + upper) / 2.0, float(np.linalg.norm(upper - lower) / 2.0)
     plane_gap = abs(float(centre @ joint.normal) - joint.offset) - radius
     if plane_gap > 0:
-        return f"its bounding sphere lies {plane_gap:.3g} m clear of the joint's plane (Fig. 18b)"
+        return "sphere", f"its bounding sphere lies {plane_gap:.3g} m clear of the joint's plane (Fig. 18b)"
     low = np.minimum(lower * joint.normal, upper * joint.normal).sum()
     high = np.maximum(lower * joint.normal, upper * joint.normal).sum()
     if low > joint.offset or high < joint.offset:
         side = max(low - joint.offset, joint.offset - high)
-        return f"its bounding box lies {side:.3g} m to one side of the joint's plane"
+        return "box", (
+            f"its bounding box lies {side:.3g} m to one side of the joint's plane "
+            "(its bounding sphere reaches the plane: the box rules it out)"
+        )
     if uses_extent(settings, joint):
         extent = joint.extent
         sphere_gap = float(np.linalg.norm(centre - joint.centre)) - radius - extent.radius
         if sphere_gap > 0:
-            return f"its bounding sphere and the joint's are {sphere_gap:.3g} m apart (Fig. 18a)"
+            return (
+                "joint sphere",
+                f"its bounding sphere and the joint's are {sphere_gap:.3g} m apart (Fig. 18a)",
+            )
         corners_low, corners_high = extent.corners.min(axis=0), extent.corners.max(axis=0)
         apart = np.maximum(lower - corners_high, corners_low - upper).max()
         if apart > 0:
-            return f"its bounding box and the joint polygon's are {apart:.3g} m apart"
-    return "its bounding volumes, or those of the block it was cut from, cannot reach the joint"
+            return "polygon box", f"its bounding box and the joint polygon's are {apart:.3g} m apart"
+    return "", "its bounding volumes, or those of the block it was cut from, cannot reach the joint"
+
+
+def why_culled(block, joint: Joint, settings) -> str:
+    """``culling_test``'s words alone."""
+    return culling_test(block, joint, settings)[1]
 
 
 def lp_decision(result: SliceResult, step: int, block: int) -> LPDecision:
