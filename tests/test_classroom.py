@@ -248,3 +248,20 @@ def test_labels_never_cover_the_witness_the_joint_or_the_picked_block(open_windo
     colour = step_joint_colour(session.project, session.result.joints[5])
     middle = transform.map(QPointF(1.5, 5.1))
     assert _colour_near(image, middle, colour, 1), "the J6 trace is hidden under the selection outline"
+
+
+def test_the_2d_rose_s_petals_are_centred_on_their_angles(open_window, qtbot):
+    from rockslice_gui.core.rockmass.stereonet import rose_xy
+
+    window = open_window("classroom-2d")  # J1, J2 at 0°; J3, J4, J6 at 90°; J5 at 45°
+    net = window.stereonet.net
+    image = _image(net)
+
+    def tinted(angle: float) -> bool:
+        at = net.net_to_widget(*rose_xy(angle, 0.35))
+        return not _colour_near(image, at, "#ffffff", 0)
+
+    assert tinted(3) and tinted(177), "the 0° petal lies either side of 0° (and 180°, the same lines)"
+    assert tinted(87) and tinted(93)
+    for empty in (8, 12, 172, 97, 83):
+        assert not tinted(empty), f"{empty}°: a petal leans off its bin's angle"

@@ -361,7 +361,9 @@ def test_rose_known_directions():
     assert rose_xy(90.0) == pytest.approx((0.0, 1.0))
     assert rose_angle(-1.0, 1.0) == pytest.approx(135.0)
     assert rose_angle(1.0, -1.0) == pytest.approx(135.0)  # the same line
-    np.testing.assert_array_equal(rose_counts([1, 9, 11, 179.9, 181], 10.0)[[0, 1, 17]], [3, 1, 1])
+    # bins centred on their angles: 0° holds [-5, 5), 10° holds [5, 15), 170° holds [165, 175)
+    np.testing.assert_array_equal(rose_counts([1, 9, 11, 179.9, 181, 170], 10.0)[[0, 1, 17]], [3, 2, 1])
+    np.testing.assert_array_equal(np.flatnonzero(rose_counts([0.0, 90.0])), [0, 9])
 
 
 # --- from a project -----------------------------------------------------------------------------

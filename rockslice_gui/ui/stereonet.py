@@ -69,6 +69,14 @@ HIT_TOLERANCE = 6.0  # px: how near a pole, a handle or a trace a click must be
 POLE_RADIUS = 3.5  # px
 MEAN_RADIUS = 7.5  # px; the selected set's is larger
 ROSE_BIN = 10.0  # deg
+
+
+def _petal_arcs(k: int) -> list[tuple[float, float]]:
+    """The arcs (start, span in degrees) of rose bin ``k``, centred on its angle (``rose_counts``):
+    bin 0 is drawn both at 0° and at 180°, the same lines, within the upper half-disc."""
+    if k == 0:
+        return [(0.0, ROSE_BIN / 2.0), (180.0 - ROSE_BIN / 2.0, ROSE_BIN / 2.0)]
+    return [(k * ROSE_BIN - ROSE_BIN / 2.0, ROSE_BIN)]
 _INK = QColor("#1a1a1a")
 _NET_LINE = QColor("#cfcfcf")
 _PAPER = QColor("#ffffff")
@@ -658,10 +666,11 @@ class StereonetWidget(QWidget):
             painter.setBrush(fill)
             for k in np.flatnonzero(counts):
                 r = box.width() / 2.0 * math.sqrt(counts[k] / peak)
-                petal = QPainterPath(QPointF(cx, cy))
-                petal.arcTo(QRectF(cx - r, cy - r, 2 * r, 2 * r), k * ROSE_BIN, ROSE_BIN)
-                petal.closeSubpath()
-                painter.drawPath(petal)
+                for start, span in _petal_arcs(int(k)):
+                    petal = QPainterPath(QPointF(cx, cy))
+                    petal.arcTo(QRectF(cx - r, cy - r, 2 * r, 2 * r), start, span)
+                    petal.closeSubpath()
+                    painter.drawPath(petal)
 
     def _free_width(self, top: float, bottom: float) -> float:
         """How wide a text row between ``top`` and ``bottom`` may be at the left or right edge (the net

@@ -300,9 +300,12 @@ def rose_angle(x: float | np.ndarray, y: float | np.ndarray) -> float | np.ndarr
 
 
 def rose_counts(angles: np.ndarray, bin_width: float = 10.0) -> np.ndarray:
-    """How many line angles (degrees, any value; taken modulo 180) fall in each bin of [0, 180)."""
+    """How many line angles (degrees, any value; taken modulo 180) fall in each bin; bin ``k`` is
+    centred on ``k * bin_width`` (from half a bin below it to half a bin above), so a joint at
+    exactly 0° or 90° is counted in the bin drawn either side of its angle. Bin 0 holds the lines
+    near 0°, which are the lines near 180°."""
     bins = round(180.0 / bin_width)
-    index = np.floor(np.mod(np.ravel(angles), 180.0) / bin_width).astype(int)
+    index = np.floor(np.mod(np.ravel(angles) + bin_width / 2.0, 180.0) / bin_width).astype(int)
     return np.bincount(np.minimum(index, bins - 1), minlength=bins)
 
 
