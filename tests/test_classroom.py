@@ -265,3 +265,46 @@ def test_the_2d_rose_s_petals_are_centred_on_their_angles(open_window, qtbot):
     assert tinted(87) and tinted(93)
     for empty in (8, 12, 172, 97, 83):
         assert not tinted(empty), f"{empty}°: a petal leans off its bin's angle"
+
+
+def test_the_words_the_class_reads_are_right(open_window, qtbot, monkeypatch):
+    from PySide6.QtCore import QStandardPaths
+    from PySide6.QtWidgets import QFileDialog
+
+    from helpers import SAMPLES
+
+    window = open_window("classroom-2d")
+    session, bar, view = window.session, window.step_bar, window.section_view
+    window.player.set_animate(False)
+    window.player.go_to(1)
+    assert "meets the 1 block alive." in bar.explanation.text()
+    window.player.go_to(2)
+    assert "1 is too far to reach" in bar.explanation.text() and "1 are" not in bar.explanation.text()
+    window.player.go_to(6)
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=view.screen_point(2.25, 5.0).toPoint())
+    text = window.inspector.text.toPlainText()
+    assert "end 1 of the joint's trace" in text and "end 2 of the joint's trace" in text
+    assert "polygon" not in text  # a 2-D joint is a trace with two ends (Eq. 16)
+    session.select(block=None)
+    window.player.last()
+    assert view.dashed_faces() == [] and "drawn dashed" not in bar.explanation.text()
+    assert "pick a block to see its own dashed" in bar.explanation.text()
+    asked = []
+    monkeypatch.setattr(
+        QFileDialog,
+        "getSaveFileName",
+        lambda parent, title, start, filters: (asked.append(start), "")[1:] * 2,
+    )
+    window.files.save_project_as()
+    documents = QStandardPaths.writableLocation(QStandardPaths.StandardLocation.DocumentsLocation)
+    assert asked and str(SAMPLES) not in asked[0] and asked[0].startswith(documents)
+    window = open_window("classroom-3d")  # horizontal joints: their poles at the net's centre
+    net = window.stereonet.net
+    image = _image(net)
+    centre = net.net_to_widget(0.0, 0.0)
+    flat = next(
+        c
+        for c, o in zip(net.content().joint_colours, net.content().joint_orientations, strict=True)
+        if o[0] == 0
+    )
+    assert _colour_near(image, centre, flat, 1), "the horizontal joints' pole is under the centre cross"

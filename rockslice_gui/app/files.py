@@ -12,11 +12,11 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
-from PySide6.QtCore import QObject, QSettings, Signal
+from PySide6.QtCore import QObject, QSettings, QStandardPaths, Signal
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox, QWidget
 
-from ..bundled import samples
+from ..bundled import bundled_folder, samples
 from ..core.files.blocksfile import blocks_document, write_blocks
 from ..core.files.jsonfile import atomic_text_file
 from ..core.validation.errors import InputError
@@ -49,6 +49,13 @@ def block_rows(session: Session) -> list[dict[str, object]]:
         row["cluster"] = block.cluster
         rows.append(row)
     return rows
+
+
+def _installed(folder: Path) -> bool:
+    """Whether ``folder`` is inside the program's installation (its package or its samples)."""
+    folder = folder.resolve()
+    shipped = (Path(__file__).resolve().parent.parent, bundled_folder("samples").resolve())
+    return any(folder == place or place in folder.parents for place in shipped)
 
 
 class FileActions(QObject):
@@ -272,8 +279,13 @@ class FileActions(QObject):
         self.recent_changed.emit()
 
     def _folder(self) -> str:
+        """Where the file dialogs start: the project's folder, else that of the last file used,
+        else the user's documents folder; never a folder of the installation (its samples)."""
         path = self.session.document.path
-        if path is not None and not self.session.document.read_only:
-            return str(path.parent)
-        recent = self.recent_files()
-        return str(Path(recent[0]).parent) if recent else str(Path.home())
+        folders = [path.parent] if path is not None and not self.session.document.read_only else []
+        folders += [Path(recent).parent for recent in self.recent_files()]
+        for folder in folders:
+            if not _installed(folder):
+                return str(folder)
+        documents = QStandardPaths.writableLocation(QStandardPaths.StandardLocation.DocumentsLocation)
+        return documents or str(Path.home())

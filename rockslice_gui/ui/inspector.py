@@ -117,6 +117,8 @@ class LPInspector(QWidget):
 
     def _source(self, kind: str, index: int, names: list[str]) -> str:
         if kind == "edge":
+            if self.session.result.dimension == 2:  # a trace's edges are its two ends (Eq. 16)
+                return f"end {index + 1} of the joint's {_term('trace', 'extent')}"
             return f"edge {index + 1} of the joint's {_term('polygon', 'extent')}"
         faces = self.session.result.blocks[self.decision.block].faces
         joint = int(faces.joints[index])

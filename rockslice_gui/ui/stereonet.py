@@ -523,9 +523,9 @@ class StereonetWidget(QWidget):
             painter.setPen(QPen(shape.colour, width, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
             for line in shape.trace:
                 self._polyline(painter, line)
+        self._paint_primitive(painter)  # under the poles: a horizontal joint's pole is at its centre
         self._paint_poles(painter)
         self._paint_means(painter)
-        self._paint_primitive(painter)
 
     def _by_emphasis(self) -> list[_SetShape]:
         """The sets, the selected one last (drawn on top)."""
