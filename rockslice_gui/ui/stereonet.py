@@ -77,6 +77,8 @@ def _petal_arcs(k: int) -> list[tuple[float, float]]:
     if k == 0:
         return [(0.0, ROSE_BIN / 2.0), (180.0 - ROSE_BIN / 2.0, ROSE_BIN / 2.0)]
     return [(k * ROSE_BIN - ROSE_BIN / 2.0, ROSE_BIN)]
+
+
 _INK = QColor("#1a1a1a")
 _NET_LINE = QColor("#cfcfcf")
 _PAPER = QColor("#ffffff")
