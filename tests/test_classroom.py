@@ -308,3 +308,47 @@ def test_the_words_the_class_reads_are_right(open_window, qtbot, monkeypatch):
         if o[0] == 0
     )
     assert _colour_near(image, centre, flat, 1), "the horizontal joints' pole is under the centre cross"
+
+
+def _clipped(window) -> list[str]:
+    """The visible labels of the window whose text does not fit them (plain text: its width;
+    wrapped text: its height at the label's width)."""
+    from PySide6.QtWidgets import QLabel
+
+    found = []
+    for label in window.findChildren(QLabel):
+        text = label.text()
+        if not label.isVisible() or not text or "<" in text:
+            continue
+        room = label.contentsRect()
+        if label.wordWrap():
+            if label.heightForWidth(label.width()) > label.height() + 1:
+                found.append(f"{label.objectName() or type(label).__name__}: {text!r} needs more lines")
+        elif label.fontMetrics().horizontalAdvance(text) > room.width() + 1:
+            found.append(f"{label.objectName() or type(label).__name__}: {text!r} is cut")
+    return found
+
+
+def test_no_caption_or_label_is_clipped_at_a_projector_s_sizes(open_window, qtbot):
+    window = open_window("kim-2d")
+    session = window.session
+    session.edit(edits.set_setting(session.document, "mode", "min-size"))
+    wait_for_result(qtbot, window)
+    window.player.set_animate(False)
+    for size in ((1024, 768), (1280, 720), (1920, 1080)):
+        window.resize(*size)
+        qtbot.waitUntil(lambda s=size: (window.width(), window.height()) == s, timeout=3000)
+        for step in (0, 5, 7, 20, session.result.last_step):
+            window.player.go_to(step)
+            qtbot.wait(30)  # laid out again
+            assert not _clipped(window), f"{size}, step {step}: {_clipped(window)}"
+        for presenting in (True, False):
+            window.set_presentation(presenting)
+            window.player.go_to(7)
+            qtbot.wait(60)
+            assert not _clipped(window), f"{size}, presentation {presenting}: {_clipped(window)}"
+    window.resize(1024, 768)
+    session.edit(edits.set_setting(session.document, "mode", "persistent"))  # the slicing banner
+    qtbot.waitUntil(window.banner.isVisible, timeout=10000)
+    assert not _clipped(window), _clipped(window)
+    wait_for_result(qtbot, window)

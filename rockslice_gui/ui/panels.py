@@ -55,6 +55,8 @@ def _button(text: str, tip: str, slot) -> QPushButton:
     button = QPushButton(text)
     button.setToolTip(tip)
     button.clicked.connect(slot)
+    # as wide as its text needs, not the style's 80 pixels: the window fits a 1024-pixel projector
+    button.setMinimumWidth(button.fontMetrics().horizontalAdvance(text) + 24)
     return button
 
 
@@ -172,6 +174,7 @@ class JointsPanel(QWidget):
         self.model = JointTableModel(session, self)
         self.table = _table(self.model, session.project.dimension)
         self.count = QLabel()
+        self.count.setWordWrap(True)  # two lines in a narrow dock, never clipped
         buttons = QHBoxLayout()
         self.add = _button("Add joint", "Add an explicit joint through the domain's centre", self._add)
         self.remove = _button("Remove joint", "Remove the selected explicit joint", self._remove)

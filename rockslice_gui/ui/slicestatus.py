@@ -155,7 +155,7 @@ class ProgressStrip(QWidget):
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
-        self.setFixedSize(340, 20)
+        self.setFixedSize(260, 20)  # the status bar fits a 1024-pixel projector
         self.fraction = 0.0
         self.text = ""
 
@@ -196,6 +196,7 @@ class SlicingBanner(QLabel):
             " border-radius: 6px; font-size: 11pt; }"
         )
         self.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents)
+        self.setWordWrap(True)  # within the view's width, never clipped
         self.hide()
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
@@ -219,7 +220,6 @@ class SlicingBanner(QLabel):
         else:
             where = f" — joint {progress.step:,} of {progress.total:,}, {progress.blocks:,} blocks"
         self.setText(f"Slicing in {mode} mode{where}. The view shows the previous result; Esc cancels.")
-        self.adjustSize()
         self._place()
 
     def _ended(self) -> None:
@@ -228,6 +228,11 @@ class SlicingBanner(QLabel):
             self.hide()
 
     def _place(self) -> None:
+        """Centred at the top of the view, as wide as its text but no wider than the view."""
+        self.ensurePolished()
+        widest = max(120, self.view.width() - 24)
+        width = min(widest, self.fontMetrics().horizontalAdvance(self.text()) + 32)
+        self.resize(width, self.heightForWidth(width))
         self.move(max(0, (self.view.width() - self.width()) // 2), 12)
 
     def eventFilter(self, watched: QObject, event: QEvent) -> bool:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import html
 
 from PySide6.QtCore import QRect, QSize, Qt
-from PySide6.QtGui import QColor, QIcon, QKeySequence, QPainter, QShortcut
+from PySide6.QtGui import QColor, QFontMetrics, QIcon, QKeySequence, QPainter, QShortcut
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -143,9 +143,8 @@ class StepBar(QWidget):
         self.badge.hide()
         self.caption = QLabel(self)
         self.caption.setObjectName("caption")
-        self.caption.setSizePolicy(
-            QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred
-        )  # clip, never widen
+        self.caption.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)  # never widen
+        self.caption.setWordWrap(True)  # a long caption takes a second line, never clipped
         self.caption.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         self.explanation = QLabel(self)
         self.explanation.setObjectName("explanation")
@@ -194,8 +193,19 @@ class StepBar(QWidget):
         self._fix_explanation_height()
 
     def _fix_explanation_height(self) -> None:
-        """Five lines, always: a longer explanation must not shrink the view at every step."""
-        self.explanation.setFixedHeight(5 * self.explanation.fontMetrics().lineSpacing() + 4)
+        """Five lines, so that the view does not change size from step to step; more only when
+        the text needs them at this width (a narrow window, presentation mode): never clipped."""
+        label = self.explanation
+        metrics = QFontMetrics(label.font())
+        five = 5 * metrics.lineSpacing() + 4
+        width = max(1, label.contentsRect().width())
+        flags = int(Qt.AlignmentFlag.AlignLeft | Qt.TextFlag.TextWordWrap)
+        needed = metrics.boundingRect(QRect(0, 0, width, 100000), flags, label.text()).height() + 4
+        label.setFixedHeight(max(five, needed))
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        self._fix_explanation_height()
 
     def add_shortcuts(self, area: QWidget, window: QWidget) -> None:
         """Left / Right / Space / Home / End while ``area`` has the focus; Page Up / Down anywhere."""
@@ -262,6 +272,7 @@ class StepBar(QWidget):
             self.badge.setToolTip("<br>".join(html.escape(w, quote=False) for w in story.warnings))
         self.badge.setVisible(bool(story.warnings))
         self.explanation.setText(story.explanation(names, sets))
+        self._fix_explanation_height()
         self.back.setEnabled(step > 0)
         self.first.setEnabled(step > 0)
         self.forward.setEnabled(step < result.last_step)
