@@ -69,6 +69,7 @@ def hudson() -> None:
     window = _window("hudson-limestone-3d")
     window.session.select(joint_set=1)
     window.session.select(block=_largest(window))
+    window.block_view.flush()  # drawn once (its first camera), then turned to plan
     window.block_view.view_plan()
     _save(window, "window-hudson-3d.png")
     window.close_discarding()
@@ -111,6 +112,19 @@ def step_2d() -> None:
     window.session.select(block=story.cuts[-1].children[0])
     window.inspector_dock.raise_()
     _save(window, "step-2d-inspector.png")
+    window.close_discarding()
+
+
+def projector() -> None:
+    """Issue 15: the classroom section at its last step on a 1024 x 768 projector, the block in
+    the middle of the left column picked: its redundant faces dashed and named, nothing clipped."""
+    window = _window("classroom-2d")
+    window.resize(1024, 768)
+    window.player.last()
+    _settle(window)
+    view = window.section_view
+    window.session.select(block=view.block_at(view.screen_point(1.5, 3.0).toPoint()))
+    _save(window, "classroom-1024x768.png")
     window.close_discarding()
 
 
@@ -190,6 +204,7 @@ PICTURES = {
     "vajont": vajont,
     "long": long_slice,
     "step2d": step_2d,
+    "projector": projector,
     "animation": animation_3d,
     "refused": refused,
     "presentation": presentation,

@@ -87,13 +87,13 @@ def _children_spheres(result: SliceResult, step: int, block_id: int) -> tuple[tu
     return tuple(spheres)
 
 
-def _neighbourhood(bounding: tuple[np.ndarray, float], normal: np.ndarray, offset: float):
+def _neighbourhood(bounding: tuple[np.ndarray, float], normal: np.ndarray, offset: float, far: bool = False):
     """The foot of the face's plane nearest the block's centre and how far the plane is drawn
-    either side of it: across the block's neighbourhood, or, for a face far from the block, a
-    piece long enough to be seen there (never a dot)."""
+    either side of it: across the block's neighbourhood; with ``far``, for a face far from the
+    block, a piece long enough to be seen there (a 2-D line, never a dot)."""
     centre, radius = bounding
     distance = float(offset - normal @ centre)
-    reach = max(REACH * radius, abs(distance) + 0.75 * radius)
+    reach = max(REACH * radius, abs(distance) + 0.75 * radius) if far else REACH * radius
     foot = centre + distance * normal
     across = np.sqrt(max(reach**2 - distance**2, (0.35 * reach) ** 2))
     return foot, across
@@ -101,7 +101,7 @@ def _neighbourhood(bounding: tuple[np.ndarray, float], normal: np.ndarray, offse
 
 def face_chord(bounding: tuple[np.ndarray, float], normal: np.ndarray, offset: float) -> np.ndarray:
     """2-D: the face's line ``normal . x = offset`` across the block's neighbourhood, ``(2, 2)``."""
-    foot, across = _neighbourhood(bounding, normal, offset)
+    foot, across = _neighbourhood(bounding, normal, offset, far=True)
     along = np.array([-normal[1], normal[0]])
     return np.array([foot - across * along, foot + across * along])
 
