@@ -109,7 +109,7 @@ def test_ten_minutes_in_class(open_window, qtbot):
     assert view.picked_marks.summary == "7 faces, 3 redundant"
     picked = session.selection.block
     dashed = [face for block, face in view.dashed_faces() if block == picked]
-    view.repaint()  # drawn: each dashed face named by its joint
+    view.grab()  # painted: each dashed face named by its joint
     assert len(dashed) == 3 and all(f"face {face}" in view.label_boxes for face in dashed)
     faces, corners = session.result.blocks[picked].faces, session.shapes.geometry(picked).vertices
     assert max(dashed) < len(faces) - 1  # inherited: the block's own cut made its last face
