@@ -41,6 +41,7 @@ __all__ = [
     "bounding_sphere",
     "bump",
     "direction_arrow",
+    "refusal_reason",
     "release_offsets",
     "snap",
 ]
@@ -100,7 +101,8 @@ class Frame:
     ``ghosts`` are shapes that are not blocks (a refused cut's halves) with their own offsets;
     ``roles`` maps the marked blocks to ``made``, ``tested``, ``refused`` or ``culled``;
     ``joint_opacity`` is how strongly the step's joint is drawn; ``hidden`` blocks are not drawn
-    (a refused block while its ghost halves stand in for it).
+    (a refused block while its ghost halves stand in for it); ``reason`` is why the step refused
+    a cut, shown across the view as long as the step is (``refusal_reason``).
     """
 
     moment: Moment
@@ -134,7 +136,7 @@ class Frame:
         only: the *Release* picture of the key blocks (a kinematic picture, not a simulation)."""
         if transition is None or transition.phase >= 1.0:
             story = StepStory.of(result, step)
-            frame = cls(Moment.of(result, shapes, step, scheme, classes), story)
+            frame = cls(Moment.of(result, shapes, step, scheme, classes), story, reason=refusal_reason(story))
             if release:
                 frame.offsets.update(release)
             if marks:
@@ -148,7 +150,10 @@ class Frame:
             frame.fading = {block: 1.0 - phase for block in story.removed}
             return frame
         frame = cls(
-            Moment.of(result, shapes, event, scheme, classes), story, joint_opacity=min(1.0, 3.0 * phase)
+            Moment.of(result, shapes, event, scheme, classes),
+            story,
+            joint_opacity=min(1.0, 3.0 * phase),
+            reason=refusal_reason(story),
         )
         if story.kind == "cluster":
             frame._blend(phase)
@@ -177,8 +182,6 @@ class Frame:
             self.hidden.add(refusal.block)
             for half, side in zip(halves, (-1.0, 1.0), strict=True):
                 self.ghosts.append((half, side * parted * reach * normal))
-        if self.story.refusals:
-            self.reason = self.story.refusals[0].detail
 
     @staticmethod
     def _reach(result: SliceResult, geometry: BlockGeometry | None) -> float:
@@ -215,6 +218,16 @@ class Frame:
                 self.roles[block] = "tested"
             else:
                 self.roles[block] = "culled"
+
+
+def refusal_reason(story: StepStory) -> str:
+    """Why the step refused its cut, for as long as the step is shown: the first refusal's reason
+    ("child inscribed diameters 0.2382 and 0.7196; min_size is 0.4") and how many more."""
+    if story.kind != "joint" or not story.refusals:
+        return ""
+    first = story.refusals[0]
+    more = len(story.refusals) - 1
+    return f"{first.detail} (block {first.block})" + (f", and {more} more" if more else "")
 
 
 def _half_diagonal(geometry: BlockGeometry | None) -> float:
