@@ -69,6 +69,7 @@ def hudson() -> None:
     window = _window("hudson-limestone-3d")
     window.session.select(joint_set=1)
     window.session.select(block=_largest(window))
+    window.block_view.flush()  # drawn once (its first camera), then turned to plan
     window.block_view.view_plan()
     _save(window, "window-hudson-3d.png")
     window.close_discarding()
@@ -111,6 +112,19 @@ def step_2d() -> None:
     window.session.select(block=story.cuts[-1].children[0])
     window.inspector_dock.raise_()
     _save(window, "step-2d-inspector.png")
+    window.close_discarding()
+
+
+def projector() -> None:
+    """Issue 15: the classroom section at its last step on a 1024 x 768 projector, the block in
+    the middle of the left column picked: its redundant faces dashed and named, nothing clipped."""
+    window = _window("classroom-2d")
+    window.resize(1024, 768)
+    window.player.last()
+    _settle(window)
+    view = window.section_view
+    window.session.select(block=view.block_at(view.screen_point(1.5, 3.0).toPoint()))
+    _save(window, "classroom-1024x768.png")
     window.close_discarding()
 
 
@@ -185,15 +199,82 @@ def modes_compared() -> None:
     window.close_discarding()
 
 
+def _colour_by_stability(window: MainWindow) -> None:
+    window.options.set(redundant_faces="off")
+    window.view_bar.colour_by.setCurrentIndex(window.view_bar.colour_by.findData("stability"))
+    _settle(window)
+
+
+def _key_block(window: MainWindow) -> int:
+    analysis = window.session.stability()
+    keys = [b for b in analysis.bodies.values() if b.stability_class == "key-block"]
+    return min(keys, key=lambda body: body.factor_of_safety).members[0]
+
+
+def stability_wedge() -> None:
+    """Issue 18: the wedge on a slope coloured by stability, the key block picked, its FS written out."""
+    window = _window("wedge-slope-3d")
+    _colour_by_stability(window)
+    window.session.select(block=_key_block(window))
+    window.block_dock.raise_()
+    window.block_view.view_iso()
+    _save(window, "stability-wedge-3d.png")
+    window.close_discarding()
+
+
+def stability_planar() -> None:
+    """Issue 18: the planar slide coloured by stability, the slab picked, its arrow down the bedding."""
+    window = _window("planar-slide-2d")
+    _colour_by_stability(window)
+    window.session.select(block=_key_block(window))
+    window.block_dock.raise_()
+    _save(window, "stability-planar-2d.png")
+    window.close_discarding()
+
+
+def release_roof() -> None:
+    """Issue 18: the tunnel roof's tetrahedron released, falling out of the roof (a kinematic picture)."""
+    window = _window("tunnel-roof-3d")
+    _colour_by_stability(window)
+    window.session.select(block=_key_block(window))
+    window.block_view.view_north()
+    window.release.toggle()
+    window.release.animation.setCurrentTime(window.release.animation.duration())
+    _save(window, "stability-release-roof-3d.png")
+    window.close_discarding()
+
+
+def stability_compared() -> None:
+    """Issue 18: Kim's section with a tunnel, coloured by stability, in the three modes."""
+    window = _window("kim-tunnel-2d")
+    window.compare_modes()
+    comparison = window.comparison
+    comparison.resize(1800, 700)
+    comparison.view_bar.colour_by.setCurrentIndex(comparison.view_bar.colour_by.findData("stability"))
+    while comparison.step_bar is None:
+        QCoreApplication.processEvents()
+        time.sleep(0.02)
+    for _ in range(20):
+        QCoreApplication.processEvents()
+    comparison.grab().save(str(OUT / "stability-compare-kim-tunnel.png"))
+    print(f"wrote {OUT / 'stability-compare-kim-tunnel.png'}")
+    window.close_discarding()
+
+
 PICTURES = {
     "hudson": hudson,
     "vajont": vajont,
     "long": long_slice,
     "step2d": step_2d,
+    "projector": projector,
     "animation": animation_3d,
     "refused": refused,
     "presentation": presentation,
     "compare": modes_compared,
+    "wedge": stability_wedge,
+    "planar": stability_planar,
+    "release": release_roof,
+    "keyblocks": stability_compared,
 }
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from PySide6.QtCore import QSize, Qt
 from PySide6.QtGui import QAction, QActionGroup, QCloseEvent, QIcon, QKeySequence
 from PySide6.QtWidgets import (
+    QAbstractItemView,
     QDockWidget,
     QMainWindow,
     QMessageBox,
@@ -24,6 +25,7 @@ from ..ui.inspector import LPInspector
 from ..ui.modebar import ModeBar
 from ..ui.panels import JointSetsPanel, JointsPanel
 from ..ui.player import StepPlayer
+from ..ui.presentation_hint import PresentationHint
 from ..ui.slicestatus import SliceStatus, SlicingBanner
 from ..ui.stepbar import StepBar
 from ..ui.stereonet_panel import StereonetPanel
@@ -34,11 +36,18 @@ from .compare import ModeComparison
 from .exports import ViewExports
 from .files import FileActions
 from .recovery import Autosave
+from .release import Release
 from .session import Session
 
 __all__ = ["MainWindow"]
 
 APP_NAME = "rockslice"
+
+
+def _ancestors(widget: QWidget | None):
+    while widget is not None:
+        yield widget
+        widget = widget.parentWidget()
 
 
 class MainWindow(QMainWindow):
@@ -65,6 +74,7 @@ class MainWindow(QMainWindow):
         self.session.modified_changed.connect(self.setWindowModified)
         self.session.history_changed.connect(self._relabel_history)
         self.session.edit_refused.connect(self._refused)
+        self.session.project_changed.connect(self._accepted)
         self._new_document()
         self._relabel_history()
         self.resize(1600, 1000)
@@ -161,7 +171,9 @@ class MainWindow(QMainWindow):
         export.addActions([self.files.export_json, self.files.export_csv, self.files.export_vtk])
         export.addSeparator()
         self.view_exports = ViewExports(self.files, self.player, self.views.currentWidget, self)
-        export.addActions([self.view_exports.picture, self.view_exports.animation])
+        export.addActions(
+            [self.view_exports.picture, self.view_exports.animation, self.view_exports.captions]
+        )
         file_menu.addSeparator()
         quit_action = file_menu.addAction("&Quit")
         quit_action.setShortcut(QKeySequence.StandardKey.Quit)
@@ -209,6 +221,10 @@ class MainWindow(QMainWindow):
             "Full screen, large text and thick lines, only the view and the step bar"
         )
         self.presentation_action.toggled.connect(self.set_presentation)
+        self.addActions([self.presentation_action, self.cancel_action])  # they work without the menu bar
+        self.presentation_hint = PresentationHint(self)
+        self.release = Release(self.session, self.options, self)
+        view_menu.addAction(self.release.action)
         self.compare_action = view_menu.addAction("&Compare modes…", self.compare_modes)
         self.compare_action.setShortcut("Ctrl+Shift+M")
         self.compare_action.setStatusTip(
@@ -248,10 +264,19 @@ class MainWindow(QMainWindow):
         self.redo_action.setEnabled(stack.can_redo)
 
     def _refused(self, message: str) -> None:
-        """An edit the file loader refuses: say why, where the user is looking."""
+        """An edit the file loader refuses: say why, where the user is looking (a table says it
+        beside the cell itself)."""
         self.statusBar().showMessage(f"Not changed: {message}", 10000)
         focus = self.focusWidget() or self
-        QToolTip.showText(focus.mapToGlobal(focus.rect().center()), f"Not changed: {message}", focus)
+        in_table = any(isinstance(w, QAbstractItemView) for w in _ancestors(focus))
+        if not in_table:
+            QToolTip.showText(focus.mapToGlobal(focus.rect().center()), f"Not changed: {message}", focus)
+
+    def _accepted(self) -> None:
+        """An edit went in: an earlier refusal no longer applies."""
+        if self.statusBar().currentMessage().startswith("Not changed"):
+            self.statusBar().clearMessage()
+            QToolTip.hideText()
 
     def _standard_view(self, name: str) -> None:
         if name == "fit":
@@ -279,7 +304,9 @@ class MainWindow(QMainWindow):
             self.options.set(line_scale=2.0)
             self.step_bar.set_text_scale(1.8)
             self.showFullScreen()
+            self.presentation_hint.set_active(True)
         else:
+            self.presentation_hint.set_active(False)
             self.restoreState(self._saved_layout)
             self._saved_layout = None
             for widget in chrome:

@@ -47,10 +47,12 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QWidget
 
 from rockslice_gui.core.rockmass.density import DENSITY_METHODS, DensityGrid, contour_segments, pole_density
+from rockslice_gui.core.rockmass.markland import MarklandNet, line_axis
 from rockslice_gui.core.rockmass.stereonet import (
     PROJECTIONS,
     StereonetContent,
     StereonetSet,
+    axes_xy,
     fisher_cone_angle,
     great_circle,
     plane_at,
@@ -63,12 +65,24 @@ from rockslice_gui.core.rockmass.stereonet import (
     von_mises_half_width,
 )
 
+from .markland_layer import markland_legend, paint_markland
+
 __all__ = ["StereonetWidget"]
 
 HIT_TOLERANCE = 6.0  # px: how near a pole, a handle or a trace a click must be
 POLE_RADIUS = 3.5  # px
 MEAN_RADIUS = 7.5  # px; the selected set's is larger
 ROSE_BIN = 10.0  # deg
+
+
+def _petal_arcs(k: int) -> list[tuple[float, float]]:
+    """The arcs (start, span in degrees) of rose bin ``k``, centred on its angle (``rose_counts``):
+    bin 0 is drawn both at 0° and at 180°, the same lines, within the upper half-disc."""
+    if k == 0:
+        return [(0.0, ROSE_BIN / 2.0), (180.0 - ROSE_BIN / 2.0, ROSE_BIN / 2.0)]
+    return [(k * ROSE_BIN - ROSE_BIN / 2.0, ROSE_BIN)]
+
+
 _INK = QColor("#1a1a1a")
 _NET_LINE = QColor("#cfcfcf")
 _PAPER = QColor("#ffffff")
@@ -161,6 +175,8 @@ class StereonetWidget(QWidget):
         self._net_lines: list[np.ndarray] = []
         self._density: tuple[DensityGrid, QImage, list[np.ndarray]] | None = None
         self._polygons: dict[int, tuple[np.ndarray, tuple[float, float, float], QPolygonF]] = {}
+        self._markland: list[MarklandNet] = []
+        self._markland_lines: list[tuple[np.ndarray, bool]] = []
         self._rebuild()
 
     # --- the interface the window uses ------------------------------------------------------------
@@ -178,6 +194,20 @@ class StereonetWidget(QWidget):
 
     def content(self) -> StereonetContent:
         return self._content
+
+    def set_markland(self, nets: list[MarklandNet], lines: list[tuple[float, float, bool]] = ()) -> None:
+        """Draw Markland's test for these slope faces and the lines of intersection ``(trend,
+        plunge, passes the wedge test)`` (``markland_layer``); ``[]`` for none."""
+        self._markland = list(nets)
+        self._markland_lines = [
+            (np.array([x, y]), sliding)
+            for trend, plunge, sliding in lines
+            for x, y in [axes_xy(np.array(line_axis(trend, plunge)), self._projection)]
+        ]
+        self.update()
+
+    def markland(self) -> list[MarklandNet]:
+        return self._markland
 
     def set_selected_set(self, index: int | None) -> None:
         """Emphasise this set (``None`` or -1: none). Emits nothing: this is the table's selection."""
@@ -505,6 +535,7 @@ class StereonetWidget(QWidget):
             painter.setPen(QPen(_NET_LINE, 1.0))
             for line in self._net_lines:
                 self._polyline(painter, line)
+        paint_markland(painter, self._polyline, self._markland, self._markland_lines)
         for shape in self._shapes:  # cones under the traces
             painter.setPen(QPen(shape.colour, 2.0, Qt.PenStyle.DashLine))
             for line in shape.cone:
@@ -515,9 +546,9 @@ class StereonetWidget(QWidget):
             painter.setPen(QPen(shape.colour, width, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
             for line in shape.trace:
                 self._polyline(painter, line)
+        self._paint_primitive(painter)  # under the poles: a horizontal joint's pole is at its centre
         self._paint_poles(painter)
         self._paint_means(painter)
-        self._paint_primitive(painter)
 
     def _by_emphasis(self) -> list[_SetShape]:
         """The sets, the selected one last (drawn on top)."""
@@ -658,10 +689,11 @@ class StereonetWidget(QWidget):
             painter.setBrush(fill)
             for k in np.flatnonzero(counts):
                 r = box.width() / 2.0 * math.sqrt(counts[k] / peak)
-                petal = QPainterPath(QPointF(cx, cy))
-                petal.arcTo(QRectF(cx - r, cy - r, 2 * r, 2 * r), k * ROSE_BIN, ROSE_BIN)
-                petal.closeSubpath()
-                painter.drawPath(petal)
+                for start, span in _petal_arcs(int(k)):
+                    petal = QPainterPath(QPointF(cx, cy))
+                    petal.arcTo(QRectF(cx - r, cy - r, 2 * r, 2 * r), start, span)
+                    petal.closeSubpath()
+                    painter.drawPath(petal)
 
     def _free_width(self, top: float, bottom: float) -> float:
         """How wide a text row between ``top`` and ``bottom`` may be at the left or right edge (the net
@@ -758,6 +790,7 @@ class StereonetWidget(QWidget):
         caption = [_NAMES[self._projection], "lower hemisphere"]
         if any(shape.cone for shape in self._shapes):
             caption.append("dashed: 95 % Fisher cone")
+        caption += markland_legend(self._markland)
         self._corner_text(painter, caption, "bottom-left", small)
         density = self._density_layer()
         if density is not None and density[0].levels:

@@ -29,10 +29,25 @@ from ..core.editing.replay import StepStory
 from ..core.geometry.vertices import BlockGeometry
 from ..core.slicing.block_shapes import BlockShapes
 from ..core.slicing.result import SliceResult
+from ..core.stability.analysis import StabilityResult
 from .colours import cluster_colours
 from .scene import Moment
 
-__all__ = ["Frame", "Transition", "bounding_sphere", "bump", "snap"]
+__all__ = [
+    "RELEASE_DISTANCE",
+    "Arrow",
+    "Frame",
+    "Transition",
+    "bounding_sphere",
+    "bump",
+    "direction_arrow",
+    "refusal_reason",
+    "release_offsets",
+    "snap",
+]
+
+RELEASE_DISTANCE = 0.1
+"""How far the *Release* picture moves a key block at its end, as a fraction of the domain's diagonal."""
 
 _PART = 0.15
 """How far apart a cut block's children move, as a fraction of the block's half-diagonal..."""
@@ -86,7 +101,8 @@ class Frame:
     ``ghosts`` are shapes that are not blocks (a refused cut's halves) with their own offsets;
     ``roles`` maps the marked blocks to ``made``, ``tested``, ``refused`` or ``culled``;
     ``joint_opacity`` is how strongly the step's joint is drawn; ``hidden`` blocks are not drawn
-    (a refused block while its ghost halves stand in for it).
+    (a refused block while its ghost halves stand in for it); ``reason`` is why the step refused
+    a cut, shown across the view as long as the step is (``refusal_reason``).
     """
 
     moment: Moment
@@ -112,11 +128,17 @@ class Frame:
         scheme: str,
         transition: Transition | None = None,
         marks: bool = True,
+        classes: dict[int, str] | None = None,
+        release: dict[int, np.ndarray] | None = None,
     ) -> Frame:
-        """The frame at rest on ``step``, or of the ``transition`` under way."""
+        """The frame at rest on ``step``, or of the ``transition`` under way. ``classes`` colour the
+        ``stability`` scheme; ``release`` moves blocks (by id) out along their directions, at rest
+        only: the *Release* picture of the key blocks (a kinematic picture, not a simulation)."""
         if transition is None or transition.phase >= 1.0:
             story = StepStory.of(result, step)
-            frame = cls(Moment.of(result, shapes, step, scheme), story)
+            frame = cls(Moment.of(result, shapes, step, scheme, classes), story, reason=refusal_reason(story))
+            if release:
+                frame.offsets.update(release)
             if marks:
                 frame._mark()
             return frame
@@ -124,10 +146,15 @@ class Frame:
         phase = transition.event_phase
         story = StepStory.of(result, event)
         if story.kind == "excavation":
-            frame = cls(Moment.of(result, shapes, event - 1, scheme), story)
+            frame = cls(Moment.of(result, shapes, event - 1, scheme, classes), story)
             frame.fading = {block: 1.0 - phase for block in story.removed}
             return frame
-        frame = cls(Moment.of(result, shapes, event, scheme), story, joint_opacity=min(1.0, 3.0 * phase))
+        frame = cls(
+            Moment.of(result, shapes, event, scheme, classes),
+            story,
+            joint_opacity=min(1.0, 3.0 * phase),
+            reason=refusal_reason(story),
+        )
         if story.kind == "cluster":
             frame._blend(phase)
         elif story.kind == "joint":
@@ -155,8 +182,6 @@ class Frame:
             self.hidden.add(refusal.block)
             for half, side in zip(halves, (-1.0, 1.0), strict=True):
                 self.ghosts.append((half, side * parted * reach * normal))
-        if self.story.refusals:
-            self.reason = self.story.refusals[0].detail
 
     @staticmethod
     def _reach(result: SliceResult, geometry: BlockGeometry | None) -> float:
@@ -195,6 +220,16 @@ class Frame:
                 self.roles[block] = "culled"
 
 
+def refusal_reason(story: StepStory) -> str:
+    """Why the step refused its cut, for as long as the step is shown: the first refusal's reason
+    ("child inscribed diameters 0.2382 and 0.7196; min_size is 0.4") and how many more."""
+    if story.kind != "joint" or not story.refusals:
+        return ""
+    first = story.refusals[0]
+    more = len(story.refusals) - 1
+    return f"{first.detail} (block {first.block})" + (f", and {more} more" if more else "")
+
+
 def _half_diagonal(geometry: BlockGeometry | None) -> float:
     if geometry is None:
         return 0.0
@@ -215,3 +250,41 @@ def bounding_sphere(
         return None
     lower, upper = geometry.vertices.min(axis=0), geometry.vertices.max(axis=0)
     return (lower + upper) / 2.0, 0.5 * float(np.linalg.norm(upper - lower))
+
+
+def release_offsets(analysis: StabilityResult, amount: float, length: float) -> dict[int, np.ndarray]:
+    """Where the *Release* picture has moved each key block (by id) when it is ``amount`` (0-1) done:
+    along its mode's direction, eased, up to ``RELEASE_DISTANCE`` of ``length`` (a cluster as one)."""
+    travel = RELEASE_DISTANCE * length * (1.0 - math.cos(math.pi * min(max(amount, 0.0), 1.0))) / 2.0
+    offsets = {}
+    for body in analysis.bodies.values():
+        if body.stability_class == "key-block" and travel > 0.0:
+            for member in body.members:
+                offsets[member] = travel * np.asarray(body.direction, dtype=float)
+    return offsets
+
+
+@dataclass(frozen=True)
+class Arrow:
+    """The picked block's direction drawn in a view: from ``start`` along ``vector`` (its length)."""
+
+    start: np.ndarray
+    vector: np.ndarray
+
+
+def direction_arrow(analysis: StabilityResult, block: int, offsets: dict[int, np.ndarray]) -> Arrow | None:
+    """An arrow from the centroid of the block's body (where the frame has moved it) along the
+    body's direction — its mode's, or the removal direction of a safe-removable one — as long as
+    the body's size (its volume's cube root, area's square root in 2-D); ``None`` for a
+    block that cannot move."""
+    if block not in analysis.classes():
+        return None
+    body = analysis.body_of(block)
+    if body.direction is None:
+        return None
+    pieces = {piece.id: piece for piece in analysis.pieces if piece.id in body.members}
+    volume = sum(piece.volume for piece in pieces.values())
+    centroid = sum(piece.volume * piece.centroid for piece in pieces.values()) / volume
+    size = volume ** (1.0 / analysis.dimension)
+    start = centroid + offsets.get(block, 0.0)
+    return Arrow(start=np.asarray(start, dtype=float), vector=size * np.asarray(body.direction))

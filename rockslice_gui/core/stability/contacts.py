@@ -1,0 +1,189 @@
+"""Contacts and free faces of the final blocks: coincident opposite faces and their overlap.
+
+Two blocks touch where a face of one and a face of the other lie on the same plane with
+opposite outward normals (``n_a = -n_b``, ``d_a = -d_b``): in a sliced rock mass that is the two
+sides of one joint, so faces are matched joint by joint. The contact's area is the overlap of
+the two face polygons in that plane: both are written in one orthonormal frame of the joint's
+plane and the first is clipped by the edges of the second (Sutherland–Hodgman, two convex
+polygons); in 2-D a face is a segment and the overlap the intersection of two intervals.
+
+What of a face no alive block covers is *free*: it faced a block that was excavated (section 3.4:
+the free surface outlined by construction joints, or an opening) — the face's measure less
+its contacts' areas. A domain face is free when listed (``Piece.free``), else it is a contact
+with the rock beyond the model (``neighbour`` ``None``). Faces of one body (a cluster) cover
+each other but are not contacts: the body moves as one.
+
+Face polygons come from the display geometry, whose vertices are merged within ``tolerance``
+(``geometry.vertices``), so an edge may sit ``tolerance`` off its plane: an overlap, or a face's
+free part, counts when it exceeds ``4 tolerance`` times the face's perimeter (in 2-D, ``4
+tolerance``). A contact along an edge or at a corner has no area at all.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..geometry.clipping import shape_measure
+from ..geometry.joint import FaceKind
+from ..geometry.orientation import orthonormal_frame
+from .pieces import Piece
+
+__all__ = ["Contact", "FaceCover", "find_contacts"]
+
+_OPPOSITE = 1.0 - 1e-9
+"""Two unit normals are opposite when their dot product is below ``-_OPPOSITE``."""
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Face ``face`` of piece ``piece`` touches ``neighbour`` (a piece id, or ``None`` for the rock
+    beyond a domain face) over ``area`` (m², m per metre of width in 2-D)."""
+
+    piece: int
+    face: int
+    neighbour: int | None
+    area: float
+
+
+@dataclass(frozen=True)
+class FaceCover:
+    """A face of positive measure: its ``area`` and the part of it no alive block covers."""
+
+    area: float
+    free_area: float
+
+
+def _perimeter(shape: np.ndarray) -> float:
+    return float(np.linalg.norm(shape - np.roll(shape, 1, axis=0), axis=1).sum())
+
+
+def _threshold(shape: np.ndarray, tolerance: float) -> float:
+    """The least overlap or free part of a face that counts (see the module docstring)."""
+    return 4.0 * tolerance * (_perimeter(shape) if shape.shape[1] == 3 else 1.0)
+
+
+def _in_plane(shape: np.ndarray, frame: np.ndarray) -> np.ndarray:
+    """The face's corners in the plane's frame, counter-clockwise (3-D), or its interval (2-D)."""
+    local = shape @ frame
+    if local.shape[1] == 1:
+        return np.sort(local[:, 0])
+    x, y = local.T
+    if x @ np.roll(y, -1) - y @ np.roll(x, -1) < 0.0:
+        local = local[::-1]
+    return local
+
+
+def _polygon_area(points: list[tuple[float, float]]) -> float:
+    area = 0.0
+    for (x0, y0), (x1, y1) in zip(points, points[1:] + points[:1], strict=True):
+        area += x0 * y1 - x1 * y0
+    return 0.5 * area
+
+
+def _overlap(a: np.ndarray, b: np.ndarray) -> float:
+    """The overlap of two faces in one plane frame: intervals (2-D) or convex polygons (3-D)."""
+    if a.ndim == 1:
+        return max(0.0, min(a[1], b[1]) - max(a[0], b[0]))
+    polygon = [(float(x), float(y)) for x, y in a]
+    corners = [(float(x), float(y)) for x, y in b]
+    for (x0, y0), (x1, y1) in zip(corners, corners[1:] + corners[:1], strict=True):
+        if not polygon:
+            return 0.0
+        ex, ey = x1 - x0, y1 - y0
+        sides = [ex * (y - y0) - ey * (x - x0) for x, y in polygon]  # >= 0: left of the edge, inside
+        kept = []
+        for i, (p, side) in enumerate(zip(polygon, sides, strict=True)):
+            q, next_side = polygon[(i + 1) % len(polygon)], sides[(i + 1) % len(polygon)]
+            if side >= 0.0:
+                kept.append(p)
+            if (side >= 0.0) != (next_side >= 0.0):
+                t = side / (side - next_side)
+                kept.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
+        polygon = kept
+    return max(0.0, _polygon_area(polygon)) if len(polygon) >= 3 else 0.0
+
+
+def _joint_faces(pieces: Sequence[Piece]) -> dict[int, list[tuple[int, int]]]:
+    """Every face of positive measure made by a joint, as (position in ``pieces``, face), by joint."""
+    by_joint: dict[int, list[tuple[int, int]]] = defaultdict(list)
+    for position, piece in enumerate(pieces):
+        for face in piece.shapes:
+            joint = int(piece.faces.joints[face])
+            if piece.faces.kinds[face] != FaceKind.DOMAIN and joint >= 0:
+                by_joint[joint].append((position, face))
+    return by_joint
+
+
+def _frame(normal: np.ndarray) -> np.ndarray:
+    """Columns spanning the plane of unit ``normal``: two in 3-D, one in 2-D."""
+    if normal.shape[0] == 2:
+        return np.array([[-normal[1]], [normal[0]]])
+    return orthonormal_frame(normal)[:, :2]
+
+
+def _pairs_on_joint(
+    pieces: Sequence[Piece], faces: list[tuple[int, int]], tolerance: float
+) -> tuple[list[tuple[int, int]], list[np.ndarray]]:
+    """The pairs (indices into ``faces``) of one joint's faces that are coincident and opposite and
+    whose bounding boxes meet, and every face in the plane's frame."""
+    normals = np.array([pieces[p].faces.normals[f] for p, f in faces])
+    offsets = np.array([pieces[p].faces.offsets[f] for p, f in faces])
+    frame = _frame(normals[0])
+    local = [_in_plane(pieces[p].shapes[f], frame) for p, f in faces]
+    lows = np.array([face.min(axis=0) for face in local]).reshape(len(faces), -1) - tolerance
+    highs = np.array([face.max(axis=0) for face in local]).reshape(len(faces), -1) + tolerance
+    positive = normals @ normals[0] > 0.0
+    plus, minus = np.flatnonzero(positive), np.flatnonzero(~positive)
+    if not len(plus) or not len(minus):
+        return [], local
+    opposite = normals[plus] @ normals[minus].T < -_OPPOSITE
+    coincident = np.abs(offsets[plus][:, None] + offsets[minus][None, :]) <= tolerance
+    boxes = np.all(
+        (lows[plus][:, None, :] <= highs[minus][None, :, :])
+        & (lows[minus][None, :, :] <= highs[plus][:, None, :]),
+        axis=2,
+    )
+    rows, columns = np.nonzero(opposite & coincident & boxes)
+    return [(int(plus[i]), int(minus[j])) for i, j in zip(rows, columns, strict=True)], local
+
+
+def find_contacts(
+    pieces: Sequence[Piece], tolerance: float
+) -> tuple[list[Contact], dict[tuple[int, int], FaceCover]]:
+    """Every contact (one per side: a's face touching b and b's touching a) and, for every face of
+    positive measure, keyed by (piece id, face), its area and its free area."""
+    contacts: list[Contact] = []
+    covered: dict[tuple[int, int], float] = defaultdict(float)
+    least = {(p.id, face): _threshold(shape, tolerance) for p in pieces for face, shape in p.shapes.items()}
+    for faces in _joint_faces(pieces).values():
+        pairs, local = _pairs_on_joint(pieces, faces, tolerance)
+        for i, j in pairs:
+            (pa, fa), (pb, fb) = faces[i], faces[j]
+            a, b = pieces[pa], pieces[pb]
+            area = _overlap(local[i], local[j])
+            if area <= min(least[(a.id, fa)], least[(b.id, fb)]):
+                continue
+            covered[(a.id, fa)] += area
+            covered[(b.id, fb)] += area
+            if a.body != b.body:
+                contacts.append(Contact(a.id, fa, b.id, area))
+                contacts.append(Contact(b.id, fb, a.id, area))
+    cover: dict[tuple[int, int], FaceCover] = {}
+    for piece in pieces:
+        for face, shape in piece.shapes.items():
+            measure = shape_measure(shape)
+            if piece.faces.kinds[face] == FaceKind.DOMAIN and int(piece.faces.joints[face]) < 0:
+                free = measure if face in piece.free else 0.0
+                if face not in piece.free:
+                    contacts.append(Contact(piece.id, face, None, measure))
+            else:
+                free = measure - covered.get((piece.id, face), 0.0)
+                if free <= least[(piece.id, face)]:
+                    free = 0.0
+            cover[(piece.id, face)] = FaceCover(measure, free)
+    contacts.sort(key=lambda c: (c.piece, c.face, -1 if c.neighbour is None else c.neighbour))
+    return contacts, cover
