@@ -80,9 +80,9 @@ def ready(kernels: Kernels) -> bool:
         return False
 
 
-def compile_kernels(kernels: Kernels, compiling: Callable[[str], None] = lambda name: None) -> None:
+def compile_kernels(kernels: Kernels, compiling: Callable[[str], None]) -> None:
     """Import the kernel modules (loading or compiling their kernels); ``compiling(name)`` is
-    called, in this thread, as numba starts compiling each of them that was not in the cache
+    called, in the compiling thread, as numba starts compiling each of them that was not in the cache
     (once a kernel, whatever its signatures; numba's own helpers it compiles on the way are not
     counted)."""
     from numba.core import event
