@@ -15,12 +15,33 @@ import numpy as np
 
 from ..geometry.block import Block, Faces
 from ..geometry.joint import Joint
+from ..geometry.polytopes import Polytopes, polytopes
 from ..geometry.vertices import BlockGeometry, DegenerateBlockError, block_geometry, vertex_tolerance
 from ..lp.highs import LPSolver
 from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
 from .result import SliceResult
 
-__all__ = ["BlockShapes"]
+__all__ = ["BlockShapes", "final_polytopes", "store_polytopes"]
+
+
+def store_polytopes(result: SliceResult, block_ids: np.ndarray) -> Polytopes:
+    """The geometry of the measured blocks ``block_ids`` of a run in one compiled call
+    (``polytopes``), seeded at their Chebyshev centres (Eq. 18) and merged at each one's vertex
+    tolerance (``vertex_tolerance``), centred on the domain as ``geometry_of``."""
+    store, tolerances = result.blocks.store, result.tolerances
+    ids = np.asarray(block_ids, dtype=np.int64)
+    codes, counts = store.codes_of(ids)
+    normals, offsets = store.rows(codes)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+    tols = np.minimum(tolerances.vertex, 0.01 * store.radius[ids])
+    origin = np.asarray(tolerances.origin)
+    return polytopes(normals, offsets, starts, counts, store.centre[ids], tols, origin, tolerances.length)
+
+
+def final_polytopes(result: SliceResult) -> tuple[np.ndarray, Polytopes]:
+    """The ids of the run's final blocks and their geometry, in one compiled call."""
+    ids = result.blocks.store.alive_after(result.last_step)
+    return ids, store_polytopes(result, ids)
 
 
 class BlockShapes:
