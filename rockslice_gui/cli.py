@@ -15,6 +15,8 @@ written, with one line naming the path as given. Output paths are checked before
 Warnings of the run (an LP that was not optimal, for example) go to stderr, one line each.
 
 Each subcommand is a function that adds its parser and one that runs it; ``main`` dispatches.
+A command imports what it needs when it runs (the compiled kernels, SciPy, pyvista), so that
+``rockslice --help`` and a usage error answer at once.
 """
 
 from __future__ import annotations
@@ -26,27 +28,15 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import __version__
-from .core.files.blocksfile import blocks_document, final_geometries, write_blocks
-from .core.files.jointsfile import joints_document
-from .core.files.jsonfile import read_json, write_json_atomic
-from .core.files.project import check_setting, load_project, run_project, with_settings
-from .core.files.statistics import (
-    block_statistics,
-    format_statistics,
-    joint_statistics,
-    thin_block_notes,
-    thin_blocks,
-)
-from .core.rockmass.generation import generation_seed
-from .core.slicing.dask_scheduler import parse_scheduler
-from .core.slicing.progress import UNWATCHED, Progress, SliceMonitor
-from .core.slicing.result import SliceResult
 from .core.slicing.settings import DEFAULT_LP_BACKEND, LP_BACKENDS, MODES
 from .core.validation.errors import InputError
-from .core.validation.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_VALUES
+
+if TYPE_CHECKING:
+    from .core.slicing.progress import Progress
+    from .core.slicing.result import SliceResult
 
 __all__ = ["build_parser", "main", "summary_line"]
 
@@ -74,6 +64,8 @@ class CannotWrite(Exception):
 def summary_line(source: str, result: SliceResult) -> str:
     """The one line ``rockslice slice`` prints: the counts, then a stop at ``max_blocks``, the
     slivers and the blocks below ``min_size``, if any, each after a ``;``."""
+    from .core.files.statistics import thin_block_notes, thin_blocks
+
     line = (
         f"{source}: {len(result.final_blocks())} blocks, {result.cluster_count} clusters, "
         f"{result.removed_count} removed, {result.lp_solves} LP solves, {result.seconds:.2f} s"
@@ -172,7 +164,12 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
             f" settings.lp_backend, else {DEFAULT_LP_BACKEND}; the same blocks)"
         ),
     )
-    parser.add_argument("--out", metavar="BLOCKS.json", help="write the blocks (rockslice-blocks format)")
+    parser.add_argument(
+        "--out",
+        metavar="BLOCKS.json",
+        help="write the blocks (rockslice-blocks format): JSON, one block a line, or numpy columns if the"
+        " name ends in .npz (smaller and faster for large runs; docs/files.md)",
+    )
     parser.add_argument(
         "--vtk",
         metavar="OUT.vtm",
@@ -189,6 +186,8 @@ def _check_scheduler(args: argparse.Namespace) -> None:
     """``--scheduler``, checked before any slicing is done."""
     if args.scheduler is None:
         return
+    from .core.slicing.dask_scheduler import parse_scheduler
+
     if args.workers != 1:
         raise InputError("", "--scheduler", args.scheduler, "cannot be combined with --workers")
     try:
@@ -203,6 +202,8 @@ def _check_scheduler(args: argparse.Namespace) -> None:
 
 def _slice_overrides(args: argparse.Namespace) -> dict[str, Any]:
     """The settings the options replace, each checked and named by its option in messages."""
+    from .core.files.project import check_setting
+
     given = {
         "mode": ("--mode", args.mode),
         "min_size": ("--min-size", args.min_size),
@@ -252,6 +253,11 @@ def _write(path: str, write: Any, *arguments: Any) -> None:
 
 
 def _run_slice(args: argparse.Namespace) -> int:
+    from .core.files.blocksfile import write_blocks_file
+    from .core.files.project import load_project, run_project, with_settings
+    from .core.slicing.block_shapes import final_polytopes
+    from .core.slicing.progress import UNWATCHED, SliceMonitor
+
     overrides = _slice_overrides(args)
     if args.workers < 1:
         raise InputError("", "--workers", args.workers, "must be at least 1")
@@ -268,13 +274,13 @@ def _run_slice(args: argparse.Namespace) -> int:
     finally:
         if progress is not None:
             progress.close()
-    geometries = final_geometries(result) if out or vtk else []
+    batch = final_polytopes(result) if out or vtk else None
     if out:
-        _write(out, write_blocks, blocks_document(result, project, geometries))
+        _write(out, write_blocks_file, result, project, batch)
     if vtk:
         from .viz.vtk_export import write_result_vtk  # pyvista is only needed here
 
-        _write(vtk, write_result_vtk, project, result, geometries)
+        _write(vtk, write_result_vtk, project, result, batch)
     print(summary_line(project.source, result))
     for warning in result.warnings:
         if warning != result.stopped:  # already on the summary line
@@ -299,6 +305,12 @@ def _add_generate_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def _run_generate(args: argparse.Namespace) -> int:
+    from .core.files.jointsfile import joints_document
+    from .core.files.jsonfile import write_json_atomic
+    from .core.files.project import check_setting, load_project, with_settings
+    from .core.files.statistics import format_statistics, joint_statistics
+    from .core.rockmass.generation import generation_seed
+
     overrides = {} if args.seed is None else {"seed": check_setting("seed", args.seed, path="--seed")}
     out = _output_path("--out", args.out)
     project = load_project(args.project)
@@ -327,15 +339,14 @@ def _add_stats_parser(commands: argparse._SubParsersAction) -> None:
         description="Print block count, clusters, removed blocks, total volume and the percentiles of "
         "block volume and inscribed diameter of a blocks file (written by rockslice slice --out).",
     )
-    parser.add_argument("blocks", metavar="BLOCKS.json", help="a rockslice-blocks file")
+    parser.add_argument("blocks", metavar="BLOCKS.json", help="a rockslice-blocks file (.json or .npz)")
     parser.set_defaults(run=_run_stats)
 
 
 def _run_stats(args: argparse.Namespace) -> int:
-    document = read_json(
-        args.blocks, max_bytes=MAX_BLOCKS_BYTES, max_values=MAX_BLOCKS_VALUES, what="a blocks file"
-    )
-    statistics = block_statistics(document, args.blocks)
+    from .core.files.statistics import blocks_file_statistics, format_statistics
+
+    statistics = blocks_file_statistics(args.blocks)
     print(f"{args.blocks}: {format_statistics(statistics)}")
     return 0
 

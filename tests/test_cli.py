@@ -161,7 +161,8 @@ def test_an_output_that_cannot_be_written_exits_1_naming_it_before_slicing(
 ):
     monkeypatch.chdir(tmp_path)
     Path("taken").mkdir()
-    monkeypatch.setattr("rockslice_gui.cli.run_project", lambda *a, **k: pytest.fail("sliced first"))
+    never = lambda *a, **k: pytest.fail("sliced first")  # noqa: E731
+    monkeypatch.setattr("rockslice_gui.core.files.project.run_project", never)
     status, out, err = run(capsys, "slice", SAMPLE_2D, option, name)
     assert (status, out, err) == (1, "", f"rockslice: {name}: cannot write ({reason})\n")
 

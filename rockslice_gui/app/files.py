@@ -17,8 +17,9 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox, QWidget
 
 from ..bundled import samples
-from ..core.files.blocksfile import blocks_document, write_blocks
+from ..core.files.blocksfile import write_blocks_file
 from ..core.files.jsonfile import atomic_text_file
+from ..core.slicing.block_shapes import final_polytopes
 from ..core.validation.errors import InputError
 from ..viz.vtk_export import write_result_vtk
 from .session import Session
@@ -192,18 +193,10 @@ class FileActions(QObject):
         if path is not None:
             self.write_blocks_json(path)
 
-    def _final_geometries(self) -> list:
-        """The final blocks with their vertices (already computed by the slicing worker)."""
-        shapes = self.session.shapes
-        final = self.session.result.final_blocks()
-        return [
-            (block, shapes.geometry(block.id)) for block in final if shapes.geometry(block.id) is not None
-        ]
-
     def write_blocks_json(self, path: Path) -> None:
         run = self.session.outcome.run  # the project as sliced, which the blocks belong to
-        document = blocks_document(run.result, run.project, self._final_geometries())
-        self.write(path, lambda: write_blocks(path, document))
+        batch = final_polytopes(run.result)
+        self.write(path, lambda: write_blocks_file(path, run.result, run.project, batch))
 
     def export_vtk_file(self) -> None:
         path = self.export_path("Export for ParaView", ".vtm", "VTK multiblock (*.vtm);;VTK grid (*.vtu)")
@@ -214,7 +207,7 @@ class FileActions(QObject):
         if path.suffix.lower() not in (".vtm", ".vtu"):
             path = path.with_suffix(".vtm")
         run = self.session.outcome.run
-        self.write(path, lambda: write_result_vtk(path, run.project, run.result, self._final_geometries()))
+        self.write(path, lambda: write_result_vtk(path, run.project, run.result, final_polytopes(run.result)))
 
     def export_blocks_csv(self) -> None:
         path = self.export_path("Export the block table", ".csv", "CSV tables (*.csv)")

@@ -17,16 +17,16 @@ import os
 import shutil
 import tempfile
 import uuid
-from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
 import pyvista as pv
 
 from ..core.files.project import Project
-from ..core.geometry.block import Block
-from ..core.geometry.vertices import BlockGeometry
+from ..core.geometry.polytopes import Polytopes
 from ..core.slicing.result import SliceResult
-from .meshes import blocks_grid, drawn_joints, faces_polydata, joint_polydata
+from .batchmeshes import polytope_faces, polytopes_grid
+from .meshes import drawn_joints, joint_polydata
 
 __all__ = ["write_result_vtk", "write_vtk"]
 
@@ -81,24 +81,28 @@ def _write_vtm(path: Path, multiblock: pv.MultiBlock) -> None:
         shutil.rmtree(staging)
 
 
-def _cell_data(block: Block, geometry: BlockGeometry) -> dict[str, float | int]:
-    """What ParaView can colour a block by."""
-    cluster = -1 if block.cluster is None else block.cluster
-    return {"id": block.id, "volume": geometry.volume, "cluster": cluster, "boundary": int(block.boundary)}
-
-
 def write_result_vtk(
     path: str | os.PathLike[str],
     project: Project,
     result: SliceResult,
-    geometries: Sequence[tuple[Block, BlockGeometry]],
+    batch: tuple[np.ndarray, Polytopes],
 ) -> None:
     """A slicing run for ParaView (``rockslice slice --vtk`` and the window's export): the final
-    blocks (one cell each), the joints as the run used them (planes in persistent mode) and the
-    blocks' joint faces, all in the project's frame (3-D: z down)."""
-    grid = blocks_grid(
-        [(geometry, _cell_data(block, geometry)) for block, geometry in geometries], project.dimension
+    blocks (``batch``: their ids and geometry, ``final_polytopes``), one cell each with ``id``,
+    ``volume``, ``cluster`` (-1 for none) and ``boundary`` (0 / 1), the joints as the run used them
+    (planes in persistent mode) and the blocks' joint faces, all in the project's frame (3-D: z
+    down). Built from the batch in one pass (``batchmeshes``)."""
+    ids, polytopes = batch
+    store = result.blocks.store
+    grid = polytopes_grid(
+        polytopes,
+        {
+            "id": ids.astype(np.int64),
+            "volume": np.asarray(polytopes.volume, dtype=float),
+            "cluster": store.cluster[ids].astype(np.int64),
+            "boundary": store.boundary[ids].astype(np.int64),
+        },
     )
     names = {index: str(label) for index, label in project.set_labels.items()}
     drawn = joint_polydata(drawn_joints(result), project.domain_lower, project.domain_upper, names)
-    write_vtk(Path(path), grid, drawn, faces_polydata(geometries, result.joints, names))
+    write_vtk(Path(path), grid, drawn, polytope_faces(result, ids, polytopes, names))

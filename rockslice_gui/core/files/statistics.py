@@ -15,7 +15,7 @@ joints made (their cuts are never refused, section 3.4). ``format_statistics`` p
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -25,12 +25,13 @@ from ..geometry.joint import Joint
 from ..geometry.tolerance import Tolerances
 from ..rockmass.intensity import p10_along_line, p21, p32, percentiles
 from ..rockmass.jointfields import NON_NEGATIVE
+from ..slicing.block_shapes import final_polytopes
 from ..slicing.result import SliceResult
 from ..slicing.settings import MODES
 from ..validation.validate import Field
 from .blocksfile import FORMAT as BLOCKS_FORMAT
 from .blocksfile import VERSION as BLOCKS_VERSION
-from .blocksfile import final_geometries
+from .blocksreader import read_blocks
 from .fileheader import check_header
 from .project import Project
 
@@ -196,11 +197,10 @@ def thin_block_notes(thin: dict[str, Any]) -> list[str]:
 
 
 def _result_measures(result: SliceResult) -> tuple[int, int, int, list[float], list[float], dict]:
-    geometries = final_geometries(result)
-    volumes = [geometry.volume for _, geometry in geometries]
-    diameters = [
-        2.0 * block.inscribed_radius for block, _ in geometries if block.inscribed_radius is not None
-    ]
+    ids, batch = final_polytopes(result)
+    volumes = batch.volume.tolist()
+    radii = result.blocks.store.radius[ids]
+    diameters = (2.0 * radii[~np.isnan(radii)]).tolist()
     return (
         result.dimension,
         result.cluster_count,
@@ -225,6 +225,15 @@ def _document_measures(document: Any, source: str) -> tuple[int, int, int, list[
     """The same from a blocks file's document, each field checked (errors name ``source``)."""
     root = Field(source, "", document)
     check_header(root, BLOCKS_FORMAT, BLOCKS_VERSION, "a rockslice blocks file")
+    return _stream_measures(document, root.child("blocks").items(), source)
+
+
+def _stream_measures(
+    header: Any, blocks: Iterable[Field], source: str
+) -> tuple[int, int, int, list[float], list[float], dict]:
+    """The same from a blocks file's header and its blocks, read one at a time (``blocksreader``)."""
+    root = Field(source, "", header)
+    check_header(root, BLOCKS_FORMAT, BLOCKS_VERSION, "a rockslice blocks file")
     dimension = root.child("dimension").choice((2, 3))
     diagonal = _diagonal(root.child("domain"), dimension)
     summary = root.child("summary")
@@ -234,13 +243,20 @@ def _document_measures(document: Any, source: str) -> tuple[int, int, int, list[
     mode = summary.child("mode").choice(MODES, default=None)
     min_size = summary.child("min_size").number(NON_NEGATIVE, default=0.0)
     volumes, diameters = [], []
-    for block in root.child("blocks").items():
+    for block in blocks:
         block.mapping()
         volumes.append(block.child("volume").number(NON_NEGATIVE))
         radius = block.child("inscribed_radius").number(NON_NEGATIVE, nullable=True)
         if radius is not None:
             diameters.append(2.0 * radius)
     return dimension, clusters, removed, volumes, diameters, _thin(diameters, diagonal, mode, min_size)
+
+
+def blocks_file_statistics(path: str) -> dict[str, Any]:
+    """``block_statistics`` of the blocks file at ``path``, in any form ``slice`` writes, read a
+    block at a time (``blocksreader``)."""
+    header, blocks = read_blocks(path)
+    return _statistics(*_stream_measures(header, blocks, path))
 
 
 def block_statistics(blocks: SliceResult | Any, source: str = "") -> dict[str, Any]:
@@ -255,9 +271,13 @@ def block_statistics(blocks: SliceResult | Any, source: str = "") -> dict[str, A
     ``mode``) gives ``None`` for its slivers (for its blocks below ``min_size``).
     """
     if isinstance(blocks, SliceResult):
-        dimension, clusters, removed, volumes, diameters, thin = _result_measures(blocks)
-    else:
-        dimension, clusters, removed, volumes, diameters, thin = _document_measures(blocks, source)
+        return _statistics(*_result_measures(blocks))
+    return _statistics(*_document_measures(blocks, source))
+
+
+def _statistics(
+    dimension: int, clusters: int, removed: int, volumes: list[float], diameters: list[float], thin: dict
+) -> dict[str, Any]:
     return {
         "dimension": dimension,
         "blocks": len(volumes),

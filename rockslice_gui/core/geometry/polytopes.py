@@ -104,7 +104,9 @@ def polytopes(normals: np.ndarray, offsets: np.ndarray, starts: np.ndarray, coun
     origin = np.asarray(origin, dtype=float)
     local = np.ascontiguousarray(centred_offsets(normals, np.asarray(offsets, dtype=float), origin))
     starts, counts = np.asarray(starts, dtype=np.int64), np.asarray(counts, dtype=np.int64)
-    centred = np.ascontiguousarray(np.asarray(points, dtype=float) - origin).reshape(len(starts), -1)
+    centred = np.ascontiguousarray(
+        np.asarray(points, dtype=float).reshape(len(starts), normals.shape[1]) - origin
+    )
     tols = np.asarray(tols, dtype=float)
     blocks, dim = len(starts), normals.shape[1]
     status = np.zeros(blocks, np.int8)
@@ -186,13 +188,13 @@ def _spliced(batch: Polytopes, references: dict[int, BlockGeometry]) -> Polytope
     loop_len = np.concatenate(lens)
     return Polytopes(
         dim,
-        np.concatenate([[0], np.cumsum(vertex_count)[:-1]]).astype(np.int64),
+        (np.cumsum(vertex_count) - vertex_count).astype(np.int64),
         vertex_count,
         np.vstack(vertices).reshape(-1, dim),
-        np.concatenate([[0], np.cumsum(loop_count)[:-1]]).astype(np.int64),
+        (np.cumsum(loop_count) - loop_count).astype(np.int64),
         loop_count,
         np.concatenate(faces),
-        np.concatenate([[0], np.cumsum(loop_len)[:-1]]).astype(np.int64),
+        (np.cumsum(loop_len) - loop_len).astype(np.int64),
         loop_len,
         np.concatenate(flat),
         np.concatenate(polygon),

@@ -32,7 +32,7 @@ def store_polytopes(result: SliceResult, block_ids: np.ndarray) -> Polytopes:
     ids = np.asarray(block_ids, dtype=np.int64)
     codes, counts = store.codes_of(ids)
     normals, offsets = store.rows(codes)
-    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+    starts = (np.cumsum(counts) - counts).astype(np.int64)
     tols = np.minimum(tolerances.vertex, 0.01 * store.radius[ids])
     origin = np.asarray(tolerances.origin)
     return polytopes(normals, offsets, starts, counts, store.centre[ids], tols, origin, tolerances.length)

@@ -1,0 +1,153 @@
+"""Every form of blocks file ``slice`` writes (streamed JSON, numpy columns) holds the run's blocks
+and reads back through ``rockslice stats``; the window's VTK and the CLI's are built from the
+batch geometry and equal the block-by-block meshes."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rockslice_gui.cli import main
+from rockslice_gui.core.files.blocksfile import blocks_document, final_geometries, write_blocks
+from rockslice_gui.core.files.project import load_project, run_project
+from rockslice_gui.core.files.statistics import block_statistics, format_statistics
+from rockslice_gui.core.geometry.joint import FaceKind
+from rockslice_gui.core.slicing.block_shapes import final_polytopes
+from rockslice_gui.viz.batchmeshes import polytope_faces, polytopes_grid
+from rockslice_gui.viz.meshes import blocks_grid, faces_polydata
+
+from helpers import SAMPLES
+
+CASES = ["kim-2d", "hudson-limestone-3d"]
+
+
+def sliced(name: str):
+    project = load_project(SAMPLES / f"{name}.rockslice.json")
+    return project, run_project(project)
+
+
+def stats_output(capsys, path: Path) -> str:
+    assert main(["stats", str(path)]) == 0
+    return capsys.readouterr().out
+
+
+def without_seconds(document: dict) -> dict:
+    document["summary"].pop("seconds")
+    return document
+
+
+def npz_document(path: Path) -> dict:
+    """The JSON document rebuilt from a blocks archive's columns (docs/files.md)."""
+    columns = np.load(path, allow_pickle=False)
+    document = json.loads(str(columns["header"]))
+    labels = {int(kind): kind.label for kind in FaceKind}
+    blocks = []
+    for k, block in enumerate(columns["id"].tolist()):
+        start, count = int(columns["face_start"][k]), int(columns["face_count"][k])
+        faces = []
+        for row in range(start, start + count):
+            code, redundant = int(columns["face_code"][row]), int(columns["redundant"][row])
+            joint = int(columns["joint"][code])
+            faces.append(
+                {
+                    "normal": columns["normal"][code].tolist(),
+                    "d": float(columns["d"][code]),
+                    "kind": labels[int(columns["kind"][code])],
+                    "joint": None if joint < 0 else joint,
+                    "friction": float(columns["friction"][code]),
+                    "cohesion": float(columns["cohesion"][code]),
+                    "redundant": None if redundant < 0 else bool(redundant),
+                }
+            )
+        radius, sphere, cluster = (
+            float(columns["inscribed_radius"][k]),
+            float(columns["bounding_radius"][k]),
+            int(columns["cluster"][k]),
+        )
+        blocks.append(
+            {
+                "id": block,
+                "faces": faces,
+                "volume": float(columns["volume"][k]),
+                "centroid": columns["centroid"][k].tolist(),
+                "chebyshev_centre": columns["chebyshev_centre"][k].tolist(),
+                "inscribed_radius": None if np.isnan(radius) else radius,
+                "bounding_radius": None if np.isnan(sphere) else sphere,
+                "boundary": bool(columns["boundary"][k]),
+                "cluster": None if cluster < 0 else cluster,
+            }
+        )
+    document["blocks"] = blocks
+    return document
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_each_form_holds_the_runs_document_and_stats_reads_it(tmp_path, capsys, name):
+    project, result = sliced(name)
+    expected = without_seconds(blocks_document(result, project))
+    statistics = format_statistics(block_statistics(result))
+    indented = tmp_path / "indented.json"
+    write_blocks(indented, blocks_document(result, project))  # the layout of earlier versions
+    for form in ("blocks.json", "blocks.npz"):
+        path = tmp_path / form
+        assert main(["slice", str(SAMPLES / f"{name}.rockslice.json"), "--out", str(path)]) == 0
+        capsys.readouterr()
+        if form.endswith(".json"):
+            text = path.read_text(encoding="utf-8")
+            assert text.count("\n") == len(expected["blocks"]) + 2  # header, a block a line, the end
+            written = json.loads(text)
+        else:
+            written = npz_document(path)
+        assert without_seconds(written) == expected
+        assert stats_output(capsys, path) == f"{path}: {statistics}\n"
+    assert stats_output(capsys, indented) == f"{indented}: {statistics}\n"
+
+
+def test_a_streamed_file_cut_short_is_refused_in_one_line(tmp_path, capsys):
+    path = tmp_path / "blocks.json"
+    assert main(["slice", str(SAMPLES / "kim-2d.rockslice.json"), "--out", str(path)]) == 0
+    capsys.readouterr()
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    path.write_text("".join(lines[:5]), encoding="utf-8")
+    assert main(["stats", str(path)]) == 2
+    assert capsys.readouterr().err == (
+        f"rockslice: {path}: blocks: ends before the list of blocks does (no closing ]}})\n"
+    )
+    lines[3] = lines[3].replace('"volume":', '"volume":-')
+    path.write_text("".join(lines), encoding="utf-8")
+    assert main(["stats", str(path)]) == 2
+    assert capsys.readouterr().err.startswith(f"rockslice: {path}: blocks[2].volume: ")
+
+
+def test_a_damaged_archive_is_refused_in_one_line(tmp_path, capsys):
+    path = tmp_path / "blocks.npz"
+    assert main(["slice", str(SAMPLES / "kim-2d.rockslice.json"), "--out", str(path)]) == 0
+    capsys.readouterr()
+    path.write_bytes(path.read_bytes()[:200])
+    assert main(["stats", str(path)]) == 2
+    assert capsys.readouterr().err.startswith(f"rockslice: {path}: is not a blocks archive (.npz): ")
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_the_vtk_meshes_from_the_batch_equal_the_block_by_block_ones(name):
+    project, result = sliced(name)
+    ids, batch = final_polytopes(result)
+    geometries = final_geometries(result)
+    data = [{"id": block.id} for block, _ in geometries]
+    pairs = [(geometry, values) for (_, geometry), values in zip(geometries, data, strict=True)]
+    expected = blocks_grid(pairs, project.dimension)
+    grid = polytopes_grid(batch, {"id": ids.astype(np.int64)})
+    assert np.array_equal(grid.cells, expected.cells)
+    assert np.array_equal(grid.celltypes, expected.celltypes)
+    np.testing.assert_array_equal(grid.points, expected.points)
+    np.testing.assert_array_equal(grid.cell_data["id"], expected.cell_data["id"])
+    faces = polytope_faces(result, ids, batch, {0: "first"})
+    reference = faces_polydata(geometries, result.joints, {0: "first"})
+    cells = "faces" if project.dimension == 3 else "lines"
+    assert np.array_equal(getattr(faces, cells), getattr(reference, cells))
+    np.testing.assert_array_equal(faces.points, reference.points)
+    for key in reference.cell_data.keys():
+        np.testing.assert_array_equal(faces.cell_data[key], reference.cell_data[key])
