@@ -43,6 +43,7 @@ from ..geometry.vertices import BlockGeometry
 from ..slicing.block_shapes import final_polytopes
 from ..slicing.result import SliceResult
 from ..slicing.store import UNKNOWN
+from .blocksreader import FORMAT, VERSION
 from .jsonfile import atomic_path, atomic_text_file, write_json_atomic
 from .project import Project
 
@@ -57,8 +58,6 @@ __all__ = [
     "write_blocks_file",
 ]
 
-FORMAT = "rockslice-blocks"
-VERSION = 1
 NPZ_SUFFIX = ".npz"
 _COMPACT = (",", ":")
 

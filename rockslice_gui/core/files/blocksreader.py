@@ -30,7 +30,10 @@ from ..validation.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_CEILING, MAX_BLOCKS
 from ..validation.validate import Field
 from .jsonfile import read_json
 
-__all__ = ["read_blocks"]
+__all__ = ["FORMAT", "VERSION", "read_blocks"]
+
+FORMAT = "rockslice-blocks"
+VERSION = 1
 
 _STREAMED = b',"blocks":['
 _HEADER_LIMIT = 1_000_000

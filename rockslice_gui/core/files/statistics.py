@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,15 +25,16 @@ from ..geometry.joint import Joint
 from ..geometry.tolerance import Tolerances
 from ..rockmass.intensity import p10_along_line, p21, p32, percentiles
 from ..rockmass.jointfields import NON_NEGATIVE
-from ..slicing.block_shapes import final_polytopes
 from ..slicing.result import SliceResult
 from ..slicing.settings import MODES
 from ..validation.validate import Field
-from .blocksfile import FORMAT as BLOCKS_FORMAT
-from .blocksfile import VERSION as BLOCKS_VERSION
+from .blocksreader import FORMAT as BLOCKS_FORMAT
+from .blocksreader import VERSION as BLOCKS_VERSION
 from .blocksreader import read_blocks
 from .fileheader import check_header
-from .project import Project
+
+if TYPE_CHECKING:
+    from .project import Project
 
 __all__ = [
     "PERCENTILES",
@@ -197,6 +198,8 @@ def thin_block_notes(thin: dict[str, Any]) -> list[str]:
 
 
 def _result_measures(result: SliceResult) -> tuple[int, int, int, list[float], list[float], dict]:
+    from ..slicing.block_shapes import final_polytopes  # the compiled geometry: not for reading files
+
     ids, batch = final_polytopes(result)
     volumes = batch.volume.tolist()
     radii = result.blocks.store.radius[ids]

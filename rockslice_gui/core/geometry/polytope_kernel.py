@@ -297,6 +297,26 @@ def _clip2(
 
 
 @njit(cache=True, nogil=True)
+def _compact(vx, nv, buf, nb, remap):
+    """Drop the vertices no loop uses any more (a cut's dead corners), keeping the others' order,
+    so that later cuts measure only the live ones; returns the vertex count."""
+    for v in range(nv):
+        remap[v] = -1
+    for m in range(nb):
+        remap[buf[m]] = 0
+    live = 0
+    for v in range(nv):
+        if remap[v] == 0:
+            remap[v] = live
+            for k in range(vx.shape[1]):
+                vx[live, k] = vx[v, k]
+            live += 1
+    for m in range(nb):
+        buf[m] = remap[buf[m]]
+    return live
+
+
+@njit(cache=True, nogil=True)
 def _merge(corners, count, tol, cluster, parent, label):
     """``vertices._merge_close``: clusters chained by distances <= tol, numbered by first member;
     returns the cluster count, ``cluster[i]`` each corner's."""
@@ -511,6 +531,7 @@ def polytope_batch(normals, offsets, starts, counts, points, tols, length, first
                     face_lo, new_lo = new_lo, face_lo
                     face_len, new_len = new_len, face_len
                     buf, new_buf = new_buf, buf
+                    nv = _compact(vx, nv, buf, nb, remap)
             else:
                 nv, nb2, code = _clip2(vx, nv, cap_v, planes_n, planes_d, p, eps, face_plane, buf, nb,
                                        new_plane, new_buf, dist, side, point)  # fmt: skip
@@ -518,6 +539,7 @@ def polytope_batch(normals, offsets, starts, counts, points, tols, length, first
                     nb = nb2
                     face_plane, new_plane = new_plane, face_plane
                     buf, new_buf = new_buf, buf
+                    nv = _compact(vx, nv, buf, nb, remap)
             if code > 0:
                 break
         if code > 0:
