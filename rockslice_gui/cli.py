@@ -54,6 +54,11 @@ def number(text: str) -> int | float:
         return float(text)
 
 
+def _workers(text: str) -> int | None:
+    """``--workers``: a number, or ``auto`` (``None``)."""
+    return None if text == "auto" else number(text)
+
+
 class CannotWrite(Exception):
     """An output the user named cannot be written: ``path`` as given, and why."""
 
@@ -144,11 +149,12 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("--seed", metavar="N", type=int, help="random seed for generated joint sets")
     parser.add_argument(
         "--workers",
-        metavar="N",
-        type=int,
-        default=1,
-        help="slice independent blocks in N processes (the same blocks; faster on large runs; the"
-        " progress line stops while the other processes slice)",
+        metavar="N|auto",
+        type=_workers,
+        default=None,
+        help="slice independent blocks in N processes (the same blocks); auto, the default, uses more"
+        " than one only where it pays: many joints and idle cores; N > 1 falls back to one process"
+        " otherwise and says so on the summary line",
     )
     parser.add_argument(
         "--scheduler",
@@ -188,7 +194,7 @@ def _check_scheduler(args: argparse.Namespace) -> None:
         return
     from .core.slicing.dask_scheduler import parse_scheduler
 
-    if args.workers != 1:
+    if args.workers is not None:
         raise InputError("", "--scheduler", args.scheduler, "cannot be combined with --workers")
     try:
         parse_scheduler(args.scheduler)
@@ -256,11 +262,12 @@ def _run_slice(args: argparse.Namespace) -> int:
     from .core.files.blocksfile import write_blocks_file
     from .core.files.project import load_project, run_project, with_settings
     from .core.slicing.block_shapes import final_polytopes
+    from .core.slicing.parallel import choose_workers
     from .core.slicing.progress import UNWATCHED, SliceMonitor
 
     overrides = _slice_overrides(args)
-    if args.workers < 1:
-        raise InputError("", "--workers", args.workers, "must be at least 1")
+    if args.workers is not None and (not isinstance(args.workers, int) or args.workers < 1):
+        raise InputError("", "--workers", args.workers, "must be at least 1, or auto")
     _check_scheduler(args)
     out = _output_path("--out", args.out)
     vtk = _output_path("--vtk", args.vtk, _VTK_SUFFIXES)
@@ -270,7 +277,8 @@ def _run_slice(args: argparse.Namespace) -> int:
     progress = ProgressLine(sys.stderr) if sys.stderr.isatty() and not args.quiet else None
     monitor = UNWATCHED if progress is None else SliceMonitor(progress)
     try:
-        result = run_project(project, workers=args.workers, monitor=monitor, scheduler=args.scheduler)
+        workers, fallback = (1, None) if args.scheduler else choose_workers(args.workers, len(project.joints))
+        result = run_project(project, workers=workers, monitor=monitor, scheduler=args.scheduler)
     finally:
         if progress is not None:
             progress.close()
@@ -281,7 +289,7 @@ def _run_slice(args: argparse.Namespace) -> int:
         from .viz.vtk_export import write_result_vtk  # pyvista is only needed here
 
         _write(vtk, write_result_vtk, project, result, batch)
-    print(summary_line(project.source, result))
+    print(summary_line(project.source, result) + (f"; {fallback}" if fallback else ""))
     for warning in result.warnings:
         if warning != result.stopped:  # already on the summary line
             print(f"{PROGRAM}: warning: {warning}", file=sys.stderr)

@@ -57,7 +57,7 @@ def sample_with(tmp_path: Path, sample: Path, **changes) -> Path:
         # only the joint y = 5 leaves children no more elongated than 3: radii 7.5 / 2.5
         (SAMPLE_3D, ["--max-aspect", "3"], 2),
         (SAMPLE_3D, ["--seed", "4"], 21),
-        (SAMPLE_3D, ["--workers", "2"], 21),
+        (SAMPLE_3D, ["--workers", "1"], 21),
     ],
 )
 def test_slice_prints_one_summary_line(capsys, sample, options, blocks):
@@ -81,7 +81,7 @@ def test_the_summary_line_reports_a_stop_at_max_blocks(tmp_path, capsys):
         (["--mode", "fast"], '--mode: "fast" is not one of persistent, non-persistent, min-size'),
         (["--max-aspect", "0.5"], "--max-aspect: 0.5 must be > 1"),
         (["--seed", "-2"], "--seed: -2 must be >= 0"),
-        (["--workers", "0"], "--workers: 0 must be at least 1"),
+        (["--workers", "0"], "--workers: 0 must be at least 1, or auto"),
         (["--vtk", "blocks.png"], '--vtk: "blocks.png" must end in .vtu or .vtm'),
         (
             ["--min-size", "1.8", "--mode", "non-persistent"],
@@ -553,3 +553,37 @@ def test_quiet_and_a_non_terminal_show_no_progress(capsys, monkeypatch):
 def test_generate_and_stats_have_help(capsys, command, option):
     status, out, _ = run(capsys, command, "--help")
     assert status == 0 and option in out
+
+
+def test_two_workers_where_they_cannot_pay_fall_back_to_one_and_say_so(tmp_path, capsys):
+    status, out, err = run(capsys, "slice", SAMPLE_3D, "--workers", "2")
+    assert (status, err) == (0, "")
+    line, note = out.rstrip("\n").split("; ", 1)
+    assert summary_blocks(SAMPLE_3D, line + "\n") == 21
+    assert re.fullmatch(
+        r"one process, not 2: \d+ joints are too few for parallel slicing to pay \(from \d+\)", note
+    )
+
+
+def test_workers_auto_gives_byte_for_byte_the_blocks_of_one_worker(tmp_path, capsys, monkeypatch):
+    """With the threshold lowered and two idle cores, auto slices in two processes; the blocks
+    written are the same bytes as one process's (the header's seconds aside)."""
+    monkeypatch.setattr("rockslice_gui.core.slicing.parallel.PARALLEL_FROM_JOINTS", 1)
+    monkeypatch.setattr("os.cpu_count", lambda: 2)
+    monkeypatch.setattr("os.getloadavg", lambda: (0.0, 0.0, 0.0))
+    chosen = []
+    real = __import__("rockslice_gui.core.files.project", fromlist=["run_project"]).run_project
+
+    def spy(*args, **kwargs):
+        chosen.append(kwargs["workers"])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr("rockslice_gui.core.files.project.run_project", spy)
+    sample = SAMPLES / "hudson-limestone-3d.rockslice.json"
+    files = {}
+    for workers in ("1", "auto"):
+        files[workers] = tmp_path / f"blocks-{workers}.json"
+        assert run(capsys, "slice", sample, "--workers", workers, "--out", files[workers])[0] == 0
+    assert chosen == [1, 2]
+    one, auto = (files[w].read_bytes().split(b"\n", 1)[1] for w in ("1", "auto"))
+    assert one == auto

@@ -20,8 +20,12 @@ from ..geometry.vertices import BlockGeometry, DegenerateBlockError, block_geome
 from ..lp.highs import LPSolver
 from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
 from .result import SliceResult
+from .store import UNKNOWN
 
 __all__ = ["BlockShapes", "final_polytopes", "store_polytopes"]
+
+_BATCH = 4096
+"""Blocks per compiled batch in ``BlockShapes.prepare``: a cancelled run stops within one."""
 
 
 def store_polytopes(result: SliceResult, block_ids: np.ndarray) -> Polytopes:
@@ -69,8 +73,21 @@ class BlockShapes:
         return block_id in self._geometry
 
     def prepare(self, block_ids: Iterable[int], monitor: SliceMonitor = UNWATCHED) -> None:
-        """Compute the geometry of these blocks now (in a worker thread, say), cancellable."""
-        for count, block_id in enumerate(block_ids):
+        """Compute the geometry of these blocks now (in a worker thread, say), cancellable: the
+        measured ones in compiled batches (``store_polytopes``), the others one by one."""
+        store = self.result.blocks.store
+        wanted = np.asarray([b for b in block_ids if b not in self._geometry], dtype=np.int64)
+        measured = wanted[(store.status[wanted] != UNKNOWN) & (store.radius[wanted] > 0)]
+        for first in range(0, len(measured), _BATCH):
+            monitor.check()
+            ids = measured[first : first + _BATCH]
+            try:
+                batch = store_polytopes(self.result, ids)
+            except ValueError:  # a block Qhull refuses too: each on its own, below
+                continue
+            for k, block_id in enumerate(ids.tolist()):
+                self._geometry[block_id] = batch.geometry(k)
+        for count, block_id in enumerate(wanted.tolist()):
             if count % CHECK_EVERY == 0:
                 monitor.check()
             self.geometry(block_id)

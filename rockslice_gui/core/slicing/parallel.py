@@ -23,6 +23,7 @@ to stop.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import sys
 import threading
 from collections.abc import Callable, Iterable, Sequence
@@ -40,7 +41,7 @@ from .steplog import Cuts, JointStep, LPSolves, Refusal
 from .store import UNKNOWN, BlockStore
 from .subdivision import Slicer, slice_sequentially
 
-__all__ = ["BLOCKS_PER_WORKER", "process_pool", "slice_in_parallel"]
+__all__ = ["BLOCKS_PER_WORKER", "PARALLEL_FROM_JOINTS", "choose_workers", "process_pool", "slice_in_parallel"]
 
 _GUI_TOOLKITS = ("PySide6", "PyQt6", "PyQt5")
 
@@ -61,6 +62,31 @@ BLOCKS_PER_WORKER = 16
 """Slice sequentially until there are this many blocks per worker, then share them out."""
 MEASURE_SHARES = 4
 """Groups per worker for measuring the final blocks of a run that reached ``max_blocks``."""
+
+
+PARALLEL_FROM_JOINTS = 1000
+"""Below this many joints a second process never paid in ``benchmarks/end_to_end.py`` (on 2 cores:
+the 18,606-block persistent project, 83 joints, took 8.4 s with two workers against 6.6 s with
+one; Table 3 persistent to 100,000 blocks, 147 of its 1036 joints, 18.5 s against 12.9 s)."""
+
+
+def choose_workers(requested: int | None, joints: int) -> tuple[int, str | None]:
+    """How many processes to slice ``joints`` joints in: ``requested`` (``None`` for auto), or one
+    where more would not pay — too few joints (``PARALLEL_FROM_JOINTS``), or fewer idle cores than
+    workers (the load average says how many are busy). Returns the count and, when a request was
+    not followed, why (for the summary line). The blocks are the same whatever is chosen."""
+    cores = os.cpu_count() or 1
+    idle = max(1, int(cores - os.getloadavg()[0] + 0.5)) if hasattr(os, "getloadavg") else cores
+    wanted = min(cores, idle) if requested is None else requested
+    if wanted <= 1:
+        return 1, None
+    if joints < PARALLEL_FROM_JOINTS:
+        reason = f"{joints} joints are too few for parallel slicing to pay (from {PARALLEL_FROM_JOINTS})"
+    elif idle < wanted:
+        reason = f"{idle} of {cores} cores idle"
+    else:
+        return wanted, None
+    return 1, None if requested is None else f"one process, not {requested}: {reason}"
 
 
 @dataclass(frozen=True)
