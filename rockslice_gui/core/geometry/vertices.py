@@ -15,6 +15,10 @@ still has positive measure afterwards; a face without a loop is geometrically re
 
 The same code serves 2-D (polygons, edges, area) and 3-D (polyhedra, polygons, volume); it only
 branches where the two differ intrinsically, in how a face's vertices are ordered.
+
+SciPy's spatial and sparse modules are imported when a block is first computed here, not with
+the module: the batch geometry (``polytopes``) needs only its types, and the command line loads
+faster without them.
 """
 
 from __future__ import annotations
@@ -23,9 +27,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import ConvexHull, HalfspaceIntersection, QhullError, cKDTree
 
 from .block import Block, Faces
 from .tolerance import Tolerances, centred_offsets
@@ -162,6 +163,8 @@ def _check_interior(normals: np.ndarray, offsets: np.ndarray, point: np.ndarray)
 
 def _halfspace_vertices(normals: np.ndarray, offsets: np.ndarray, point: np.ndarray) -> np.ndarray:
     """All vertices from Qhull's half-space intersection (``A x - d <= 0`` in scipy's form)."""
+    from scipy.spatial import HalfspaceIntersection, QhullError  # SciPy's spatial: only when used
+
     halfspaces = np.hstack([normals, -offsets[:, None]])
     try:
         with np.errstate(divide="ignore", invalid="ignore"):  # unbounded: inf/nan, reported below
@@ -182,6 +185,10 @@ def _first_line(error: Exception) -> str:
 
 def _merge_close(points: np.ndarray, tol: float) -> np.ndarray:
     """Replace each cluster of points chained by distances ``<= tol`` by its mean, in first-seen order."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
     pairs = cKDTree(points).query_pairs(tol, output_type="ndarray")
     if len(pairs) == 0:
         return points
@@ -201,6 +208,8 @@ def _volume_and_centroid(vertices: np.ndarray) -> tuple[float, np.ndarray]:
     Each hull facet simplex (a triangle in 3-D, an edge in 2-D) and the mean form a tetrahedron
     (triangle); the centroid is their volume-weighted mean of simplex centroids.
     """
+    from scipy.spatial import ConvexHull, QhullError
+
     dim = vertices.shape[1]
     try:
         hull = ConvexHull(vertices)
