@@ -154,7 +154,8 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
         default=None,
         help="slice independent blocks in N processes (the same blocks); auto, the default, uses more"
         " than one only where it pays: many joints and idle cores; N > 1 falls back to one process"
-        " otherwise and says so on the summary line",
+        " otherwise and says so on the summary line (the progress line counts only what this"
+        " process slices)",
     )
     parser.add_argument(
         "--scheduler",
@@ -262,6 +263,7 @@ def _run_slice(args: argparse.Namespace) -> int:
     from .core.files.blocksfile import write_blocks_file
     from .core.files.project import load_project, run_project, with_settings
     from .core.slicing.block_shapes import final_polytopes
+    from .core.slicing.dask_scheduler import SchedulerUnreachable
     from .core.slicing.parallel import choose_workers
     from .core.slicing.progress import UNWATCHED, SliceMonitor
 
@@ -279,6 +281,8 @@ def _run_slice(args: argparse.Namespace) -> int:
     try:
         workers, fallback = (1, None) if args.scheduler else choose_workers(args.workers, len(project.joints))
         result = run_project(project, workers=workers, monitor=monitor, scheduler=args.scheduler)
+    except SchedulerUnreachable as error:
+        raise InputError("", "--scheduler", error.address, error.reason) from None
     finally:
         if progress is not None:
             progress.close()

@@ -18,13 +18,16 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from scipy.optimize import linprog
 
 from rockslice_gui.cli import main
 from rockslice_gui.core.geometry.block import box_faces
 from rockslice_gui.core.geometry.joint import FaceKind, joint_2d, joint_3d
+from rockslice_gui.core.slicing import dask_scheduler
 from rockslice_gui.core.slicing.batch import Rows, intersection_rows
 from rockslice_gui.core.slicing.settings import LP_BACKENDS, SliceSettings
 from rockslice_gui.core.slicing.slicer import slice_blocks
+from rockslice_gui.core.slicing.steplog import JointStep
 from rockslice_gui.core.slicing.subdivision import joint_lp
 
 from helpers import fingerprint
@@ -76,6 +79,55 @@ def test_every_backend_gives_the_same_blocks_ids_and_step_log(seed, dimension, o
         assert fingerprint(results[backend]) == expected, backend
 
 
+def eq7_apart(normals: np.ndarray, offsets: np.ndarray, plane: np.ndarray, offset: float) -> float | None:
+    """Eq. 7 (Eq. 16 with the polygon's edges among the rows; a construction joint is always
+    persistent) solved here, apart from the engine: minimise s over (x, s) subject to
+    a_i . x - s <= d_i and n . x = d; ``None`` if infeasible."""
+    dimension = len(plane)
+    answer = linprog(
+        np.r_[np.zeros(dimension), 1.0],
+        A_ub=np.c_[normals, -np.ones(len(offsets))],
+        b_ub=offsets,
+        A_eq=np.r_[plane, 0.0][None, :],
+        b_eq=[offset],
+        bounds=[(None, None)] * (dimension + 1),
+        method="highs-ipm",
+    )
+    return float(answer.fun) if answer.status == 0 else None
+
+
+@pytest.mark.parametrize("backend", LP_BACKENDS)
+@pytest.mark.parametrize(
+    ("seed", "dimension", "mode"),
+    [(1, 2, "non-persistent"), (2, 3, "non-persistent"), (3, 2, "persistent"), (4, 3, "persistent")],
+)
+def test_every_backends_cuts_are_those_of_eq_7_solved_apart(backend, seed, dimension, mode):
+    joints = _joints(seed, dimension, 9 if dimension == 3 else 14)
+    domain = box_faces(np.zeros(dimension), np.full(dimension, SIZE))
+    result = slice_blocks(domain, joints, SliceSettings(mode=mode, lp_backend=backend))
+    cut, store, checked = result.tolerances.cut, result.blocks.store, 0
+    for step in (s for s in result.steps if isinstance(s, JointStep)):
+        joint = joints[step.joint]
+        cut_here = set(step.cuts.parents.tolist())
+        for block, s in zip(step.solves.blocks.tolist(), step.solves.s.tolist(), strict=True):
+            faces = store.faces(block)
+            normals, offsets = faces.normals, faces.offsets
+            if mode != "persistent" and joint.extent is not None and joint.kind != FaceKind.CONSTRUCTION:
+                normals = np.vstack([normals, joint.extent.edge_normals])
+                offsets = np.r_[offsets, joint.extent.edge_offsets]
+            apart = eq7_apart(normals, offsets, joint.normal, joint.offset)
+            if apart is None:  # the plane misses the block's rows altogether: no cut
+                assert block not in cut_here
+                continue
+            if abs(apart + cut) < 1e-6 * result.tolerances.length:
+                continue  # too near the threshold for a second solver to settle it
+            assert s == pytest.approx(apart, abs=1e-7 * result.tolerances.length)
+            is_boundary = bool(store.boundary[block])
+            assert (block in cut_here) == (apart < -cut and not is_boundary), (step.step, block, s, apart)
+            checked += 1
+    assert checked > 20
+
+
 def test_the_batched_rows_are_the_rows_of_joint_lp():
     """One source of truth for the LP inspector: each block's rows in a batch are ``joint_lp``'s."""
     rng = np.random.default_rng(5)
@@ -123,6 +175,7 @@ def test_workers_and_a_dask_cluster_write_the_same_blocks_file(tmp_path):
     [
         (["--lp-backend", "glpk"], '--lp-backend: "glpk" is not one of batched, highs, scipy'),
         (["--scheduler", "local:0"], '--scheduler: "local:0" needs a whole number of workers of at least 1'),
+        (["--scheduler", "bogus"], '--scheduler: "bogus" is not local:N or a scheduler address with a port'),
         (
             ["--scheduler", "local:2", "--workers", "2"],
             '--scheduler: "local:2" cannot be combined with --workers',
@@ -133,3 +186,12 @@ def test_bad_backend_or_scheduler_is_one_line_and_exit_2(options, message, capsy
     assert main(["slice", SAMPLE, *options]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith(f"rockslice: {message}") and "\n" not in err
+
+
+def test_an_unreachable_scheduler_is_one_line_naming_it_after_the_stated_timeout(monkeypatch, capsys):
+    import distributed  # noqa: F401 (the test extras install it: a missing Dask fails here, never skips)
+
+    monkeypatch.setattr(dask_scheduler, "CONNECT_TIMEOUT", 0.5)
+    assert main(["slice", SAMPLE, "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    err = capsys.readouterr().err
+    assert err == 'rockslice: --scheduler: "tcp://127.0.0.1:1" no Dask scheduler answered within 0.5 s\n'
