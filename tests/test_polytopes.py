@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rockslice_gui.core.files.project import load_project, run_project
 from rockslice_gui.core.geometry.block import Faces, box_faces
 from rockslice_gui.core.geometry.joint import Joint
-from rockslice_gui.core.geometry.polytopes import polytopes
+from rockslice_gui.core.geometry.polytopes import QHULL_BELOW, polytopes
 from rockslice_gui.core.geometry.vertices import (
     BlockGeometry,
     DegenerateBlockError,
@@ -35,7 +35,7 @@ from rockslice_gui.core.slicing.result import SliceResult
 from rockslice_gui.core.slicing.settings import SliceSettings
 from rockslice_gui.core.slicing.slicer import slice_blocks
 
-from degenerate import FAMILIES, Case, cases, run_case
+from degenerate import FAMILIES, RandomChooser, make_case, run_case
 from helpers import SAMPLES
 
 VOLUME_RTOL = 1e-12
@@ -94,7 +94,8 @@ def _corner_points(geometry: BlockGeometry, close: float) -> np.ndarray:
 
 def _borderline(geometry: BlockGeometry, faces: Faces, face: int, tol: float, close: float) -> bool:
     """Whether a vertex lies within rounding of ``tol`` from ``face``: where the two may differ on
-    whether the face has a loop (a sliver exactly the vertex tolerance thick, say)."""
+    whether the face has a loop, or which vertices it has (a sliver exactly the vertex tolerance
+    thick, say)."""
     gaps = np.abs(geometry.vertices @ faces.normals[face] - faces.offsets[face])
     return bool(np.any(np.abs(gaps - tol) <= close))
 
@@ -119,9 +120,8 @@ def assert_same_geometry(
     for face in set(loops) ^ set(expected):
         assert _borderline(reference, faces, face, tol, close), face
     for face in set(loops) & set(expected):
-        assert _same_cycle(
-            ours.vertices[list(loops[face])], reference.vertices[list(expected[face])], close
-        ), face
+        same = _same_cycle(ours.vertices[list(loops[face])], reference.vertices[list(expected[face])], close)
+        assert same or _borderline(reference, faces, face, tol, close), face
     if reference.dimension == 2:
         assert _same_cycle(
             ours.vertices[list(ours.polygon)], reference.vertices[list(reference.polygon)], close
@@ -133,8 +133,10 @@ def assert_same_geometry(
 
 
 def assert_batch_is_qhulls(result: SliceResult) -> int:
-    """Every final block's batch geometry equals Qhull's; returns how many Qhull computed."""
-    _, batch = final_polytopes(result)
+    """Every final block's batch geometry equals Qhull's; returns how many the clipping left to
+    Qhull that are not slivers (``QHULL_BELOW``), which always go to it."""
+    ids, batch = final_polytopes(result)
+    slivers = int(np.sum(result.blocks.store.radius[ids] < QHULL_BELOW * result.tolerances.length))
     origin = np.asarray(result.tolerances.origin)
     blocks = result.final_blocks()
     assert len(batch) == len(blocks)
@@ -143,7 +145,7 @@ def assert_batch_is_qhulls(result: SliceResult) -> int:
         assert_same_geometry(
             batch.geometry(k), geometry_of(block, result.tolerances), block.faces, tol, origin
         )
-    return batch.referenced
+    return batch.referenced - slivers
 
 
 @pytest.mark.parametrize(
@@ -181,31 +183,21 @@ def test_random_blocks_anywhere_are_qhulls(result):
     assert assert_batch_is_qhulls(result) == 0
 
 
-DEGENERATE = settings(
-    max_examples=6,
-    deadline=None,
-    derandomize=True,
-    phases=[Phase.explicit, Phase.generate],
-    database=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.large_base_example, HealthCheck.data_too_large],
-)
 COMBINATIONS = [(f, d) for f in FAMILIES for d in (2, 3) if (f, d) != ("edge", 2)]
+SEEDS = range(8)
 
 
 @pytest.mark.parametrize(("family", "dimension"), COMBINATIONS, ids=[f"{f}-{d}d" for f, d in COMBINATIONS])
 def test_nearly_degenerate_blocks_are_qhulls(family, dimension):
-    @DEGENERATE
-    @given(case=cases(family, dimension))
-    def run(case: Case) -> None:
+    for seed in SEEDS:  # the cases test_degenerate_geometry.py checks the slicing on
+        case = make_case(RandomChooser(seed), family, dimension)
         result = run_case(case)
         try:
             assert_batch_is_qhulls(result)
-        except AssertionError as error:  # the case as JSON, to replay it (hypothesis does not shrink here)
+        except AssertionError as error:  # the case as JSON, to replay it
             raise AssertionError(case.to_json()) from error
         volumes = final_polytopes(result)[1].volume
         assert volumes.sum() == pytest.approx(case.domain_volume, rel=1e-9), case.to_json()
-
-    run()
 
 
 def _one(faces, point, tol):

@@ -498,6 +498,8 @@ def polytope_batch(normals, offsets, starts, counts, points, tols, length, first
         volume[b] = np.nan
         for k in range(dim):
             centroid[b, k] = np.nan
+        if not tols[b] > 0.0:  # asked to leave it to Qhull
+            continue
         inside = True
         for i in range(n):
             slack = offsets[lo + i]

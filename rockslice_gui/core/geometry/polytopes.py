@@ -45,7 +45,13 @@ from .polytope_kernel import OK, polytope_batch
 from .tolerance import centred_offsets
 from .vertices import BlockGeometry, block_geometry
 
-__all__ = ["Polytopes", "polytopes"]
+__all__ = ["QHULL_BELOW", "Polytopes", "polytopes"]
+
+QHULL_BELOW = 5e-5
+"""Blocks whose inscribed radius is below this fraction of the domain's diagonal (slivers: an
+inscribed diameter below 1e-4 of it, as ``rockslice`` counts them) are left to Qhull, which works
+in each block's own frame to the end and keeps more of a sliver's digits than clipping does (one
+in a thousand blocks of a run, about)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -95,11 +101,13 @@ class Polytopes:
 
 
 def polytopes(normals: np.ndarray, offsets: np.ndarray, starts: np.ndarray, counts: np.ndarray, points:
-              np.ndarray, tols: np.ndarray, origin: np.ndarray, length: float) -> Polytopes:  # fmt: skip
+              np.ndarray, tols: np.ndarray, origin: np.ndarray, length: float,
+              refer: np.ndarray | None = None) -> Polytopes:  # fmt: skip
     """The geometry of every block ``k`` whose faces are rows ``starts[k] : + counts[k]`` of
     ``normals @ x <= offsets`` (global coordinates), seeded at ``points[k]`` strictly inside,
     merged at ``tols[k]`` (``vertices.vertex_tolerance``), centred on ``origin``; ``length`` is the
-    domain's diagonal. A block the compiled path leaves to Qhull raises Qhull's errors."""
+    domain's diagonal. The blocks ``refer`` selects (``QHULL_BELOW``) go to Qhull directly. A
+    block the compiled path leaves to Qhull raises Qhull's errors."""
     normals = np.ascontiguousarray(normals, dtype=float)
     origin = np.asarray(origin, dtype=float)
     local = np.ascontiguousarray(centred_offsets(normals, np.asarray(offsets, dtype=float), origin))
@@ -108,6 +116,7 @@ def polytopes(normals: np.ndarray, offsets: np.ndarray, starts: np.ndarray, coun
         np.asarray(points, dtype=float).reshape(len(starts), normals.shape[1]) - origin
     )
     tols = np.asarray(tols, dtype=float)
+    asked = tols if refer is None else np.where(refer, np.nan, tols)
     blocks, dim = len(starts), normals.shape[1]
     status = np.zeros(blocks, np.int8)
     vertex_start, vertex_count = np.zeros(blocks, np.int64), np.zeros(blocks, np.int64)
@@ -120,7 +129,7 @@ def polytopes(normals: np.ndarray, offsets: np.ndarray, starts: np.ndarray, coun
     used = np.zeros(3, np.int64)
     done = 0
     while done < blocks:
-        done = polytope_batch(normals, local, starts, counts, centred, tols, float(length), done, status,
+        done = polytope_batch(normals, local, starts, counts, centred, asked, float(length), done, status,
                               vertex_start, vertex_count, vertices, loop_start, loop_count, loop_face,
                               loop_lo, loop_len, loop_buf, polygon, volume, centroid, used)  # fmt: skip
         if done < blocks:

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..geometry.block import Block, Faces
 from ..geometry.joint import Joint
-from ..geometry.polytopes import Polytopes, polytopes
+from ..geometry.polytopes import QHULL_BELOW, Polytopes, polytopes
 from ..geometry.vertices import BlockGeometry, DegenerateBlockError, block_geometry, vertex_tolerance
 from ..lp.highs import LPSolver
 from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
@@ -39,7 +39,10 @@ def store_polytopes(result: SliceResult, block_ids: np.ndarray) -> Polytopes:
     starts = (np.cumsum(counts) - counts).astype(np.int64)
     tols = np.minimum(tolerances.vertex, 0.01 * store.radius[ids])
     origin = np.asarray(tolerances.origin)
-    return polytopes(normals, offsets, starts, counts, store.centre[ids], tols, origin, tolerances.length)
+    slivers = store.radius[ids] < QHULL_BELOW * tolerances.length
+    return polytopes(
+        normals, offsets, starts, counts, store.centre[ids], tols, origin, tolerances.length, slivers
+    )
 
 
 def final_polytopes(result: SliceResult) -> tuple[np.ndarray, Polytopes]:
