@@ -6,14 +6,18 @@ goes through ``edit``: a refused one is reported with the loader's message (``ed
 and changes nothing; an accepted one re-slices in the background from the first step it changed.
 
 The step shown (``step``) is the one the views draw: "the blocks alive after step k". A new
-result keeps the step where the user left it, or shows the last step if that is where they were.
+result keeps the step where the user left it, or shows the last step if that is where they were;
+a picked block stays picked as the block of the new result in the same place (or none).
 """
 
 from __future__ import annotations
 
 import os
+import threading
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
+import numpy as np
 from PySide6.QtCore import QObject, Signal
 
 from ..bundled import Sample
@@ -39,6 +43,26 @@ class Selection:
     block: int | None = None
 
 
+def _same_place(before: SliceResult | None, block_id: int, after: SliceResult, step: int) -> int | None:
+    """The block alive after ``step`` of ``after`` that holds the centre of block ``block_id`` of
+    ``before`` (its Chebyshev centre, Eq. 18, or the middle of its extents): a re-slice may give
+    the same id to another block, so a pick follows the place, not the number. ``None`` if no
+    block of ``after`` holds it (or ``before`` does not know the block)."""
+    if before is None or block_id >= len(before.blocks):
+        return None
+    old = before.blocks[block_id]
+    point = old.chebyshev_centre if old.chebyshev_centre is not None else old.sphere_centre
+    if point is None:
+        return None
+    point = np.asarray(point, dtype=float)
+    slack = 1e-9 * after.tolerances.length
+    for block in after.alive_after(step):
+        faces = block.faces
+        if np.all(faces.normals @ point <= faces.offsets + slack):
+            return block.id
+    return None
+
+
 class Session(QObject):
     """The state every view reads; see the module docstring."""
 
@@ -55,6 +79,7 @@ class Session(QObject):
     step_changed = Signal(int)
     selection_changed = Signal()
     stability_changed = Signal()  # the stability of the result shown has just been computed
+    _stability_done = Signal(object, object)  # Outcome, StabilityResult (worker thread -> GUI thread)
 
     def __init__(self, document: ProjectDocument | None = None, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -66,6 +91,8 @@ class Session(QObject):
         self.runner.failed.connect(self.slicing_failed)
         self.outcome: Outcome | None = None
         self._stability: tuple[Outcome, StabilityResult] | None = None
+        self._stability_wanted: Outcome | None = None  # the outcome being analysed in the background
+        self._stability_done.connect(self._on_stability_done)
         self.step = 0
         self.selection = Selection()
         self.last_progress: Progress | None = None
@@ -95,18 +122,43 @@ class Session(QObject):
 
     def stability(self) -> StabilityResult | None:
         """Which final blocks can fall out (``core.stability``), with the project's free faces and
-        unit weight: computed on first use for each result shown, then kept."""
+        unit weight: computed now, in this thread, unless known for the result shown, then kept.
+        The views ask ``request_stability`` instead, so the window never waits for it."""
         outcome = self.outcome
         if outcome is None:
             return None
-        if self._stability is None or self._stability[0] is not outcome:
-            project = self.project
-            analysis = analyse_result(
-                outcome.run.result, project.free_faces, project.unit_weight, geometry=outcome.shapes.geometry
-            )
-            self._stability = (outcome, analysis)
-            self.stability_changed.emit()
+        if not self.stability_known:
+            self._store_stability(outcome, self._analyse(outcome))
         return self._stability[1]
+
+    def request_stability(self) -> None:
+        """Analyse the result shown in a worker thread unless it is known or under way;
+        ``stability_changed`` says when it is known (Table 3: seconds, the window stays live)."""
+        outcome = self.outcome
+        if outcome is None or self.stability_known or self._stability_wanted is outcome:
+            return
+        self._stability_wanted = outcome
+        threading.Thread(
+            target=lambda: self._stability_done.emit(outcome, self._analyse(outcome)),
+            name="rockslice-stability",
+            daemon=True,
+        ).start()
+
+    def _analyse(self, outcome: Outcome) -> StabilityResult:
+        project = self.project
+        return analyse_result(
+            outcome.run.result, project.free_faces, project.unit_weight, geometry=outcome.shapes.geometry
+        )
+
+    def _on_stability_done(self, outcome: Outcome, analysis: StabilityResult) -> None:
+        if self._stability_wanted is outcome:
+            self._stability_wanted = None
+        if outcome is self.outcome and not self.stability_known:
+            self._store_stability(outcome, analysis)
+
+    def _store_stability(self, outcome: Outcome, analysis: StabilityResult) -> None:
+        self._stability = (outcome, analysis)
+        self.stability_changed.emit()
 
     @property
     def busy(self) -> bool:
@@ -159,16 +211,20 @@ class Session(QObject):
             self.modified_changed.emit(self._modified)
 
     # ---- editing ---------------------------------------------------------------------------
-    def edit(self, command: Command, supersede: bool = True) -> bool:
+    def edit(
+        self, command: Command, supersede: bool = True, describe: Callable[[str], str] | None = None
+    ) -> bool:
         """Make an edit and re-slice; ``False`` (and ``edit_refused``) if the project would be invalid.
 
         ``supersede=False`` is for continuous gestures (a pole drag): the running slice is not
-        cancelled, and only the newest waiting request survives.
+        cancelled, and only the newest waiting request survives. ``describe`` turns the loader's
+        message into the words of the widget that made the edit (a table's row and column).
         """
         try:
             self.stack.do(command)
         except InputError as error:
-            self.edit_refused.emit(str(error))
+            message = str(error)
+            self.edit_refused.emit(message if describe is None else describe(message))
             return False
         self._after_edit(supersede)
         return True
@@ -225,8 +281,9 @@ class Session(QObject):
         step = last if at_end else min(self.step, last)
         moved = step != self.step
         self.step = step
-        if self.selection.block is not None and self.selection.block >= len(outcome.run.result.blocks):
-            self.selection = replace(self.selection, block=None)
+        if self.selection.block is not None:
+            picked = _same_place(previous, self.selection.block, outcome.run.result, step)
+            self.selection = replace(self.selection, block=picked)
         self.outcome_changed.emit()  # views redraw at the new step; step_changed is for moves in time
         if moved:
             self.step_changed.emit(step)
