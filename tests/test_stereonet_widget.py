@@ -353,6 +353,27 @@ def test_the_net_and_density_contours_add_to_the_picture(qtbot, widget):
         widget.set_contours("schmidt")
 
 
+def test_the_net_is_drawn_once_and_follows_a_resize_and_the_projection(qtbot, widget):
+    """The 10 deg net is a picture kept between paints (a drag repaints many times a second): the
+    same net is copied, and a new size or projection draws it anew where it now lies."""
+    widget.set_net_visible(True)
+    first = picture(widget)
+    kept = widget._net_pixmap().cacheKey()
+    assert picture(widget) == first and widget._net_pixmap().cacheKey() == kept
+    # the vertical N-S great circle passes through the centre: a net line there, at any size
+    for width, height in ((700, 420), (420, 640)):
+        widget.resize(width, height)
+        image = picture(widget)
+        centre = widget.net_to_widget(0.0, -0.5).toPoint()  # on the vertical N-S plane's trace
+        assert (
+            QColor(image.pixel(centre)).lightness() < QColor(image.pixel(centre + QPoint(4, 0))).lightness()
+        )
+    assert widget._net_pixmap().cacheKey() != kept
+    resized = widget._net_pixmap().cacheKey()
+    widget.set_projection("equal-angle")
+    assert widget._net_pixmap().cacheKey() != resized
+
+
 def test_an_empty_content_draws_a_clean_net(qtbot):
     net = StereonetWidget()
     qtbot.addWidget(net)

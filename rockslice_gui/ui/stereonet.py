@@ -42,6 +42,7 @@ from PySide6.QtGui import (
     QPainterPath,
     QPaintEvent,
     QPen,
+    QPixmap,
     QPolygonF,
 )
 from PySide6.QtWidgets import QWidget
@@ -173,6 +174,7 @@ class StereonetWidget(QWidget):
         self._shapes: list[_SetShape] = []
         self._joint_xy = np.zeros((0, 2))
         self._net_lines: list[np.ndarray] = []
+        self._net_picture: tuple[tuple, QPixmap] | None = None  # the 10 deg net, drawn once a size
         self._density: tuple[DensityGrid, QImage, list[np.ndarray]] | None = None
         self._polygons: dict[int, tuple[np.ndarray, tuple[float, float, float], QPolygonF]] = {}
         self._markland: list[MarklandNet] = []
@@ -321,6 +323,7 @@ class StereonetWidget(QWidget):
     def _rebuild(self) -> None:
         """Recompute every mark in net coordinates (after new content or a new projection)."""
         self._polygons.clear()
+        self._net_picture = None
         content = self._content
         self._shapes = [self._shape(marks) for marks in content.sets]
         if content.dimension == 3:
@@ -532,9 +535,7 @@ class StereonetWidget(QWidget):
         if density is not None:
             self._paint_density(painter, *density)
         if self._net_visible:
-            painter.setPen(QPen(_NET_LINE, 1.0))
-            for line in self._net_lines:
-                self._polyline(painter, line)
+            painter.drawPixmap(0, 0, self._net_pixmap())
         paint_markland(painter, self._polyline, self._markland, self._markland_lines)
         for shape in self._shapes:  # cones under the traces
             painter.setPen(QPen(shape.colour, 2.0, Qt.PenStyle.DashLine))
@@ -549,6 +550,25 @@ class StereonetWidget(QWidget):
         self._paint_primitive(painter)  # under the poles: a horizontal joint's pole is at its centre
         self._paint_poles(painter)
         self._paint_means(painter)
+
+    def _net_pixmap(self) -> QPixmap:
+        """The 10 deg net's lines as a transparent picture of the widget's size, drawn once for a
+        size and projection and then only copied: a pole drag repaints the net many times a second
+        and its hundreds of polyline points are the same each time."""
+        ratio = self.devicePixelRatioF()
+        key = (self._frame(), self._projection, self.width(), self.height(), ratio)
+        if self._net_picture is None or self._net_picture[0] != key:
+            picture = QPixmap(round(self.width() * ratio), round(self.height() * ratio))
+            picture.setDevicePixelRatio(ratio)
+            picture.fill(Qt.GlobalColor.transparent)
+            painter = QPainter(picture)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            painter.setPen(QPen(_NET_LINE, 1.0))
+            for line in self._net_lines:
+                painter.drawPolyline(_polygon(self._pixels(line)))
+            painter.end()
+            self._net_picture = (key, picture)
+        return self._net_picture[1]
 
     def _by_emphasis(self) -> list[_SetShape]:
         """The sets, the selected one last (drawn on top)."""
