@@ -30,6 +30,18 @@ def _downscaled(picture: np.ndarray, factor: int) -> np.ndarray:
     return squares.astype(float).mean(axis=(1, 3))
 
 
+def _settled(qtbot, widget) -> None:
+    """Let pending layout requests reach ``widget`` (a caption that wraps onto another line
+    resizes the view a few event-loop turns after the window is shown, later on a loaded machine)."""
+    sizes = []
+
+    def stable() -> bool:
+        sizes.append(widget.size())
+        return len(sizes) >= 3 and sizes[-1] == sizes[-2] == sizes[-3]
+
+    qtbot.waitUntil(stable)
+
+
 def _view(window):
     return window.views.currentWidget()
 
@@ -73,6 +85,7 @@ def test_a_gif_of_steps_2_to_6_has_the_frames_asked_for_each_step_where_it_belon
     result = session.result
     assert all(StepStory.of(result, k).cuts for k in range(2, 7))  # each step moves: no two frames alike
     shown = session.step
+    _settled(qtbot, view)
     before = _view_image(window)
     path = tmp_path / "kim.gif"
     window.view_exports.captions.setChecked(False)  # the view alone, to compare with the view
