@@ -19,6 +19,8 @@ written, with one line naming the path as given. Output paths are checked before
 Warnings of the run (an LP that was not optimal, for example) go to stderr, one line each.
 
 Each subcommand is a function that adds its parser and one that runs it; ``main`` dispatches.
+A command imports what it needs when it runs (the compiled kernels, SciPy, pyvista), so that
+``rockslice --help`` and a usage error answer at once.
 """
 
 from __future__ import annotations
@@ -30,29 +32,16 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import __version__
-from .core.files.blocksfile import blocks_document, final_geometries, write_blocks
-from .core.files.jointsfile import joints_document
-from .core.files.jsonfile import read_json, write_json_atomic
-from .core.files.project import check_setting, load_project, run_project, with_settings
-from .core.files.stabilityfile import stability_document, write_stability
-from .core.files.statistics import (
-    block_statistics,
-    format_statistics,
-    joint_statistics,
-    thin_block_notes,
-    thin_blocks,
-)
-from .core.rockmass.generation import generation_seed
-from .core.slicing.dask_scheduler import SchedulerUnreachable, parse_scheduler
-from .core.slicing.progress import UNWATCHED, Progress, SliceMonitor
-from .core.slicing.result import SliceResult
 from .core.slicing.settings import DEFAULT_LP_BACKEND, LP_BACKENDS, MODES
-from .core.stability.analysis import StabilityResult, analyse_result
 from .core.validation.errors import InputError
-from .core.validation.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_VALUES
+
+if TYPE_CHECKING:
+    from .core.slicing.progress import Progress
+    from .core.slicing.result import SliceResult
+    from .core.stability.analysis import StabilityResult
 
 __all__ = ["build_parser", "main", "stability_line", "summary_line"]
 
@@ -70,6 +59,11 @@ def number(text: str) -> int | float:
         return float(text)
 
 
+def _workers(text: str) -> int | None:
+    """``--workers``: a number, or ``auto`` (``None``)."""
+    return None if text == "auto" else number(text)
+
+
 class CannotWrite(Exception):
     """An output the user named cannot be written: ``path`` as given, and why."""
 
@@ -80,6 +74,8 @@ class CannotWrite(Exception):
 def summary_line(source: str, result: SliceResult) -> str:
     """The one line ``rockslice slice`` prints: the counts, then a stop at ``max_blocks``, the
     slivers and the blocks below ``min_size``, if any, each after a ``;``."""
+    from .core.files.statistics import thin_block_notes, thin_blocks
+
     line = (
         f"{source}: {len(result.final_blocks())} blocks, {result.cluster_count} clusters, "
         f"{result.removed_count} removed, {result.lp_solves} LP solves, {result.seconds:.2f} s"
@@ -158,11 +154,13 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("--seed", metavar="N", type=int, help="random seed for generated joint sets")
     parser.add_argument(
         "--workers",
-        metavar="N",
-        type=int,
-        default=1,
-        help="slice independent blocks in N processes (the same blocks; faster on large runs; the"
-        " progress line counts only what this process slices)",
+        metavar="N|auto",
+        type=_workers,
+        default=None,
+        help="slice independent blocks in N processes (the same blocks); auto, the default, uses more"
+        " than one only where it pays: many joints and idle cores; N > 1 falls back to one process"
+        " otherwise and says so on the summary line (the progress line counts only what this"
+        " process slices)",
     )
     parser.add_argument(
         "--scheduler",
@@ -178,7 +176,12 @@ def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
             f" settings.lp_backend, else {DEFAULT_LP_BACKEND}; the same blocks)"
         ),
     )
-    parser.add_argument("--out", metavar="BLOCKS.json", help="write the blocks (rockslice-blocks format)")
+    parser.add_argument(
+        "--out",
+        metavar="BLOCKS.json",
+        help="write the blocks (rockslice-blocks format): JSON, one block a line, or numpy columns if the"
+        " name ends in .npz (smaller and faster for large runs; docs/files.md)",
+    )
     parser.add_argument(
         "--vtk",
         metavar="OUT.vtm",
@@ -195,7 +198,9 @@ def _check_scheduler(args: argparse.Namespace) -> None:
     """``--scheduler``, checked before any slicing is done."""
     if args.scheduler is None:
         return
-    if args.workers != 1:
+    from .core.slicing.dask_scheduler import parse_scheduler
+
+    if args.workers is not None:
         raise InputError("", "--scheduler", args.scheduler, "cannot be combined with --workers")
     try:
         parse_scheduler(args.scheduler)
@@ -209,6 +214,8 @@ def _check_scheduler(args: argparse.Namespace) -> None:
 
 def _slice_overrides(args: argparse.Namespace) -> dict[str, Any]:
     """The settings the options replace, each checked and named by its option in messages."""
+    from .core.files.project import check_setting
+
     given = {
         "mode": ("--mode", args.mode),
         "min_size": ("--min-size", args.min_size),
@@ -258,9 +265,16 @@ def _write(path: str, write: Any, *arguments: Any) -> None:
 
 
 def _run_slice(args: argparse.Namespace) -> int:
+    from .core.files.blocksfile import write_blocks_file
+    from .core.files.project import load_project, run_project, with_settings
+    from .core.slicing.block_shapes import final_polytopes
+    from .core.slicing.dask_scheduler import SchedulerUnreachable
+    from .core.slicing.parallel import choose_workers
+    from .core.slicing.progress import UNWATCHED, SliceMonitor
+
     overrides = _slice_overrides(args)
-    if args.workers < 1:
-        raise InputError("", "--workers", args.workers, "must be at least 1")
+    if args.workers is not None and (not isinstance(args.workers, int) or args.workers < 1):
+        raise InputError("", "--workers", args.workers, "must be at least 1, or auto")
     _check_scheduler(args)
     out = _output_path("--out", args.out)
     vtk = _output_path("--vtk", args.vtk, _VTK_SUFFIXES)
@@ -270,20 +284,21 @@ def _run_slice(args: argparse.Namespace) -> int:
     progress = ProgressLine(sys.stderr) if sys.stderr.isatty() and not args.quiet else None
     monitor = UNWATCHED if progress is None else SliceMonitor(progress)
     try:
-        result = run_project(project, workers=args.workers, monitor=monitor, scheduler=args.scheduler)
+        workers, fallback = (1, None) if args.scheduler else choose_workers(args.workers, len(project.joints))
+        result = run_project(project, workers=workers, monitor=monitor, scheduler=args.scheduler)
     except SchedulerUnreachable as error:
         raise InputError("", "--scheduler", error.address, error.reason) from None
     finally:
         if progress is not None:
             progress.close()
-    geometries = final_geometries(result) if out or vtk else []
+    batch = final_polytopes(result) if out or vtk else None
     if out:
-        _write(out, write_blocks, blocks_document(result, project, geometries))
+        _write(out, write_blocks_file, result, project, batch)
     if vtk:
         from .viz.vtk_export import write_result_vtk  # pyvista is only needed here
 
-        _write(vtk, write_result_vtk, project, result, geometries)
-    print(summary_line(project.source, result))
+        _write(vtk, write_result_vtk, project, result, batch)
+    print(summary_line(project.source, result) + (f"; {fallback}" if fallback else ""))
     for warning in result.warnings:
         if warning != result.stopped:  # already on the summary line
             print(f"{PROGRAM}: warning: {warning}", file=sys.stderr)
@@ -307,6 +322,12 @@ def _add_generate_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def _run_generate(args: argparse.Namespace) -> int:
+    from .core.files.jointsfile import joints_document
+    from .core.files.jsonfile import write_json_atomic
+    from .core.files.project import check_setting, load_project, with_settings
+    from .core.files.statistics import format_statistics, joint_statistics
+    from .core.rockmass.generation import generation_seed
+
     overrides = {} if args.seed is None else {"seed": check_setting("seed", args.seed, path="--seed")}
     out = _output_path("--out", args.out)
     project = load_project(args.project)
@@ -335,15 +356,14 @@ def _add_stats_parser(commands: argparse._SubParsersAction) -> None:
         description="Print block count, clusters, removed blocks, total volume and the percentiles of "
         "block volume and inscribed diameter of a blocks file (written by rockslice slice --out).",
     )
-    parser.add_argument("blocks", metavar="BLOCKS.json", help="a rockslice-blocks file")
+    parser.add_argument("blocks", metavar="BLOCKS.json", help="a rockslice-blocks file (.json or .npz)")
     parser.set_defaults(run=_run_stats)
 
 
 def _run_stats(args: argparse.Namespace) -> int:
-    document = read_json(
-        args.blocks, max_bytes=MAX_BLOCKS_BYTES, max_values=MAX_BLOCKS_VALUES, what="a blocks file"
-    )
-    statistics = block_statistics(document, args.blocks)
+    from .core.files.statistics import blocks_file_statistics, format_statistics
+
+    statistics = blocks_file_statistics(args.blocks)
     print(f"{args.blocks}: {format_statistics(statistics)}")
     return 0
 
@@ -392,6 +412,10 @@ def stability_line(source: str, analysis: StabilityResult) -> str:
 
 
 def _run_stability(args: argparse.Namespace) -> int:
+    from .core.files.project import check_setting, load_project, run_project, with_settings
+    from .core.files.stabilityfile import stability_document, write_stability
+    from .core.stability.analysis import analyse_result
+
     overrides = _slice_overrides(args)
     if args.unit_weight is not None:
         overrides["unit_weight"] = check_setting("unit_weight", args.unit_weight, path="--unit-weight")

@@ -15,12 +15,40 @@ import numpy as np
 
 from ..geometry.block import Block, Faces
 from ..geometry.joint import Joint
+from ..geometry.polytopes import QHULL_BELOW, Polytopes, polytopes
 from ..geometry.vertices import BlockGeometry, DegenerateBlockError, block_geometry, vertex_tolerance
 from ..lp.highs import LPSolver
 from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
 from .result import SliceResult
+from .store import UNKNOWN
 
-__all__ = ["BlockShapes"]
+__all__ = ["BlockShapes", "final_polytopes", "store_polytopes"]
+
+_BATCH = 4096
+"""Blocks per compiled batch in ``BlockShapes.prepare``: a cancelled run stops within one."""
+
+
+def store_polytopes(result: SliceResult, block_ids: np.ndarray) -> Polytopes:
+    """The geometry of the measured blocks ``block_ids`` of a run in one compiled call
+    (``polytopes``), seeded at their Chebyshev centres (Eq. 18) and merged at each one's vertex
+    tolerance (``vertex_tolerance``), centred on the domain as ``geometry_of``."""
+    store, tolerances = result.blocks.store, result.tolerances
+    ids = np.asarray(block_ids, dtype=np.int64)
+    codes, counts = store.codes_of(ids)
+    normals, offsets = store.rows(codes)
+    starts = (np.cumsum(counts) - counts).astype(np.int64)
+    tols = np.minimum(tolerances.vertex, 0.01 * store.radius[ids])
+    origin = np.asarray(tolerances.origin)
+    slivers = store.radius[ids] < QHULL_BELOW * tolerances.length
+    return polytopes(
+        normals, offsets, starts, counts, store.centre[ids], tols, origin, tolerances.length, slivers
+    )
+
+
+def final_polytopes(result: SliceResult) -> tuple[np.ndarray, Polytopes]:
+    """The ids of the run's final blocks and their geometry, in one compiled call."""
+    ids = result.blocks.store.alive_after(result.last_step)
+    return ids, store_polytopes(result, ids)
 
 
 class BlockShapes:
@@ -48,8 +76,21 @@ class BlockShapes:
         return block_id in self._geometry
 
     def prepare(self, block_ids: Iterable[int], monitor: SliceMonitor = UNWATCHED) -> None:
-        """Compute the geometry of these blocks now (in a worker thread, say), cancellable."""
-        for count, block_id in enumerate(block_ids):
+        """Compute the geometry of these blocks now (in a worker thread, say), cancellable: the
+        measured ones in compiled batches (``store_polytopes``), the others one by one."""
+        store = self.result.blocks.store
+        wanted = np.asarray([b for b in block_ids if b not in self._geometry], dtype=np.int64)
+        measured = wanted[(store.status[wanted] != UNKNOWN) & (store.radius[wanted] > 0)]
+        for first in range(0, len(measured), _BATCH):
+            monitor.check()
+            ids = measured[first : first + _BATCH]
+            try:
+                batch = store_polytopes(self.result, ids)
+            except ValueError:  # a block Qhull refuses too: each on its own, below
+                continue
+            for k, block_id in enumerate(ids.tolist()):
+                self._geometry[block_id] = batch.geometry(k)
+        for count, block_id in enumerate(wanted.tolist()):
             if count % CHECK_EVERY == 0:
                 monitor.check()
             self.geometry(block_id)
