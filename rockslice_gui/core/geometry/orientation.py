@@ -73,12 +73,18 @@ def strike_of(dip_direction: float) -> float:
     return (dip_direction - 90.0) % 360.0
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.cross`` of two 3-vectors, the same products and differences without its axis handling
+    (which cost 0.1 ms a call, most of generating a thousand joints on every edit)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def plane_frame(dip: float, dip_direction: float) -> np.ndarray:
     """The rotation ``Q = [N_strike N_dip N_plane]`` of Eq. 11-13, as a 3x3 matrix of columns."""
     normal = normal_from_dip(dip, dip_direction)
     strike = np.radians(strike_of(dip_direction))
     n_strike = np.array([np.cos(strike), np.sin(strike), 0.0])  # Eq. 11
-    n_dip = np.cross(normal, n_strike)  # Eq. 12
+    n_dip = _cross(normal, n_strike)  # Eq. 12
     n_dip /= np.linalg.norm(n_dip)
     return np.column_stack([n_strike, n_dip, normal])  # Eq. 13
 
@@ -121,6 +127,6 @@ def orthonormal_frame(axis: np.ndarray) -> np.ndarray:
     a = unit_vector(axis, 3, "axis")
     helper = np.zeros(3)
     helper[np.argmin(np.abs(a))] = 1.0
-    e1 = np.cross(helper, a)
+    e1 = _cross(helper, a)
     e1 /= np.linalg.norm(e1)
-    return np.column_stack([e1, np.cross(a, e1), a])
+    return np.column_stack([e1, _cross(a, e1), a])
