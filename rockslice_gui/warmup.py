@@ -7,11 +7,13 @@ takes 15 s to a minute, so the window shows a progress splash (``app/splash.py``
 command line says so, rather than wait in silence.
 
 ``find_kernels`` finds those modules by reading the core's source (no import: that is what
-compiles them), counts their kernels and derives a key from what numba's cache depends on (the
+compiles them), counts their kernels, finds the modules that load them at import (the project's
+convention: a top-level ``_load()`` call, as in ``lp/kernel.py``, ``lp/culling.py`` and
+``geometry/polytopes.py``) and derives a key from what numba's cache depends on (the kernel
 modules' paths and text, numba's and Python's versions, this computer). ``ready`` tells whether
-a compile with that key finished here before; ``compile_kernels`` imports the modules, reporting
-each kernel numba actually compiles (a kernel loaded from the cache is not reported), then
-records the key.
+a compile with that key finished here before; ``compile_kernels`` imports the loading modules,
+reporting each kernel numba actually compiles (a kernel loaded from the cache is not reported),
+then records the key.
 """
 
 from __future__ import annotations
@@ -34,14 +36,17 @@ __all__ = ["Kernels", "compile_kernels", "find_kernels", "ready"]
 
 _USES_NUMBA = re.compile(r"^(?:from numba\b|import numba\b)", re.MULTILINE)
 _KERNEL = re.compile(r"^\s*@(?:numba\.)?n?jit\b", re.MULTILINE)
+_LOADS = re.compile(r"^_load\(\)$", re.MULTILINE)
 _STAMP = "compiled"
 
 
 @dataclass(frozen=True)
 class Kernels:
-    """The core modules with compiled kernels: their names, how many kernels, the cache's key."""
+    """The core modules with compiled kernels, the modules that load them at import, how many
+    kernels, the cache's key."""
 
     modules: tuple[str, ...]
+    loaders: tuple[str, ...]
     count: int
     key: str
 
@@ -55,14 +60,17 @@ def find_kernels(package: str = "rockslice_gui.core") -> Kernels:
     key = hashlib.sha256()
     for part in (_version("numba"), sys.version, platform.machine(), platform.node()):
         key.update(part.encode())
-    modules, count = [], 0
+    modules, loaders, count = [], [], 0
     for path in sorted(folder.rglob("*.py")):
         text = path.read_text(encoding="utf-8")
+        name = ".".join((package, *path.relative_to(folder).with_suffix("").parts))
         if _USES_NUMBA.search(text) and _KERNEL.search(text):
-            modules.append(".".join((package, *path.relative_to(folder).with_suffix("").parts)))
+            modules.append(name)
             count += len(_KERNEL.findall(text))
             key.update(str(path).encode() + text.encode())  # numba's cache is per source file
-    return Kernels(tuple(modules), count, key.hexdigest())
+        if _LOADS.search(text):
+            loaders.append(name)
+    return Kernels(tuple(modules), tuple(loaders), count, key.hexdigest())
 
 
 def _version(package: str) -> str:
@@ -81,7 +89,7 @@ def ready(kernels: Kernels) -> bool:
 
 
 def compile_kernels(kernels: Kernels, compiling: Callable[[str], None]) -> None:
-    """Import the kernel modules (loading or compiling their kernels); ``compiling(name)`` is
+    """Import the loading modules (loading or compiling the kernels); ``compiling(name)`` is
     called, in the compiling thread, as numba starts compiling each of them that was not in the cache
     (once a kernel, whatever its signatures; numba's own helpers it compiles on the way are not
     counted)."""
@@ -101,7 +109,7 @@ def compile_kernels(kernels: Kernels, compiling: Callable[[str], None]) -> None:
             pass
 
     with event.install_listener("numba:compile", Listener()):
-        for module in kernels.modules:
+        for module in kernels.loaders:
             importlib.import_module(module)
     _record(kernels.key)
 

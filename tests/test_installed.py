@@ -45,10 +45,14 @@ def test_the_kernels_are_cached_in_the_users_cache_folder_not_the_package(tmp_pa
     assert Path(run.stdout.strip()) == tmp_path / "rockslice" / "kernels"
 
 
-def test_the_engines_kernels_are_found_from_their_source():
+def test_the_engines_kernels_and_their_loaders_are_found_from_their_source():
     kernels = warmup.find_kernels()
-    assert set(kernels.modules) == {"rockslice_gui.core.lp.kernel", "rockslice_gui.core.lp.culling"}
-    assert kernels.count >= 10
+    core = "rockslice_gui.core."
+    wanted = {f"{core}lp.kernel", f"{core}lp.culling", f"{core}geometry.polytope_kernel"}
+    assert wanted <= set(kernels.modules)
+    assert {f"{core}lp.kernel", f"{core}lp.culling", f"{core}geometry.polytopes"} <= set(kernels.loaders)
+    assert f"{core}lp.highs" not in kernels.modules + kernels.loaders
+    assert kernels.count >= 20
 
 
 @pytest.fixture
@@ -74,7 +78,10 @@ def demo_kernels(tmp_path, monkeypatch):
                     s += square(v)
                 return s
 
-            total(np.ones(3))
+            def _load():
+                total(np.ones(3))
+
+            _load()
             """
         )
     )
@@ -97,7 +104,7 @@ def _forget(kernels: warmup.Kernels) -> None:
 
 
 def test_the_first_start_shows_a_splash_while_compiling_and_the_next_loads_silently(qapp, demo_kernels):
-    assert demo_kernels.modules == ("demo_kernels.sums",) and demo_kernels.count == 2
+    assert demo_kernels.modules == demo_kernels.loaders == ("demo_kernels.sums",) and demo_kernels.count == 2
     assert not warmup.ready(demo_kernels)
     seen: list[tuple[bool, int, str]] = []
     from rockslice_gui.app import splash as splash_module
