@@ -136,6 +136,7 @@ def test_batched_decisions_are_highs_decisions(dim, part):
     blocks = [_faces(*_block(rng, dim, KINDS[k % 4])) for k in range(720)]
     rows = _rows(blocks)
     lps = 0
+    certified = 0
     differences: list[str] = []
 
     # Eq. 18 and Eq. 17 (and the min-size decision), no parents: 1 + 2 d LPs a block
@@ -144,6 +145,9 @@ def test_batched_decisions_are_highs_decisions(dim, part):
     recorded, deciding, counted = batch.measures(rows, None)
     lps += int(counted.sum())
     for k, faces in enumerate(blocks):
+        if deciding.certified[k]:
+            certified += 1
+            continue  # decided exactly (lp.exact), where HiGHS's tolerances may decide otherwise
         reference = highs.measures(faces)
         if reference.optimal != bool(deciding.ok[k]):
             differences.append(f"Eq. 17/18 block {k}: {reference.status} / {deciding.status[k]}")
@@ -177,6 +181,9 @@ def test_batched_decisions_are_highs_decisions(dim, part):
                 for faces, joint in zip(group, joints, strict=True):
                     found = batch.intersections(_rows([faces]), joint, polygon)
                     lps += 1
+                    if found.certified[0]:
+                        certified += 1
+                        continue
                     edges = (
                         (joint.extent.edge_normals, joint.extent.edge_offsets) if polygon else (None, None)
                     )
@@ -192,4 +199,5 @@ def test_batched_decisions_are_highs_decisions(dim, part):
     assert lps >= 12_500
     assert batch.disagreements == 0
     assert batch.confirmed < lps / 3  # the kernel vouched for most decisions itself
-    print(f"{lps} LPs, {batch.confirmed} confirmed by HiGHS")
+    assert certified < lps / 4  # exact arithmetic decided only the doubtful (here sought out)
+    print(f"{lps} LPs, {batch.confirmed} confirmed by HiGHS, {certified} decisions certified exactly")

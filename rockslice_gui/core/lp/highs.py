@@ -26,6 +26,7 @@ status and never taken as a decision: the slicer records it (the paper's self-de
 from __future__ import annotations
 
 import os
+from fractions import Fraction
 
 import highspy
 import numpy as np
@@ -33,7 +34,7 @@ import numpy as np
 from ..geometry.block import BlockMeasures, Faces
 from ..geometry.tolerance import Tolerances
 from ..geometry.tolerance import fixed_order_dots as _dots
-from . import kernel
+from . import exact, kernel
 from .programs import RAY_MARGIN, IntersectionLP, LPResult, inherited_optima, intersection_lp, scaled_offsets
 
 __all__ = ["FEASIBILITY_TOLERANCE", "LPSolver", "ScipyLPSolver"]
@@ -92,6 +93,7 @@ class LPSolver:
         self._scale = tolerances.length
         self._highs = _quiet_highs()
         self.solves = 0
+        self.certified = 0
 
     # ---- scaling -------------------------------------------------------------------------
     def _scaled_offsets(self, normals: np.ndarray, offsets: np.ndarray) -> np.ndarray:
@@ -336,14 +338,16 @@ class LPSolver:
     def _redundant_on_passed(self, faces: Faces, measures: BlockMeasures | None) -> np.ndarray:
         settled = self.settled_by_measures(faces, measures)
         redundant = settled == kernel.SETTLED_REDUNDANT
+        off = np.zeros(len(faces), dtype=bool)
         for i in np.flatnonzero(settled == kernel.SETTLED_BY_LP):
-            redundant[i] = self._redundant_without(faces, int(i))
+            redundant[i] = off[i] = self._redundant_without(faces, int(i), off)
         return redundant
 
-    def _redundant_without(self, faces: Faces, face: int) -> bool:
+    def _redundant_without(self, faces: Faces, face: int, off: np.ndarray) -> bool:
         """Eq. 8 for one face on the passed block (``t`` fixed at 0), whose rows already leave
-        out the faces found redundant: relax ``face``, maximise its normal, and leave it out if
-        the block reaches no further than its offset plus the threshold."""
+        out the faces found redundant (``off``): relax ``face``, maximise its normal, and leave it
+        out if the block reaches no further than its offset plus the threshold. A decision
+        within ``exact.DOUBT_MARGIN`` of the threshold is made exactly (``_exactly_redundant``)."""
         dim = faces.dimension
         upper = float(self._scaled_offsets(faces.normals[face : face + 1], faces.offsets[face : face + 1])[0])
         self._set_row_upper(face, _INF)
@@ -352,7 +356,12 @@ class LPSolver:
         self._set_cost(cost)
         status, objective, _ = self._run()
         # Unbounded without the face (or any failure): the face is kept — the safe side.
-        if status == "optimal" and -objective <= upper + self.tolerances.relative_redundancy:
+        threshold = upper + self.tolerances.relative_redundancy
+        if status == "optimal" and abs(-objective - threshold) <= exact.DOUBT_MARGIN:
+            redundant = self._exactly_redundant(faces, face, off)
+        else:
+            redundant = status == "optimal" and -objective <= threshold
+        if redundant:
             return True
         self._set_row_upper(face, upper)
         return False
@@ -364,7 +373,23 @@ class LPSolver:
         self._fix_column(faces.dimension, 0.0)
         for i in np.flatnonzero(without):
             self._set_row_upper(int(i), _INF)
-        return self._redundant_without(faces, face)
+        return self._redundant_without(faces, face, without)
+
+    def _exactly_redundant(self, faces: Faces, face: int, off: np.ndarray) -> bool:
+        """Eq. 8 for ``face`` in rational arithmetic on the faces as given (``exact``): whether
+        ``max a_face . x`` over the faces but ``face`` and those ``off`` stays within the
+        redundancy threshold of ``d_face``; started from the block's exact Chebyshev centre."""
+        self.certified += 1
+        normals, offsets = faces.normals, faces.offsets
+        centre = exact.chebyshev(normals, offsets, self._origin)
+        if not centre.optimal:
+            return False
+        keep = ~off
+        keep[face] = False
+        answer = exact.farthest(normals[keep], offsets[keep], normals[face], centre.point[:-1])
+        if not answer.optimal:
+            return False
+        return bool(answer.value <= Fraction(float(offsets[face])) + Fraction(self.tolerances.redundancy))
 
 
 _LINPROG_STATUS = {0: "optimal", 1: "iteration-limit", 2: "infeasible", 3: "unbounded", 4: "numerical-error"}
@@ -379,6 +404,7 @@ class ScipyLPSolver(LPSolver):
         self._origin = np.asarray(tolerances.origin, dtype=float)
         self._scale = tolerances.length
         self.solves = 0
+        self.certified = 0
         self._model: dict[str, np.ndarray] = {}
 
     def _pass_model(

@@ -7,19 +7,24 @@ reference solver instead — HiGHS (``LPSolver``) — on the same LP:
 
 * the kernel did not end optimal (any other status), or its final basis is poorly conditioned
   (``TRUSTED_CONDITION``), or its point violates a row (``TRUSTED_VIOLATION``);
-* the decision lies within ``CONFIRM_MARGIN`` of its threshold: ``|s + cut|`` (Eq. 7 / 16),
-  ``|max a_i . x - d_i - threshold|`` (Eq. 8), ``|2 r - min_size|`` and the aspect ratio's
-  distance from ``max_aspect`` (Eq. 17 / 18).
+* an Eq. 8 decision lies within ``CONFIRM_MARGIN`` of its threshold
+  (``|max a_i . x - d_i - threshold|``); HiGHS then has it certified exactly (``LPSolver``).
 
-Outside the margin the kernel's decision is HiGHS's: both solve the same rows, the kernel's
-error is below ``TRUSTED_CONDITION`` x machine epsilon (well under the margin) and HiGHS's below
-its tolerances (``lp.FEASIBILITY_TOLERANCE``, 1e-10), so both lie on the same side of the
-threshold. ``tests/test_lpkernel.py`` checks this on 100,000 random LPs of every kind. The
+A decision whose float answer (the kernel's, or HiGHS's where it was asked) lies within
+``CONFIRM_MARGIN`` of its threshold is made exactly, in rational arithmetic on the float data
+as given (``certify``, ``lp.exact``: exact for the given floating-point planes): ``|s + cut|``
+(Eq. 7 / 16), ``|2 r - min_size|`` and the aspect ratio's distance from ``max_aspect`` (Eq. 17 /
+18). So are a block's centre that the float filter does not prove strictly inside it, and an
+Eq. 17 extent of the kernel's that its dual bound does not prove within the culling slack
+(``lp.filters``). Outside the margin the kernel's decision is HiGHS's and the exact one: the
+kernel's error is below ``TRUSTED_CONDITION`` x machine epsilon (well under the margin) and
+HiGHS's below its tolerances (``lp.FEASIBILITY_TOLERANCE``, 1e-10), so all lie on the same side
+of the threshold. ``tests/test_lpkernel.py`` checks this on 100,000 random LPs of every kind. The
 numbers recorded (``s``, witness points, centres, extents) are the kernel's whenever it ended
 optimal and the reference, if asked, agreed within ``AGREEMENT`` (and, for Eq. 7 / 16, on which
 side of ``-cut`` the slack lies: the recorded ``s`` is always the witness of the decision
-taken); otherwise the reference's. So every backend records the same numbers and takes the
-same decisions:
+taken); otherwise the reference's, or the exact ones where a certificate found the float ones
+wrong. So every backend records the same numbers and takes the same decisions:
 
 * ``batched`` (the default): the kernel, and HiGHS for the doubtful decisions;
 * ``highs``: HiGHS solves every LP and takes every decision (the previous engine's cost);
@@ -27,7 +32,7 @@ same decisions:
 
 All work is in the centred, unit-diagonal coordinates of ``Tolerances``. ``solves`` counts the
 method's LPs (objectives optimised) whichever solver answered; ``confirmed`` the LPs a reference
-solver re-solved.
+solver re-solved; ``certified`` the decisions made exactly.
 """
 
 from __future__ import annotations
@@ -40,9 +45,10 @@ from ..geometry.block import BlockMeasures, Faces, flat_ranges
 from ..geometry.joint import Joint
 from ..geometry.tolerance import Tolerances
 from ..geometry.tolerance import fixed_order_dots as _dots
-from ..lp import kernel
+from ..lp import exact, filters, kernel
 from ..lp.highs import LPSolver, ScipyLPSolver
 from ..lp.programs import RAY_MARGIN, LPResult, intersection_lp, scaled_offsets
+from . import certify
 from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
 from .settings import SliceSettings
 
@@ -56,8 +62,8 @@ __all__ = [
     "intersection_rows",
 ]
 
-CONFIRM_MARGIN = 1e-6
-"""A decision closer than this to its threshold (in units of the domain's diagonal) is HiGHS's."""
+CONFIRM_MARGIN = exact.DOUBT_MARGIN
+"""A decision closer than this to its threshold (in units of the domain's diagonal) is exact."""
 TRUSTED_CONDITION = 1e8
 TRUSTED_VIOLATION = 1e-11
 AGREEMENT = 1e-7
@@ -118,6 +124,8 @@ class MeasureArrays:
     lowers: np.ndarray
     uppers: np.ndarray
     extremes: np.ndarray
+    certified: np.ndarray | None = None
+    """Where the measures were certified exactly (``certify.measures``); ``None``: nowhere."""
 
     def one(self, k: int) -> BlockMeasures:
         return BlockMeasures(
@@ -146,17 +154,20 @@ class MeasureArrays:
         return MeasureArrays(
             self.ok.copy(), list(self.status), self.centres.copy(), self.radii.copy(), self.lowers.copy(),
             self.uppers.copy(), self.extremes.copy(),
+            None if self.certified is None else self.certified.copy(),
         )  # fmt: skip
 
 
 @dataclass(frozen=True)
 class Intersections:
-    """Eq. 7 / Eq. 16 for a batch of blocks: status, ``s`` and witness (global), and the decision."""
+    """Eq. 7 / Eq. 16 for a batch of blocks: status, ``s`` and witness (global), the decision, and
+    where it was certified exactly."""
 
     status: list[str]
     s: np.ndarray
     points: np.ndarray
     cuts: np.ndarray
+    certified: np.ndarray
 
 
 class _Batch:
@@ -212,6 +223,7 @@ class BatchSolver:
         self._scale = tolerances.length
         self.solves = 0
         self.confirmed = 0
+        self.certified = 0
         self.disagreements = 0
 
     def _scaled(self, points: np.ndarray) -> np.ndarray:
@@ -250,7 +262,7 @@ class BatchSolver:
         cut = self.tolerances.relative_cut
         s = batch.points[:, dim]
         trusted = batch.trusted
-        doubtful = ~trusted | (np.abs(s + cut) <= CONFIRM_MARGIN) | self._every
+        doubtful = ~trusted | self._every
         status = ["optimal"] * count
         s_global = s * self._scale
         points = self._global(batch.points[:, :dim])
@@ -275,7 +287,20 @@ class BatchSolver:
             status[k], s_global[k], points[k] = answer.status, answer.objective, answer.point
         failed = np.array([st != "optimal" for st in status], dtype=bool)
         s_global[failed] = np.nan
-        return Intersections(status, s_global, points, cuts)
+        near = ~failed & (np.abs(s_global + self.tolerances.cut) <= CONFIRM_MARGIN * self._scale)
+        certified = np.zeros(count, dtype=bool)
+        for k in np.flatnonzero(near | failed):  # a failed float LP has an exact answer too
+            model = intersection_lp(rows.faces(k), joint.normal, joint.offset, *edges)
+            witness = points[k] if np.all(np.isfinite(points[k])) else np.asarray(joint.centre, dtype=float)
+            agreement = AGREEMENT * self._scale
+            answer = certify.intersection(model, witness, s_global[k], self.tolerances, agreement)
+            if answer is None:
+                continue
+            self.certified += 1
+            certified[k], cuts[k], status[k] = True, answer.cuts, "optimal"
+            if answer.s is not None:
+                s_global[k], points[k] = answer.s, answer.point
+        return Intersections(status, s_global, points, cuts, certified)
 
     # ---- Eq. 18 and Eq. 17 -----------------------------------------------------------------
     def measures(
@@ -332,6 +357,10 @@ class BatchSolver:
         ext.costs[np.arange(len(blocks)), which // 2] = np.where(which % 2 == 0, 1.0, -1.0)
         ext.starts[:, :dim] = scaled_centres[blocks]
         ext.solve(rows.normals, offsets, monitor)
+        gaps = np.zeros(len(blocks))
+        filters.extent_gaps(rows.normals, offsets, ext.lo, ext.hi, ext.costs, ext.points, 1.0, gaps)
+        loose = np.zeros((count, sides), dtype=bool)
+        loose[blocks, which] = ext.trusted & (gaps > certify.EXTENT_SLACK * self.tolerances.relative_cut)
         if parents is not None:
             recorded.extremes[extent_kept] = parents.extremes[extent_kept]
         recorded.extremes[blocks, which] = self._global(ext.points[:, :dim])
@@ -355,7 +384,41 @@ class BatchSolver:
             if not (trusted and answer.optimal and _agree(recorded, k, answer, self._scale)):
                 self.disagreements += int(trusted)
                 recorded.set_one(k, answer)
+        self._certify_measures(rows, recorded, deciding, loose, monitor)
         return recorded, deciding, lps
+
+    def _certify_measures(
+        self,
+        rows: Rows,
+        recorded: MeasureArrays,
+        deciding: MeasureArrays,
+        loose: np.ndarray,
+        monitor: SliceMonitor,
+    ) -> None:
+        """Certify exactly (``certify.measures``) the measures of the blocks whose centre the float
+        filter does not prove strictly inside, whose refusal is near its threshold, or whose
+        kernel extent is not proven within the culling slack (``loose``)."""
+        ok = recorded.ok & deciding.ok
+        with np.errstate(invalid="ignore"):
+            margins = filters.interior_margins(rows.normals, rows.offsets, rows.starts, recorded.centres)
+            near = self._near_threshold(deciding)
+        centre = ok & ~(margins > 0.0)
+        threshold = ~ok | near  # a failed float LP: every measure exactly
+        extents = loose & ok[:, None]
+        doubtful = np.flatnonzero(centre | threshold | extents.any(axis=1))
+        certified = np.zeros(len(ok), dtype=bool)
+        min_size = self.settings.min_size if self.settings.checks_min_size else None
+        for n, k in enumerate(doubtful):
+            if n % CHECK_EVERY == 0:
+                monitor.check()
+            doubts = certify.Doubts(bool(centre[k]), bool(threshold[k]), extents[k])
+            faces, tolerances = rows.faces(k), self.tolerances
+            kept, decided = certify.measures(faces, recorded.one(k), doubts, tolerances, min_size)
+            recorded.set_one(k, kept)
+            deciding.set_one(k, decided)
+            certified[k] = True
+        self.certified += len(doubtful)
+        recorded.certified = deciding.certified = certified
 
     def _near_threshold(self, measures: MeasureArrays) -> np.ndarray:
         """Where a min-size or aspect decision on these measures is within the margin."""

@@ -94,6 +94,7 @@ class _StepTable:
     s: np.ndarray
     points: np.ndarray
     status: list[str]
+    certified: np.ndarray
     cut_starts: np.ndarray
     parents: np.ndarray
     children: np.ndarray
@@ -120,6 +121,7 @@ class _StepTable:
             joined([step.solves.s for step in steps], (0,), float),
             joined([step.solves.points for step in steps], (0, dimension), float),
             [status for step in steps for status in step.solves.status],
+            joined([step.solves.certified for step in steps], (0,), bool),
             starts([len(step.cuts) for step in steps]),
             joined([step.cuts.parents for step in steps], (0,), np.int64),
             joined([step.cuts.children for step in steps], (0, 2), np.int64),
@@ -350,6 +352,7 @@ def _merged_steps(tables: list[_StepTable], ids: list[np.ndarray], kept: int) ->
     order = np.lexsort((blocks, solve_step))
     s = np.concatenate([table.s[: table.solve_starts[kept]] for table in tables])[order]
     points = np.concatenate([table.points[: table.solve_starts[kept]] for table in tables])[order]
+    certified = np.concatenate([table.certified[: table.solve_starts[kept]] for table in tables])[order]
     status = [st for table in tables for st in table.status[: table.solve_starts[kept]]]
     status = [status[k] for k in order]
     blocks, solve_bounds = blocks[order], np.searchsorted(solve_step[order], np.arange(kept + 1))
@@ -377,7 +380,9 @@ def _merged_steps(tables: list[_StepTable], ids: list[np.ndarray], kept: int) ->
                 joint=int(first.joints[k]),
                 candidates=int(candidates[k]),
                 culled=int(culled[k]),
-                solves=LPSolves(blocks[a:b], s[a:b], points[a:b], status[a:b], int(first.edges[k])),
+                solves=LPSolves(
+                    blocks[a:b], s[a:b], points[a:b], status[a:b], int(first.edges[k]), certified[a:b]
+                ),
                 cuts=Cuts(parents[c:d], children[c:d], dropped[c:d]),
                 refusals=tuple(sorted(refusals[k], key=lambda refusal: refusal.block)),
                 lp_solves=int(lp_solves[k]),

@@ -37,6 +37,9 @@ class LPSolve:
 
     ``s`` is the optimal slack (negative: the joint passes through the block), ``point`` the
     witness point on the joint plane, ``edges`` the number of polygon edges in the LP.
+    ``certified``: the decision for this block (cut or not, and a refusal by its children's
+    Eq. 17 / 18 measures) was too close to call in floating point and was made exactly, in
+    rational arithmetic on the given floating-point planes (``lp.exact``).
     """
 
     block: int
@@ -44,6 +47,7 @@ class LPSolve:
     point: tuple[float, ...]
     status: str
     edges: int
+    certified: bool = False
 
     @property
     def equation(self) -> str:
@@ -109,26 +113,37 @@ def _same(a, b) -> bool:
 
 class LPSolves(_Columns):
     """A joint step's intersection LPs (``LPSolve`` records) as columns: ``blocks``, ``s``,
-    ``points`` (one row each), ``status`` (strings) and the step's polygon ``edges``."""
+    ``points`` (one row each), ``status`` (strings), the step's polygon ``edges`` and where the
+    decision was ``certified`` exactly (none if not given)."""
 
-    _fields = ("blocks", "s", "points", "status", "edges")
+    _fields = ("blocks", "s", "points", "status", "edges", "certified")
 
     def __init__(
-        self, blocks: np.ndarray, s: np.ndarray, points: np.ndarray, status: Sequence[str], edges: int
+        self,
+        blocks: np.ndarray,
+        s: np.ndarray,
+        points: np.ndarray,
+        status: Sequence[str],
+        edges: int,
+        certified: np.ndarray | None = None,
     ) -> None:
         self.blocks = np.asarray(blocks, dtype=np.int64)
         self.s = np.asarray(s, dtype=float)
         self.points = np.asarray(points, dtype=float)
         self.status = tuple(status)
         self.edges = int(edges)
+        self.certified = (
+            np.zeros(len(self.blocks), dtype=bool) if certified is None else np.asarray(certified, dtype=bool)
+        )
 
     def __len__(self) -> int:
         return len(self.blocks)
 
     def _record(self, i: int) -> LPSolve:
         return LPSolve(
-            int(self.blocks[i]), float(self.s[i]), tuple(self.points[i].tolist()), self.status[i], self.edges
-        )
+            int(self.blocks[i]), float(self.s[i]), tuple(self.points[i].tolist()), self.status[i], self.edges,
+            bool(self.certified[i]),
+        )  # fmt: skip
 
 
 class Cuts(_Columns):

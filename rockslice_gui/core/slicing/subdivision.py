@@ -214,6 +214,9 @@ class Slicer:
                 f"{step} of {total}; raise settings.max_blocks to slice further"
             )
         self.lp.solves -= int(lps[last:].sum())  # the LPs after a stop were never the method's
+        certified = found.certified.copy()
+        if children.deciding is not None and children.deciding.certified is not None:
+            certified[cutting] |= children.deciding.certified.reshape(-1, 2).any(axis=1)
         kept = cutting < last
         accepted = ~refused & kept
         refusals: list[tuple[int, Refusal]] = []
@@ -239,7 +242,10 @@ class Slicer:
             step,
             candidates,
             len(tested),
-            LPSolves(tested[:last], found.s[:last], found.points[:last], found.status[:last], edges),
+            LPSolves(
+                tested[:last], found.s[:last], found.points[:last], found.status[:last], edges,
+                certified[:last],
+            ),  # fmt: skip
             Cuts(parents, ids.reshape(-1, 2), children.dropped.reshape(-1, 2)[accepted]),
             tuple(refusal for _, refusal in refusals),
             int(lps[:last].sum()),

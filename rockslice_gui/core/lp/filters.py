@@ -1,0 +1,149 @@
+"""Float filters: where a float answer is proven right, and where the exact one (``exact``) is needed.
+
+A filtered predicate (CGAL, Shewchuk) evaluates in floating point together with a bound on its
+own rounding error, and asks exact arithmetic only when the answer lies within that bound.
+Two answers of the slicer are filtered so:
+
+* ``interior_margins`` — is a block's recorded Chebyshev centre (Eq. 18) strictly inside it?
+  Each face's slack ``d_i - a_i . c`` is computed with the standard bound on its rounding
+  error (Higham, *Accuracy and Stability of Numerical Algorithms*, section 3.1: a dot product
+  of ``m`` terms errs by at most ``gamma_m`` times the sum of their magnitudes); a positive
+  slack less its error bound proves the face holds the centre strictly. Only a centre that
+  fails this (a sliver, its centre within rounding of a face) is checked exactly.
+* ``extent_gaps`` — is a compiled Eq. 17 extent the block's true extent? Weak LP duality gives
+  a bound (Neumaier & Shcherbina, "Safe bounds in linear and mixed-integer linear
+  programming", *Math. Programming* 99, 2004): for multipliers ``lambda >= 0`` of any rows,
+  ``w . x <= lambda . b + sum_k |r_k| R`` for every ``x`` of the block, where
+  ``r = w - sum lambda_i a_i`` and ``R`` bounds ``|x_k|``. The multipliers are those of the
+  rows tightest at the compiled optimum; the bound, with its own rounding error added, less
+  the compiled value is how far the true extent can lie beyond it. A gap below the culling
+  slack certifies the extent as a bound; a larger one sends the LP to ``exact``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from ..geometry.tolerance import fixed_order_dots as _dots
+
+__all__ = ["UNIT_ROUNDOFF", "extent_gaps", "interior_margins"]
+
+UNIT_ROUNDOFF = 2.0**-53
+
+
+def _gamma(terms: int) -> float:
+    """Higham's ``gamma_m = m u / (1 - m u)``, with a little to spare."""
+    return 1.01 * terms * UNIT_ROUNDOFF / (1.0 - terms * UNIT_ROUNDOFF)
+
+
+def interior_margins(
+    normals: np.ndarray, offsets: np.ndarray, starts: np.ndarray, centres: np.ndarray
+) -> np.ndarray:
+    """For each block ``k`` (rows ``starts[k]`` to ``starts[k + 1]``), a proven lower bound on the
+    smallest slack ``d_i - a_i . c_k`` of its centre ``centres[k]``: positive proves the
+    centre strictly inside; not positive means only an exact check can tell."""
+    counts = np.diff(starts)
+    if not len(counts):
+        return np.zeros(0)
+    at = np.repeat(centres, counts, axis=0)
+    slack = offsets - _dots(normals, at)
+    error = _gamma(normals.shape[1] + 2) * (np.abs(offsets) + _dots(np.abs(normals), np.abs(at)))
+    return np.minimum.reduceat(slack - error, starts[:-1])
+
+
+@njit(cache=True, nogil=True)
+def _multipliers(basis, w, n, out):
+    """``basis^T out = w`` by Gaussian elimination with partial pivoting; False if singular."""
+    a = np.empty((n, n + 1))
+    for i in range(n):
+        for k in range(n):
+            a[i, k] = basis[k, i]
+        a[i, n] = w[i]
+    for col in range(n):
+        pivot = col
+        for i in range(col + 1, n):
+            if abs(a[i, col]) > abs(a[pivot, col]):
+                pivot = i
+        if a[pivot, col] == 0.0:
+            return False
+        for k in range(n + 1):
+            a[col, k], a[pivot, k] = a[pivot, k], a[col, k]
+        for i in range(n):
+            if i != col:
+                factor = a[i, col] / a[col, col]
+                for k in range(col, n + 1):
+                    a[i, k] -= factor * a[col, k]
+    for i in range(n):
+        out[i] = a[i, n] / a[i, i]
+    return True
+
+
+@njit(cache=True, nogil=True)
+def extent_gaps(normals, offsets, lo, hi, costs, points, reach, gaps):
+    """For LP ``j`` (``minimise costs[j] . x`` over rows ``lo[j]..hi[j]-1``, answered by
+    ``points[j]``), ``gaps[j]``: a proven bound on how far ``max w . x`` (``w = -costs[j]``)
+    exceeds ``w . points[j]``, for blocks within ``reach`` of the origin on every axis; inf where
+    no basis is found. Rounding of the bound itself is included (Higham's ``gamma``)."""
+    d = normals.shape[1]
+    basis = np.empty((d, d))
+    q = np.empty((d, d))
+    lam = np.empty(d)
+    w = np.empty(d)
+    for j in range(lo.shape[0]):
+        count = hi[j] - lo[j]
+        slack = np.empty(count)
+        for i in range(count):
+            value = offsets[lo[j] + i]
+            for k in range(d):
+                value -= normals[lo[j] + i, k] * points[j, k]
+            slack[i] = value
+        order = np.argsort(slack)
+        chosen = np.empty(d, dtype=np.int64)
+        found = 0
+        for position in range(count):  # the tightest rows, as long as they are independent
+            row = lo[j] + order[position]
+            for k in range(d):
+                q[found, k] = normals[row, k]
+            for m in range(found):
+                dot = 0.0
+                for k in range(d):
+                    dot += q[m, k] * q[found, k]
+                for k in range(d):
+                    q[found, k] -= dot * q[m, k]
+            norm = 0.0
+            for k in range(d):
+                norm += q[found, k] ** 2
+            norm = np.sqrt(norm)
+            if norm < 1e-6:
+                continue
+            for k in range(d):
+                q[found, k] /= norm
+                basis[found, k] = normals[row, k]
+            chosen[found] = row
+            found += 1
+            if found == d:
+                break
+        for k in range(d):
+            w[k] = -costs[j, k]
+        if found < d or not _multipliers(basis, w, d, lam):
+            gaps[j] = np.inf
+            continue
+        bound, size = 0.0, 0.0
+        for m in range(d):
+            lam[m] = max(lam[m], 0.0)
+            bound += lam[m] * offsets[chosen[m]]
+            size += abs(lam[m] * offsets[chosen[m]])
+        for k in range(d):
+            residual, magnitude = w[k], abs(w[k])
+            for m in range(d):
+                residual -= lam[m] * normals[chosen[m], k]
+                magnitude += abs(lam[m] * normals[chosen[m], k])
+            bound += abs(residual) * reach
+            size += magnitude * reach
+        value, value_size = 0.0, 0.0
+        for k in range(d):
+            value += w[k] * points[j, k]
+            value_size += abs(w[k] * points[j, k])
+        gamma = 1.01 * (2 * d + 4) * 2.0**-53
+        gaps[j] = bound - value + 2.0 * gamma * (size + value_size)
