@@ -243,9 +243,13 @@ class Slicer:
             candidates,
             len(tested),
             LPSolves(
-                tested[:last], found.s[:last], found.points[:last], found.status[:last], edges,
+                tested[:last],
+                found.s[:last],
+                found.points[:last],
+                found.status[:last],
+                edges,
                 certified[:last],
-            ),  # fmt: skip
+            ),
             Cuts(parents, ids.reshape(-1, 2), children.dropped.reshape(-1, 2)[accepted]),
             tuple(refusal for _, refusal in refusals),
             int(lps[:last].sum()),
