@@ -8,6 +8,8 @@ OUT.vtm``, then the ``.vtm`` read back with pyvista and drawn off-screen. Fractu
 
 * ``hudson-plan.png``: Hudson's limestone in plan, non-persistent (paper Fig. 16 and 19e): the
   blocks and fracture traces cut at 0.5 m below the pavement, North up, East to the right.
+* ``hudson-plan-paper-only.png``: the same joints by the paper's Eq. 16 alone, without this
+  program's ``end_at_earlier_sets`` (which makes the T-endings of the first picture).
 * ``vajont-modes.png``: the Vajont section, persistent and non-persistent side by side (Fig. 24).
 """
 
@@ -33,12 +35,17 @@ BLOCK_COLOURS = ("#f3efe6", "#e9e2d3", "#ede8dc", "#e4dccb", "#f0ebe0")
 BOUNDARY_GREY = "#b0b0b0"
 
 
-def sliced(sample: str, mode: str, folder: Path) -> pv.MultiBlock:
-    """The sample sliced by the command line in ``mode``, read back from its ``.vtm``."""
+def sliced(sample: str, mode: str, folder: Path, settings: dict | None = None) -> pv.MultiBlock:
+    """The sample sliced by the command line in ``mode``, read back from its ``.vtm``; with
+    ``settings``, a copy of the sample with those settings changed (as a user would edit it)."""
+    project = SAMPLES / f"{sample}.rockslice.json"
+    if settings:
+        document = json.loads(project.read_text(encoding="utf-8"))
+        document["settings"].update(settings)
+        project = folder / f"{sample}-edited.rockslice.json"
+        project.write_text(json.dumps(document), encoding="utf-8")
     out = folder / f"{sample}-{mode}.vtm"
-    status = rockslice(
-        ["slice", str(SAMPLES / f"{sample}.rockslice.json"), "--mode", mode, "--vtk", str(out)]
-    )
+    status = rockslice(["slice", str(project), "--mode", mode, "--vtk", str(out)])
     if status != 0:
         sys.exit(f"rockslice slice {sample} --mode {mode} failed ({status})")
     return pv.read(out)
@@ -93,8 +100,10 @@ def legend(plotter: pv.Plotter, entries: dict[str, str], left: float, top: float
         plotter.add_text(f"— {name}", position=(left, top - 34 * row), font_size=14, color=colour)
 
 
-def hudson_plan(folder: Path) -> None:
-    data = sliced("hudson-limestone-3d", "non-persistent", folder)
+def hudson_plan(folder: Path, paper_only: bool = False) -> None:
+    """Hudson's limestone in plan; ``paper_only``: without ``end_at_earlier_sets`` (Eq. 16 alone)."""
+    settings = {"end_at_earlier_sets": False} if paper_only else None
+    data = sliced("hudson-limestone-3d", "non-persistent", folder, settings)
     depth = 0.5  # z points down: 0.5 m below the pavement
     section = data["blocks"].slice(normal=(0, 0, 1), origin=(0, 0, depth))
     traces = data["faces"].slice(normal=(0, 0, 1), origin=(0, 0, depth))
@@ -107,14 +116,15 @@ def hudson_plan(folder: Path) -> None:
         pv.Box((0, 20, 0, 20, depth, depth)).extract_feature_edges(), color="black", line_width=2
     )
     legend(plotter, {f"set {name}": colour for name, colour in colours.items()}, 1080, 1020)
-    plotter.add_text(
-        "Hudson's limestone, non-persistent, in plan 0.5 m down (North up)", font_size=12, color="black"
-    )
+    title = "Hudson's limestone, non-persistent, in plan 0.5 m down (North up)"
+    if paper_only:
+        title = "The same joints by Eq. 16 alone (no end_at_earlier_sets), 0.5 m down"
+    plotter.add_text(title, font_size=12, color="black")
     # plan view: looking down (+z, since z points down), North (+x) up, East (+y) to the right
     plotter.camera_position = [(10, 13.2, -60), (10, 13.2, 2), (1, 0, 0)]
     plotter.enable_parallel_projection()
     plotter.camera.parallel_scale = 11.2
-    plotter.screenshot(IMAGES / "hudson-plan.png")
+    plotter.screenshot(IMAGES / ("hudson-plan-paper-only.png" if paper_only else "hudson-plan.png"))
     plotter.close()
 
 
@@ -150,5 +160,6 @@ if __name__ == "__main__":
     IMAGES.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as temporary:
         hudson_plan(Path(temporary))
+        hudson_plan(Path(temporary), paper_only=True)
         vajont_modes(Path(temporary))
-    print(f"wrote {IMAGES / 'hudson-plan.png'} and {IMAGES / 'vajont-modes.png'}")
+    print(f"wrote {IMAGES / 'hudson-plan.png'}, {IMAGES / 'hudson-plan-paper-only.png'} and {IMAGES / 'vajont-modes.png'}")

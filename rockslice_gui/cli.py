@@ -268,7 +268,8 @@ def _run_slice(args: argparse.Namespace) -> int:
     finally:
         if progress is not None:
             progress.close()
-    geometries = final_geometries(result) if out or vtk else []
+    unshaped: list[str] = []
+    geometries = final_geometries(result, unshaped) if out or vtk else []
     if out:
         _write(out, write_blocks, blocks_document(result, project, geometries))
     if vtk:
@@ -276,7 +277,7 @@ def _run_slice(args: argparse.Namespace) -> int:
 
         _write(vtk, write_result_vtk, project, result, geometries)
     print(summary_line(project.source, result))
-    for warning in result.warnings:
+    for warning in (*result.warnings, *unshaped):
         if warning != result.stopped:  # already on the summary line
             print(f"{PROGRAM}: warning: {warning}", file=sys.stderr)
     return 0

@@ -42,9 +42,22 @@ FORMAT = "rockslice-blocks"
 VERSION = 1
 
 
-def final_geometries(result: SliceResult) -> list[tuple[Block, BlockGeometry]]:
-    """Each final block with its vertices, volume and centroid (computed after slicing)."""
-    return [(block, geometry_of(block, result.tolerances)) for block in result.final_blocks()]
+def final_geometries(
+    result: SliceResult, warnings: list[str] | None = None
+) -> list[tuple[Block, BlockGeometry]]:
+    """Each final block with its vertices, volume and centroid (computed after slicing).
+
+    The slicer keeps only blocks with a centre strictly inside (certified exactly), so every
+    block's geometry should be computable; one that is not is left out with a line in
+    ``warnings``, never an exception that would stop the output."""
+    geometries = []
+    for block in result.final_blocks():
+        try:
+            geometries.append((block, geometry_of(block, result.tolerances)))
+        except ValueError as error:
+            if warnings is not None:
+                warnings.append(f"block {block.id}: no vertices could be computed ({error}); left out")
+    return geometries
 
 
 def _floats(values: np.ndarray | None) -> list[float] | None:

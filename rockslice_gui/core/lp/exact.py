@@ -42,8 +42,8 @@ __all__ = [
     "farthest",
     "intersection",
     "minimise",
+    "inside_by",
     "rationals",
-    "strictly_inside",
 ]
 
 DOUBT_MARGIN = 1e-6
@@ -144,9 +144,6 @@ class _Program:
         if self.equality is not None and _dot(self.equality[0], p) != self.equality[1] * q:
             return False
         return all(_dot(g, p) <= b * q for g, b in zip(self.rows, self.bounds, strict=True))
-
-    def strictly_feasible(self, p: Sequence[int], q: int) -> bool:
-        return all(_dot(g, p) < b * q for g, b in zip(self.rows, self.bounds, strict=True))
 
     def lowest_last(self, p: list[int], q: int) -> tuple[list[int], int]:
         """``p / q`` with its last coordinate (a slack column whose every coefficient is
@@ -333,13 +330,13 @@ def farthest(
     return ExactOptimum(answer.status, -answer.value, answer.point, answer.basis, answer.pivots)
 
 
-def strictly_inside(normals: np.ndarray, offsets: np.ndarray, point: np.ndarray) -> bool:
-    """Whether the float ``point`` satisfies every ``a_i . x < d_i`` strictly, decided exactly."""
-    program = _Program(normals, offsets, np.zeros(np.shape(normals)[1]), None)
-    return _strictly(program, point)
-
-
-def _strictly(program: _Program, point: np.ndarray) -> bool:
+def inside_by(normals: np.ndarray, offsets: np.ndarray, point: np.ndarray, depth: Fraction) -> bool:
+    """Whether the float ``point`` satisfies every ``a_i . x < d_i - depth``, decided exactly
+    (``depth = 0``: strictly inside)."""
+    if not np.all(np.isfinite(point)):
+        return False
     x = rationals(point)
-    q = math.lcm(*(v.denominator for v in x))
-    return program.strictly_feasible([int(v * q) for v in x], q)
+    return all(
+        sum((a * v for a, v in zip(rationals(row), x, strict=True)), Fraction(0)) < Fraction(float(d)) - depth
+        for row, d in zip(normals, offsets, strict=True)
+    )

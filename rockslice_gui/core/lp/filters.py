@@ -4,12 +4,13 @@ A filtered predicate (CGAL, Shewchuk) evaluates in floating point together with 
 own rounding error, and asks exact arithmetic only when the answer lies within that bound.
 Two answers of the slicer are filtered so:
 
-* ``interior_margins`` — is a block's recorded Chebyshev centre (Eq. 18) strictly inside it?
-  Each face's slack ``d_i - a_i . c`` is computed with the standard bound on its rounding
-  error (Higham, *Accuracy and Stability of Numerical Algorithms*, section 3.1: a dot product
-  of ``m`` terms errs by at most ``gamma_m`` times the sum of their magnitudes); a positive
-  slack less its error bound proves the face holds the centre strictly. Only a centre that
-  fails this (a sliver, its centre within rounding of a face) is checked exactly.
+* ``interior_margins`` — does a block's recorded Chebyshev centre (Eq. 18) lie inside it, as
+  deep as its inscribed radius says? Each face's slack ``d_i - a_i . c`` is computed with the
+  standard bound on its rounding error (Higham, *Accuracy and Stability of Numerical
+  Algorithms*, section 3.1: a dot product of ``m`` terms errs by at most ``gamma_m`` times the
+  sum of their magnitudes); the slack less its error bound is proven. The caller asks for half
+  the recorded radius; only a centre that fails that (a sliver, or a float solver's centre that
+  is not the Chebyshev centre) is checked exactly.
 * ``extent_gaps`` — is a compiled Eq. 17 extent the block's true extent? Weak LP duality gives
   a bound (Neumaier & Shcherbina, "Safe bounds in linear and mixed-integer linear
   programming", *Math. Programming* 99, 2004): for multipliers ``lambda >= 0`` of any rows,

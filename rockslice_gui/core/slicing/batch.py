@@ -402,7 +402,7 @@ class BatchSolver:
         with np.errstate(invalid="ignore"):
             margins = filters.interior_margins(rows.normals, rows.offsets, rows.starts, recorded.centres)
             near = self._near_threshold(deciding)
-        centre = ok & ~(margins > 0.0)
+        centre = ok & ~(margins > 0.5 * recorded.radii)  # not proven deep inside: a sliver
         threshold = ~ok | near  # a failed float LP: every measure exactly
         extents = loose & ok[:, None]
         doubtful = np.flatnonzero(centre | threshold | extents.any(axis=1))

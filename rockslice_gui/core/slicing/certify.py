@@ -90,8 +90,9 @@ def measures(
 ) -> tuple[BlockMeasures, BlockMeasures]:
     """A block's measures certified exactly: (to record, to decide by).
 
-    The recorded centre is kept if it is strictly inside (checked exactly), else the exact
-    Chebyshev centre is recorded (a block without an interior the doubles can hold is reported
+    The recorded centre is kept if it lies inside by at least half the exact inscribed radius
+    (checked exactly: deep enough to seed the vertex computation), else the exact Chebyshev
+    centre is recorded (a block without an interior the doubles can hold is reported
     ``"flat"``); an extent is kept if within ``EXTENT_SLACK`` of the cut tolerance of the exact
     one; the decision's radius lies on the exact radius's side of ``min_size / 2``. Measures the
     float solvers failed to find (``recorded`` not optimal) are found here, all of them."""
@@ -107,9 +108,9 @@ def measures(
     inside = cheb.point[:dim]
     radius = -cheb.value
     centre, radius_float = near, recorded.inscribed_radius
-    if not (found and exact.strictly_inside(normals, offsets, centre)):
+    if not (found and exact.inside_by(normals, offsets, centre, radius / 2)):
         centre, radius_float = cheb.point_as_floats()[:dim], float(radius)
-        if not exact.strictly_inside(normals, offsets, centre):
+        if not exact.inside_by(normals, offsets, centre, Fraction(0)):
             flat = BlockMeasures("flat", centre, radius_float, recorded.lower, recorded.upper,
                                  recorded.extreme_points)  # fmt: skip
             return flat, flat
