@@ -162,4 +162,5 @@ if __name__ == "__main__":
         hudson_plan(Path(temporary))
         hudson_plan(Path(temporary), paper_only=True)
         vajont_modes(Path(temporary))
-    print(f"wrote {IMAGES / 'hudson-plan.png'}, {IMAGES / 'hudson-plan-paper-only.png'} and {IMAGES / 'vajont-modes.png'}")
+    names = ("hudson-plan.png", "hudson-plan-paper-only.png", "vajont-modes.png")
+    print("wrote " + ", ".join(str(IMAGES / name) for name in names))

@@ -40,9 +40,9 @@ __all__ = [
     "ExactOptimum",
     "chebyshev",
     "farthest",
+    "inside_by",
     "intersection",
     "minimise",
-    "inside_by",
     "rationals",
 ]
 
