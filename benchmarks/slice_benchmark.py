@@ -5,8 +5,18 @@
 
 The Table 3 sample's joints (three near-orthogonal sets of square joints, Poisson centres in a
 100 m box, introduced alternately) at densities scaled to give about the requested number of
-blocks, in ``persistent`` mode (Fig. 20a: its orientations, every joint a plane) and in
+blocks, in ``persistent`` mode (Fig. 20a: its orientations, every joint a plane) and in plain
 ``non-persistent`` mode (Fig. 20b: the sample's squares), redundancy at the end as in the sample.
+Plain non-persistent mode does not apply Table 3's 0.4 m minimum size (its aspect limit, 8000,
+does apply); the ``min-size`` rows, the sample itself as the paper ran it, apply both.
+
+Culling (Fig. 18) is named by what it uses: ``culling: spheres, boxes, hierarchy`` is the
+engine's default (bounding spheres, the boxes of the same Eq. 17 extents, and the lineage as a
+bounding-volume hierarchy, ``lp.culling``); ``no culling`` solves an LP for every alive block
+(``--no-bounding-spheres``); ``culling: spheres only`` is the paper's Fig. 18 as the paper made
+it — every alive block's bounding sphere against the joint's plane (and, non-persistent, its
+sphere), no boxes, no hierarchy — run by replacing ``Slicer._reachable`` in this benchmark's
+process only. A run that reached ``settings.max_blocks`` says at which joint it stopped.
 For every size: the default backend (``batched``) on 1 and 2 workers with bounding spheres, and
 without them; ``highs`` and ``scipy`` (a cold linprog per LP) up to ``--highs-limit`` and
 ``--scipy-limit`` blocks, their LP cost making larger runs minutes long; ``--scheduler local:2``
@@ -62,10 +72,18 @@ def run_case(case: dict) -> dict:
         project.settings, mode=case["mode"], bounding_spheres=case["spheres"], lp_backend=case["backend"]
     )
     project = replace(project, settings=settings)
+    if case.get("culling") == "spheres":
+        from rockslice_gui.core.slicing.subdivision import Slicer
+
+        Slicer._reachable = _spheres_only
     started = time.perf_counter()
     result = run_project(project, workers=case["workers"], scheduler=case.get("scheduler"))
     wall = time.perf_counter() - started
+    stopped = None
+    if result.stopped:
+        stopped = result.stopped.split("during joint step ")[1].split(";")[0]
     return {
+        "stopped": stopped,
         "joints": len(project.joints),
         "blocks": len(result.final_blocks()),
         "lps": result.lp_solves,
@@ -74,6 +92,24 @@ def run_case(case: dict) -> dict:
         "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "worker_peak_mb": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024,
     }
+
+
+def _spheres_only(slicer, joint, use_extent):
+    """Fig. 18 as the paper tests it: a block's bounding sphere (Eq. 17) must reach the joint's
+    plane and, for a polygon, the joint's own sphere; every alive block tested, no boxes."""
+    import numpy as np
+
+    store, alive = slicer.store, slicer.alive
+    lower, upper = store.lower[alive], store.upper[alive]
+    known = np.all(np.isfinite(lower) & np.isfinite(upper), axis=1)
+    centre, radius = (lower + upper) / 2.0, np.linalg.norm(upper - lower, axis=1) / 2.0
+    slack = slicer.tol.cut
+    with np.errstate(invalid="ignore"):
+        reach = np.abs(centre @ joint.normal - joint.offset) <= radius + slack
+        if use_extent:
+            gap = np.linalg.norm(centre - joint.centre, axis=1)
+            reach &= gap <= radius + joint.extent.radius + slack
+    return alive[reach | ~known]
 
 
 def measure(case: dict, repeats: int) -> dict:
@@ -85,7 +121,7 @@ def measure(case: dict, repeats: int) -> dict:
         )
         runs.append(json.loads(output.stdout.strip().splitlines()[-1]))
     row = dict(case)
-    row.update({key: runs[0][key] for key in ("joints", "blocks", "lps")})
+    row.update({key: runs[0][key] for key in ("joints", "blocks", "lps", "stopped")})
     row["seconds"] = statistics.median(run["seconds"] for run in runs)
     row["wall"] = statistics.median(run["wall"] for run in runs)
     row["peak_mb"] = max(run["peak_mb"] for run in runs)
@@ -112,15 +148,28 @@ def cases(args: argparse.Namespace) -> list[dict]:
                 plan.append(base | {"backend": "highs", "workers": 1})
             if blocks <= args.scipy_limit:
                 plan.append(base | {"backend": "scipy", "workers": 1})
+            if blocks <= args.spheres_only_limit:
+                plan.append(base | {"backend": "batched", "workers": 1, "culling": "spheres"})
             if blocks == largest:
                 plan.append(base | {"backend": "batched", "workers": 1, "scheduler": "local:2", "count": 2})
+    # the sample as the paper ran it (Table 3): min-size 0.4 m, aspect at most 8000
+    sample = {"mode": "min-size", "target": 2_498, "scale": 1.0, "spheres": True, "workers": 1}
+    plan.append(sample | {"backend": "batched"})
+    plan.append(sample | {"backend": "batched", "culling": "spheres"})
+    plan.append(sample | {"backend": "batched", "spheres": False})
     return plan
 
 
 def label(row: dict) -> str:
     where = f"scheduler {row['scheduler']}" if row.get("scheduler") else f"{row['workers']} worker"
     where += "s" if row.get("workers", 1) > 1 and not row.get("scheduler") else ""
-    return f"{row['backend']}, {where}, spheres {'on' if row['spheres'] else 'off'}"
+    if not row["spheres"]:
+        culling = "no culling"
+    elif row.get("culling") == "spheres":
+        culling = "culling: spheres only"
+    else:
+        culling = "culling: spheres, boxes, hierarchy"
+    return f"{row['backend']}, {where}, {culling}"
 
 
 def fitted_exponent(rows: list[dict], mode: str) -> float | None:
@@ -130,7 +179,7 @@ def fitted_exponent(rows: list[dict], mode: str) -> float | None:
         (row["blocks"], row["seconds"])
         for row in rows
         if row["mode"] == mode
-        and label(row) == "batched, 1 worker, spheres on"
+        and label(row) == "batched, 1 worker, culling: spheres, boxes, hierarchy"
         and 1_000 <= row["target"] <= 20_000
     ]
     if len(points) < 2:
@@ -148,8 +197,11 @@ def table(rows: list[dict]) -> str:
         memory = f"{row['peak_mb']:.0f}" + (
             f" ({row['all_mb']:.0f})" if row["all_mb"] != row["peak_mb"] else ""
         )
+        blocks = f"{row['blocks']:,}"
+        if row.get("stopped"):
+            blocks += f" (stopped at max_blocks, joint {row['stopped']})"
         lines.append(
-            f"| {row['mode']} | {label(row)} | {row['joints']:,} | {row['blocks']:,} | {row['lps']:,} | "
+            f"| {row['mode']} | {label(row)} | {row['joints']:,} | {blocks} | {row['lps']:,} | "
             f"{row['seconds']:.2f} | {1e6 * row['seconds'] / row['lps']:.1f} | "
             f"{row['blocks'] / row['seconds']:,.0f} | {memory} | {row['load']:.1f} |"
         )
@@ -158,7 +210,7 @@ def table(rows: list[dict]) -> str:
         if exponent is not None:
             lines.append(
                 f"\n{mode}: time ∝ blocks^{exponent:.2f} "
-                "(batched, 1 worker, spheres on, 1,000 to 20,000 blocks)"
+                "(batched, 1 worker, culling: spheres, boxes, hierarchy, 1,000 to 20,000 blocks)"
             )
     return "\n".join(lines)
 
@@ -206,12 +258,13 @@ def main() -> None:
     parser.add_argument("--no-spheres-limit", type=int, default=5_000)
     parser.add_argument("--highs-limit", type=int, default=5_000)
     parser.add_argument("--scipy-limit", type=int, default=1_000)
+    parser.add_argument("--spheres-only-limit", type=int, default=5_000)
     parser.add_argument("--out", type=Path, default=Path("docs/speed"))
     parser.add_argument(
         "--update", action="store_true", help="keep OUT.json's rows but those re-measured now"
     )
     parser.add_argument(
-        "--only", nargs="+", metavar="TEXT", help="only the runs whose label has one of these"
+        "--only", nargs="+", metavar="TEXT", help="only the runs whose label has one of these, or of this mode"
     )
     args = parser.parse_args()
     if args.case:
@@ -219,7 +272,7 @@ def main() -> None:
         return
     rows = json.loads(args.out.with_suffix(".json").read_text()) if args.update else []
     for case in cases(args):
-        if args.only and not any(text in label(case) for text in args.only):
+        if args.only and not any(text in label(case) or text == case["mode"] for text in args.only):
             continue
         row = measure(case, args.repeats)
         same = (row["mode"], label(row), row["target"])

@@ -26,16 +26,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..geometry.tolerance import fixed_order_dots as _dots
-
 __all__ = ["UNIT_ROUNDOFF", "extent_gaps", "interior_margins"]
 
 UNIT_ROUNDOFF = 2.0**-53
-
-
-def _gamma(terms: int) -> float:
-    """Higham's ``gamma_m = m u / (1 - m u)``, with a little to spare."""
-    return 1.01 * terms * UNIT_ROUNDOFF / (1.0 - terms * UNIT_ROUNDOFF)
 
 
 def interior_margins(
@@ -44,13 +37,24 @@ def interior_margins(
     """For each block ``k`` (rows ``starts[k]`` to ``starts[k + 1]``), a proven lower bound on the
     smallest slack ``d_i - a_i . c_k`` of its centre ``centres[k]``: positive proves the
     centre strictly inside; not positive means only an exact check can tell."""
-    counts = np.diff(starts)
-    if not len(counts):
-        return np.zeros(0)
-    at = np.repeat(centres, counts, axis=0)
-    slack = offsets - _dots(normals, at)
-    error = _gamma(normals.shape[1] + 2) * (np.abs(offsets) + _dots(np.abs(normals), np.abs(at)))
-    return np.minimum.reduceat(slack - error, starts[:-1])
+    margins = np.empty(len(starts) - 1)
+    _interior_margins(normals, offsets, starts, centres, margins)
+    return margins
+
+
+@njit(cache=True, nogil=True)
+def _interior_margins(normals, offsets, starts, centres, margins):
+    d = normals.shape[1]
+    gamma = 1.01 * (d + 2) * UNIT_ROUNDOFF / (1.0 - (d + 2) * UNIT_ROUNDOFF)  # Higham's gamma_m
+    for b in range(len(margins)):
+        least = np.inf
+        for i in range(starts[b], starts[b + 1]):
+            slack, size = offsets[i], abs(offsets[i])
+            for k in range(d):
+                slack -= normals[i, k] * centres[b, k]
+                size += abs(normals[i, k] * centres[b, k])
+            least = min(least, slack - gamma * size)
+        margins[b] = least
 
 
 @njit(cache=True, nogil=True)
@@ -91,19 +95,26 @@ def extent_gaps(normals, offsets, lo, hi, costs, points, reach, gaps):
     q = np.empty((d, d))
     lam = np.empty(d)
     w = np.empty(d)
+    chosen = np.empty(d, dtype=np.int64)
+    widest = 0
+    for j in range(lo.shape[0]):
+        widest = max(widest, hi[j] - lo[j])
+    slack = np.empty(widest)
     for j in range(lo.shape[0]):
         count = hi[j] - lo[j]
-        slack = np.empty(count)
         for i in range(count):
             value = offsets[lo[j] + i]
             for k in range(d):
                 value -= normals[lo[j] + i, k] * points[j, k]
             slack[i] = value
-        order = np.argsort(slack)
-        chosen = np.empty(d, dtype=np.int64)
         found = 0
-        for position in range(count):  # the tightest rows, as long as they are independent
-            row = lo[j] + order[position]
+        for _ in range(count):  # the tightest rows, as long as they are independent
+            position = 0
+            for i in range(1, count):
+                if slack[i] < slack[position]:
+                    position = i
+            row = lo[j] + position
+            slack[position] = np.inf
             for k in range(d):
                 q[found, k] = normals[row, k]
             for m in range(found):
