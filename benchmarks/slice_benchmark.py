@@ -188,6 +188,24 @@ def fitted_exponent(rows: list[dict], mode: str) -> float | None:
     return float(np.polyfit(x, y, 1)[0])
 
 
+HEADER = """\
+# Slicing speed: the Table 3 joints at scaled densities
+
+Written by `benchmarks/slice_benchmark.py` (its docstring says how). The input is the joints of
+`samples/table3-box.rockslice.json` at densities scaled to the number of blocks, in
+`persistent` mode and in plain `non-persistent` mode: those rows do not apply Table 3's 0.4 m
+minimum size (the sample's aspect limit, 8000, does apply). The `min-size` rows are the sample
+itself as the paper ran it (Table 3: min-size 0.4 m). Culling is named by what it uses:
+`culling: spheres, boxes, hierarchy` is the engine's default (bounding spheres, the boxes of the
+same Eq. 17 extents, the lineage as a bounding-volume hierarchy); `culling: spheres only` is
+the paper's Fig. 18 test alone, every alive block's sphere against the joint; `no culling`
+solves an LP for every alive block. A run that reached `settings.max_blocks` says at which
+joint it stopped. Medians of fresh processes; the load average is this shared 2-core
+machine's at the time.
+
+"""
+
+
 def table(rows: list[dict]) -> str:
     lines = [
         "| mode | run | joints | blocks | LPs | median s | µs/LP | blocks/s | peak MB (in all) | load |",
@@ -264,7 +282,7 @@ def main() -> None:
         "--update", action="store_true", help="keep OUT.json's rows but those re-measured now"
     )
     parser.add_argument(
-        "--only", nargs="+", metavar="TEXT", help="only the runs whose label has one of these, or of this mode"
+        "--only", nargs="+", metavar="TEXT", help="only the runs whose label or mode is one of these"
     )
     args = parser.parse_args()
     if args.case:
@@ -280,7 +298,7 @@ def main() -> None:
         print(table([row]).splitlines()[-1], flush=True)
     rows.sort(key=lambda row: (row["mode"] != "persistent", label(row), row["target"]))
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.with_suffix(".md").write_text(table(rows) + "\n")
+    args.out.with_suffix(".md").write_text(HEADER + table(rows) + "\n")
     args.out.with_suffix(".json").write_text(json.dumps(rows, indent=1) + "\n")
     plot(rows, args.out.with_suffix(".png"))
     print(table(rows))
