@@ -296,7 +296,8 @@ def main() -> None:
         same = (row["mode"], label(row), row["target"])
         rows = [old for old in rows if (old["mode"], label(old), old["target"]) != same] + [row]
         print(table([row]).splitlines()[-1], flush=True)
-    rows.sort(key=lambda row: (row["mode"] != "persistent", label(row), row["target"]))
+    modes = ("persistent", "non-persistent", "min-size")
+    rows.sort(key=lambda row: (modes.index(row["mode"]), label(row), row["target"]))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.with_suffix(".md").write_text(HEADER + table(rows) + "\n")
     args.out.with_suffix(".json").write_text(json.dumps(rows, indent=1) + "\n")
