@@ -196,10 +196,10 @@ Written by `benchmarks/slice_benchmark.py` (its docstring says how). The input i
 `persistent` mode and in plain `non-persistent` mode: those rows do not apply Table 3's 0.4 m
 minimum size (the sample's aspect limit, 8000, does apply). The `min-size` rows are the sample
 itself as the paper ran it (Table 3: min-size 0.4 m). Culling is named by what it uses:
-`culling: spheres, boxes, hierarchy` is the engine's default (bounding spheres, the boxes of the
-same Eq. 17 extents, the lineage as a bounding-volume hierarchy); `culling: spheres only` is
-the paper's Fig. 18 test alone, every alive block's sphere against the joint; `no culling`
-solves an LP for every alive block. A run that reached `settings.max_blocks` says at which
+*spheres, boxes, hierarchy* is the engine's default (bounding spheres, the boxes of the same
+Eq. 17 extents, the lineage as a bounding-volume hierarchy); *spheres only* is the paper's
+Fig. 18 test alone, every alive block's sphere against the joint; *no culling* solves an LP for
+every alive block. A run that reached `settings.max_blocks` says at which
 joint it stopped. Medians of fresh processes; the load average is this shared 2-core
 machine's at the time.
 

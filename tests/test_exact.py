@@ -148,3 +148,24 @@ def test_three_joints_1e8_rad_apart_cut_as_exact_arithmetic_says(backend):
         if solve.certified and -2 * result.tolerances.cut < solve.s < -result.tolerances.cut
     ]
     assert wedge_cuts  # a cut within a tolerance of the threshold, made exactly
+
+
+def test_the_slack_floor_proves_a_touching_joint_does_not_cut_and_stays_below_the_exact_s():
+    """Eq. 7's dual floor: a plane through a cube's corner (exact ``s = 0``) is proven above
+    ``-cut`` by a float bound, without the exact LP; for planes through the cube the floor is a
+    lower bound on the exact ``s``, and tight."""
+    box = np.vstack([np.eye(3), -np.eye(3)])
+    offsets = np.full(6, 0.25)
+    rng = np.random.default_rng(5)
+    planes = [np.ones(3) / np.sqrt(3)] + [n / np.linalg.norm(n) for n in rng.normal(size=(20, 3))]
+    for k, plane in enumerate(planes):
+        offset = float(plane @ np.full(3, 0.25)) if k == 0 else float(rng.uniform(-0.1, 0.1))
+        answer = exact.intersection(box, offsets, plane, offset, np.zeros(3))
+        floor = np.full(1, -np.inf)
+        lo, hi = np.zeros(1, dtype=np.int64), np.full(1, 6, dtype=np.int64)
+        point = answer.point_as_floats()[None, :3]
+        filters.slack_floors(box, offsets, lo, hi, plane, offset, point, 1.0, floor)
+        assert floor[0] <= answer.value  # a bound
+        assert float(answer.value) - floor[0] < 1e-12  # and tight at the float optimum
+    corner = exact.intersection(box, offsets, planes[0], float(planes[0] @ np.full(3, 0.25)), np.zeros(3))
+    assert 0 < corner.value < 1e-16  # exact for the doubles: their plane misses the corner by 1.6e-17

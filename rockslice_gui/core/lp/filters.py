@@ -19,6 +19,9 @@ Two answers of the slicer are filtered so:
   rows tightest at the compiled optimum; the bound, with its own rounding error added, less
   the compiled value is how far the true extent can lie beyond it. A gap below the culling
   slack certifies the extent as a bound; a larger one sends the LP to ``exact``.
+* ``slack_floors`` — the same duality for Eq. 7 / 16: a proven lower bound on the exact ``s``.
+  A joint that only touches a block (``s = 0`` to rounding, Fig. 10a) lies within the doubt
+  margin of ``-cut``, yet a floor above ``-cut`` proves it does not cut, without the exact LP.
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["UNIT_ROUNDOFF", "extent_gaps", "interior_margins"]
+__all__ = ["UNIT_ROUNDOFF", "extent_gaps", "interior_margins", "slack_floors"]
 
 UNIT_ROUNDOFF = 2.0**-53
 
@@ -55,33 +58,6 @@ def _interior_margins(normals, offsets, starts, centres, margins):
                 size += abs(normals[i, k] * centres[b, k])
             least = min(least, slack - gamma * size)
         margins[b] = least
-
-
-@njit(cache=True, nogil=True)
-def _multipliers(basis, w, n, out):
-    """``basis^T out = w`` by Gaussian elimination with partial pivoting; False if singular."""
-    a = np.empty((n, n + 1))
-    for i in range(n):
-        for k in range(n):
-            a[i, k] = basis[k, i]
-        a[i, n] = w[i]
-    for col in range(n):
-        pivot = col
-        for i in range(col + 1, n):
-            if abs(a[i, col]) > abs(a[pivot, col]):
-                pivot = i
-        if a[pivot, col] == 0.0:
-            return False
-        for k in range(n + 1):
-            a[col, k], a[pivot, k] = a[pivot, k], a[col, k]
-        for i in range(n):
-            if i != col:
-                factor = a[i, col] / a[col, col]
-                for k in range(col, n + 1):
-                    a[i, k] -= factor * a[col, k]
-    for i in range(n):
-        out[i] = a[i, n] / a[i, i]
-    return True
 
 
 @njit(cache=True, nogil=True)
@@ -138,7 +114,7 @@ def extent_gaps(normals, offsets, lo, hi, costs, points, reach, gaps):
                 break
         for k in range(d):
             w[k] = -costs[j, k]
-        if found < d or not _multipliers(basis, w, d, lam):
+        if found < d or not _solve_small(basis.T.copy(), w, d, lam):
             gaps[j] = np.inf
             continue
         bound, size = 0.0, 0.0
@@ -159,3 +135,150 @@ def extent_gaps(normals, offsets, lo, hi, costs, points, reach, gaps):
             value_size += abs(w[k] * points[j, k])
         gamma = 1.01 * (2 * d + 4) * 2.0**-53
         gaps[j] = bound - value + 2.0 * gamma * (size + value_size)
+
+
+@njit(cache=True, nogil=True)
+def slack_floors(normals, offsets, lo, hi, plane, plane_offset, points, reach, floors):
+    """For Eq. 7 / 16 LP ``j`` (``minimise s`` s.t. ``a_i . x - s <= d_i`` over rows
+    ``lo[j]..hi[j]-1``, ``plane . x = plane_offset``; answered at ``points[j]``), ``floors[j]``:
+    a proven lower bound on its exact optimum ``s``, for blocks within ``reach`` of the origin on
+    every axis; -inf where no basis is found.
+
+    Weak duality: multipliers ``lambda_i >= 0`` of ``d`` rows with ``sum lambda_i = 1`` and a
+    multiplier ``mu`` of the plane give, for every feasible ``(x, s)``,
+    ``s >= sum lambda_i (a_i . x - d_i) = mu f - sum lambda_i d_i + r . x`` with
+    ``r = sum lambda_i a_i - mu n``, so ``s >= mu f - lambda . d - |r|_1 reach``; rounding of
+    the bound itself is subtracted (Higham's ``gamma``)."""
+    d = normals.shape[1]
+    m = d + 1
+    chosen = np.empty(d, dtype=np.int64)
+    q = np.empty((m, d))
+    system = np.empty((m, m))
+    rhs = np.zeros(m)
+    rhs[d] = 1.0
+    solution = np.empty(m)
+    widest = 0
+    for j in range(lo.shape[0]):
+        widest = max(widest, hi[j] - lo[j])
+    slack = np.empty(widest)
+    for k in range(d):
+        q[0, k] = plane[k]
+    for j in range(lo.shape[0]):
+        count = hi[j] - lo[j]
+        for i in range(count):
+            value = offsets[lo[j] + i]
+            for k in range(d):
+                value -= normals[lo[j] + i, k] * points[j, k]
+            slack[i] = value
+        found = 0
+        for _ in range(count):  # the tightest rows independent of the plane and of each other
+            position = 0
+            for i in range(1, count):
+                if slack[i] < slack[position]:
+                    position = i
+            row = lo[j] + position
+            slack[position] = np.inf
+            # independent of the plane's normal and the rows chosen, up to the slack column:
+            # rows (a_i, -1) and (n, 0); test a_i - a_first against the plane and earlier ones
+            for k in range(d):
+                q[found + 1, k] = normals[row, k] - (normals[chosen[0], k] if found > 0 else 0.0)
+            if found > 0:
+                for prior in range(found + 1):
+                    if prior == 1:
+                        continue  # q[1] is the first row itself, not a difference
+                    dot, norm = 0.0, 0.0
+                    for k in range(d):
+                        dot += q[prior, k] * q[found + 1, k]
+                        norm += q[prior, k] ** 2
+                    if norm > 0.0:
+                        for k in range(d):
+                            q[found + 1, k] -= dot / norm * q[prior, k]
+                size = 0.0
+                for k in range(d):
+                    size += q[found + 1, k] ** 2
+                if np.sqrt(size) < 1e-6:
+                    continue
+            chosen[found] = row
+            found += 1
+            if found == d:
+                break
+        if found < d:
+            floors[j] = -np.inf
+            continue
+        # [a_B^T  -n] [lambda; mu] = 0 (d equations), sum lambda = 1
+        for k in range(d):
+            for col in range(d):
+                system[k, col] = normals[chosen[col], k]
+            system[k, d] = -plane[k]
+        for col in range(d):
+            system[d, col] = 1.0
+        system[d, d] = 0.0
+        if not _solve_small(system, rhs, m, solution):
+            floors[j] = -np.inf
+            continue
+        total = 0.0
+        for col in range(d):
+            solution[col] = max(solution[col], 0.0)
+            total += solution[col]
+        if not total > 0.0:
+            floors[j] = -np.inf
+            continue
+        mu = solution[d] / total
+        bound, size = mu * plane_offset, abs(mu * plane_offset)
+        for col in range(d):
+            weight = solution[col] / total
+            bound -= weight * offsets[chosen[col]]
+            size += abs(weight * offsets[chosen[col]])
+        for k in range(d):
+            residual, magnitude = -mu * plane[k], abs(mu * plane[k])
+            for col in range(d):
+                weight = solution[col] / total
+                residual += weight * normals[chosen[col], k]
+                magnitude += abs(weight * normals[chosen[col], k])
+            bound -= abs(residual) * reach
+            size += magnitude * reach
+        gamma = 1.01 * (3 * d + 6) * UNIT_ROUNDOFF
+        floors[j] = bound - 2.0 * gamma * size
+
+
+@njit(cache=True, nogil=True)
+def _solve_small(matrix, rhs, n, out):
+    """``matrix out = rhs`` by Gaussian elimination with partial pivoting; False if singular."""
+    a = np.empty((n, n + 1))
+    for i in range(n):
+        for k in range(n):
+            a[i, k] = matrix[i, k]
+        a[i, n] = rhs[i]
+    for col in range(n):
+        pivot = col
+        for i in range(col + 1, n):
+            if abs(a[i, col]) > abs(a[pivot, col]):
+                pivot = i
+        if a[pivot, col] == 0.0:
+            return False
+        for k in range(n + 1):
+            a[col, k], a[pivot, k] = a[pivot, k], a[col, k]
+        for i in range(n):
+            if i != col:
+                factor = a[i, col] / a[col, col]
+                for k in range(col, n + 1):
+                    a[i, k] -= factor * a[col, k]
+    for i in range(n):
+        out[i] = a[i, n] / a[i, i]
+    return True
+
+
+def _load() -> None:
+    """Load the filters' cached machine code at import (as ``kernel`` does), so that a slice's own
+    time never includes it: a unit square, each filter once."""
+    normals = np.vstack([np.eye(2), -np.eye(2)])
+    offsets = np.ones(4)
+    one, four = np.zeros(1, dtype=np.int64), np.full(1, 4, dtype=np.int64)
+    centre = np.zeros((1, 2))
+    interior_margins(normals, offsets, np.array([0, 4]), centre)
+    extent_gaps(normals, offsets, one, four, np.array([[1.0, 0.0, 0.0]]), np.array([[-1.0, 0.0, 0.0]]),
+                1.0, np.zeros(1))  # fmt: skip
+    slack_floors(normals, offsets, one, four, np.array([1.0, 0.0]), 0.0, centre, 1.0, np.zeros(1))
+
+
+_load()

@@ -289,6 +289,18 @@ class BatchSolver:
         s_global[failed] = np.nan
         near = ~failed & (np.abs(s_global + self.tolerances.cut) <= CONFIRM_MARGIN * self._scale)
         certified = np.zeros(count, dtype=bool)
+        if near.any():  # a proven floor above -cut settles "no cut" without the exact LP
+            floors = np.full(count, -np.inf)
+            at = np.flatnonzero(near)
+            local = np.full(len(at), -np.inf)
+            filters.slack_floors(lp_rows.normals, offsets, lp_rows.starts[at], lp_rows.starts[at + 1],
+                                 joint.normal, batch.plane_offsets[0], self._scaled(points[at]), 1.0,
+                                 local)  # fmt: skip
+            floors[at] = local
+            proven = near & (floors > -cut)
+            certified[proven], cuts[proven] = True, False
+            near &= ~proven
+            self.certified += int(proven.sum())
         for k in np.flatnonzero(near | failed):  # a failed float LP has an exact answer too
             model = intersection_lp(rows.faces(k), joint.normal, joint.offset, *edges)
             witness = points[k] if np.all(np.isfinite(points[k])) else np.asarray(joint.centre, dtype=float)
