@@ -382,7 +382,7 @@ class LPSolver:
         self.certified += 1
         normals, offsets = faces.normals, faces.offsets
         centre = exact.chebyshev(normals, offsets, self._origin)
-        if not centre.optimal:
+        if not centre.optimal or centre.value > 0:  # no point of the block: keep the face (safe)
             return False
         keep = ~off
         keep[face] = False
