@@ -62,10 +62,13 @@ NPZ_SUFFIX = ".npz"
 _COMPACT = (",", ":")
 
 
-def final_geometries(result: SliceResult) -> list[tuple[Block, BlockGeometry]]:
+def final_geometries(
+    result: SliceResult, warnings: list[str] | None = None
+) -> list[tuple[Block, BlockGeometry]]:
     """Each final block with its vertices, volume and centroid (computed after slicing, in one
-    compiled batch: ``polytopes``)."""
-    ids, batch = final_polytopes(result)
+    compiled batch: ``polytopes``); a block whose geometry cannot be computed is left out with a
+    line in ``warnings`` (``final_polytopes``)."""
+    ids, batch = final_polytopes(result, warnings)
     store = result.blocks.store
     return [(store.view(block), batch.geometry(k)) for k, block in enumerate(ids)]
 

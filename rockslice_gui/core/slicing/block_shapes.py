@@ -45,9 +45,26 @@ def store_polytopes(result: SliceResult, block_ids: np.ndarray) -> Polytopes:
     )
 
 
-def final_polytopes(result: SliceResult) -> tuple[np.ndarray, Polytopes]:
-    """The ids of the run's final blocks and their geometry, in one compiled call."""
+def final_polytopes(result: SliceResult, warnings: list[str] | None = None) -> tuple[np.ndarray, Polytopes]:
+    """The ids of the run's final blocks and their geometry, in one compiled call.
+
+    The slicer keeps only blocks whose recorded centre is strictly inside (certified exactly:
+    ``slicing.certify``), so every final block's geometry should be computable. Should one not be,
+    it is left out with a line in ``warnings``, never an exception that would stop the output."""
     ids = result.blocks.store.alive_after(result.last_step)
+    try:
+        return ids, store_polytopes(result, ids)
+    except ValueError:
+        pass
+    kept = []
+    for block in ids:
+        try:
+            store_polytopes(result, np.array([block]))
+            kept.append(block)
+        except ValueError as error:
+            if warnings is not None:
+                warnings.append(f"block {int(block)}: no vertices could be computed ({error}); left out")
+    ids = np.array(kept, dtype=np.int64)
     return ids, store_polytopes(result, ids)
 
 
