@@ -291,7 +291,8 @@ def _run_slice(args: argparse.Namespace) -> int:
     finally:
         if progress is not None:
             progress.close()
-    batch = final_polytopes(result) if out or vtk else None
+    unshaped: list[str] = []
+    batch = final_polytopes(result, unshaped) if out or vtk else None
     if out:
         _write(out, write_blocks_file, result, project, batch)
     if vtk:
@@ -299,7 +300,7 @@ def _run_slice(args: argparse.Namespace) -> int:
 
         _write(vtk, write_result_vtk, project, result, batch)
     print(summary_line(project.source, result) + (f"; {fallback}" if fallback else ""))
-    for warning in result.warnings:
+    for warning in (*result.warnings, *unshaped):
         if warning != result.stopped:  # already on the summary line
             print(f"{PROGRAM}: warning: {warning}", file=sys.stderr)
     return 0
