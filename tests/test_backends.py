@@ -158,11 +158,17 @@ def _blocks_file(tmp_path, name: str, *options: str) -> str:
     assert main(["slice", SAMPLE, "--mode", "persistent", "--out", str(out), *options]) == 0
     document = json.loads(out.read_text())
     assert document["summary"]["blocks"] > 500
-    return re.sub(r'"seconds": [0-9.e+-]+', '"seconds": 0', out.read_text())
+    return re.sub(r'"seconds": ?[0-9.e+-]+', '"seconds": 0', out.read_text())
 
 
-def test_workers_and_a_dask_cluster_write_the_same_blocks_file(tmp_path):
+def test_workers_and_a_dask_cluster_write_the_same_blocks_file(tmp_path, monkeypatch):
     import distributed  # noqa: F401 (the test extras install it: a missing Dask fails here, never skips)
+
+    # --workers N really slices in N processes here: Hudson's 56 joints are below the size where
+    # parallel slicing pays, and a busy machine has fewer idle cores than workers
+    monkeypatch.setattr("rockslice_gui.core.slicing.parallel.PARALLEL_FROM_JOINTS", 1)
+    monkeypatch.setattr("os.getloadavg", lambda: (0.0, 0.0, 0.0))
+    monkeypatch.setattr("os.cpu_count", lambda: 4)
 
     one = _blocks_file(tmp_path, "one")
     assert _blocks_file(tmp_path, "two", "--workers", "2") == one
