@@ -2,11 +2,10 @@
 
 * Eq. 7 / 16: a joint cuts a block when ``s < -cut``, ``cut`` being 1e-9 of the domain's
   diagonal (``Tolerances``): a plane clipping a cube's corner at s = -3e-9 of the diagonal cuts
-  it, at -0.5e-9 it does not, so a factor ten times larger or smaller changes the answer; and a
-  reference answer exactly at ``-cut`` is no cut (the inequality is strict).
-* The ``s`` recorded for a doubtful decision witnesses the decision taken: when the kernel and
-  HiGHS agree within ``AGREEMENT`` but lie on either side of ``-cut``, HiGHS decides and its ``s``
-  is recorded.
+  it, at -0.5e-9 it does not, so a factor ten times larger or smaller changes the answer; and an
+  ``s`` exactly ``-cut`` in exact arithmetic is no cut (the inequality is strict).
+* A doubtful decision is the exact one (``slicing.certify``), whatever a float solver said, and
+  the ``s`` recorded witnesses the decision taken.
 * Section 2.6's self-defence: a cut whose child's measure LP (Eq. 17 / 18) did not end optimal is
   refused, whatever the sizes say.
 * Section 3.4: excavation removes a block whose Chebyshev centre (Eq. 18) lies in a zone, not
@@ -43,11 +42,11 @@ def corner_clip(s: float) -> Joint:
     return Joint(normal=NORMAL, offset=float(NORMAL @ UPPER) - depth, centre=UPPER - depth * NORMAL, index=0)
 
 
-def intersections(joint: Joint, backend: str, reference=None):
+def intersections(joint: Joint, backend: str, reference=None, block=CUBE):
     solver = BatchSolver(TOLERANCES, SliceSettings(mode="persistent", lp_backend=backend))
     if reference is not None:
         solver.reference = reference(solver.reference)
-    rows = Rows(CUBE.normals, CUBE.offsets, np.array([0, len(CUBE.offsets)]))
+    rows = Rows(block.normals, block.offsets, np.array([0, len(block.offsets)]))
     return solver.intersections(rows, joint, use_extent=False)
 
 
@@ -79,21 +78,27 @@ def test_a_plane_clipping_a_corner_cuts_only_beyond_1e_9_of_the_diagonal(backend
     assert len(result.final_blocks()) == blocks
 
 
-def test_an_s_exactly_at_the_threshold_is_no_cut():
-    tie = intersections(corner_clip(-3e-9), "highs", Answering(-TOLERANCES.cut))
-    assert not tie.cuts[0]
-    just_beyond = intersections(corner_clip(-3e-9), "highs", Answering(np.nextafter(-TOLERANCES.cut, -1.0)))
-    assert just_beyond.cuts[0]
+@pytest.mark.parametrize("backend", ["batched", "highs"])
+def test_an_s_exactly_at_the_threshold_is_no_cut(backend):
+    # The plane x = 0 through a block whose face is x <= d: s = max(-d, ...) = -d exactly, so
+    # d = cut is a tie (no cut) and the next double above it a cut, in exact arithmetic.
+    plane = Joint(normal=np.array([1.0, 0.0, 0.0]), offset=0.0, centre=np.zeros(3), index=0)
+    for d, cuts in ((TOLERANCES.cut, False), (np.nextafter(TOLERANCES.cut, 1.0), True)):
+        block = box_faces(np.array([-0.5, 0.0, 0.0]), np.array([d, 1.0, 1.0]))
+        answer = intersections(plane, backend, block=block)
+        assert bool(answer.cuts[0]) is cuts and answer.certified[0]
 
 
-def test_the_recorded_s_of_a_doubtful_decision_is_the_witness_of_the_decision_taken():
-    # The kernel finds s = -1.5e-9 diagonals (a cut, but within CONFIRM_MARGIN of the threshold, so
-    # HiGHS is asked); HiGHS, agreeing within AGREEMENT, says -0.5e-9: no cut, and its s is recorded.
+def test_a_doubtful_decision_is_the_exact_one_and_its_recorded_s_witnesses_it():
+    # The kernel finds s = -1.5e-9 diagonals: a cut, but within the doubt margin of the threshold,
+    # so it is decided exactly. A reference that says -0.5e-9 (no cut) is overruled, and the exact
+    # s, the witness of the cut taken, is recorded; one that agrees leaves the kernel's s.
     kernel_only = intersections(corner_clip(-1.5e-9), "batched")
-    assert kernel_only.cuts[0] and kernel_only.s[0] < -TOLERANCES.cut
-    decided = intersections(corner_clip(-1.5e-9), "batched", Answering(-0.5e-9 * DIAGONAL))
-    assert not decided.cuts[0]
-    assert decided.s[0] == -0.5e-9 * DIAGONAL  # >= -cut: the witness of "no cut"
+    assert kernel_only.cuts[0] and kernel_only.certified[0] and kernel_only.s[0] < -TOLERANCES.cut
+    overruled = intersections(corner_clip(-1.5e-9), "batched", Answering(-0.5e-9 * DIAGONAL))
+    assert overruled.cuts[0] and overruled.certified[0]
+    assert overruled.s[0] != -0.5e-9 * DIAGONAL
+    assert overruled.s[0] == pytest.approx(kernel_only.s[0], rel=1e-6)
     agreeing = intersections(corner_clip(-1.5e-9), "batched", Answering(-1.6e-9 * DIAGONAL))
     assert agreeing.cuts[0] and agreeing.s[0] == kernel_only.s[0]  # same side: the kernel's s
 
