@@ -12,6 +12,7 @@ from PySide6.QtTest import QTest
 from rockslice_gui.app.exports import Animation
 from rockslice_gui.core.editing import edits
 from rockslice_gui.ui.exporter import view_frame
+from rockslice_gui.ui.slicestatus import SlicingBanner
 from rockslice_gui.viz.colours import MARKS
 
 from helpers import wait_for_result
@@ -329,7 +330,8 @@ def _clipped(window) -> list[str]:
     return found
 
 
-def test_no_caption_or_label_is_clipped_at_a_projector_s_sizes(open_window, qtbot):
+def test_no_caption_or_label_is_clipped_at_a_projector_s_sizes(open_window, qtbot, monkeypatch):
+    monkeypatch.setattr(SlicingBanner, "_DELAY_MS", 0)  # the banner shows however fast the slice
     window = open_window("kim-2d")
     session = window.session
     session.edit(edits.set_setting(session.document, "mode", "min-size"))
