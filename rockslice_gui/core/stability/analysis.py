@@ -26,6 +26,7 @@ import numpy as np
 
 from ..geometry.vertices import BlockGeometry
 from ..lp.removability import RemovabilityLP
+from ..slicing.block_shapes import final_polytopes
 from ..slicing.result import SliceResult
 from .contacts import Contact, FaceCover, find_contacts
 from .modes import Mode, Plane, failure_mode
@@ -218,6 +219,13 @@ def analyse_pieces(
     )
 
 
+def _final_geometry(result: SliceResult) -> Callable[[int], BlockGeometry | None]:
+    """The final blocks' geometry by id, all computed in one compiled batch (``final_polytopes``)."""
+    ids, batch = final_polytopes(result)
+    position = {int(block): k for k, block in enumerate(ids)}
+    return lambda block_id: batch.geometry(position[block_id]) if block_id in position else None
+
+
 def analyse_result(
     result: SliceResult,
     free_faces: tuple[str, ...] = (),
@@ -229,6 +237,7 @@ def analyse_result(
     (``pieces`` if they are already built from it; ``geometry`` as ``pieces_of`` takes it)."""
     started = time.perf_counter()
     if pieces is None:
+        geometry = _final_geometry(result) if geometry is None else geometry
         pieces = pieces_of(result, domain_face_normals(result.dimension, free_faces), geometry)
     analysis = analyse_pieces(pieces, gravity_of(result.dimension), unit_weight, result.tolerances.vertex)
     return replace(analysis, seconds=time.perf_counter() - started)  # the pieces' geometry included
