@@ -128,19 +128,22 @@ class ProgressLine:
 # --- rockslice slice ----------------------------------------------------------------------------
 
 
+def _add_project_and_mode(parser: argparse.ArgumentParser, min_size_help: str) -> None:
+    """PROJECT, --mode and --min-size, as ``slice`` and ``stability`` both take them."""
+    parser.add_argument("project", metavar="PROJECT", help="a *.rockslice.json project file")
+    parser.add_argument("--mode", metavar="M", help=f"slicing mode: {', '.join(MODES)}")
+    parser.add_argument("--min-size", metavar="D", type=number, help=min_size_help)
+
+
 def _add_slice_parser(commands: argparse._SubParsersAction) -> None:
     parser = commands.add_parser(
         "slice",
         help="slice a project's rock mass into blocks",
         description="Slice the domain of a project file by its joints and print one summary line.",
     )
-    parser.add_argument("project", metavar="PROJECT", help="a *.rockslice.json project file")
-    parser.add_argument("--mode", metavar="M", help=f"slicing mode: {', '.join(MODES)}")
-    parser.add_argument(
-        "--min-size",
-        metavar="D",
-        type=number,
-        help="minimum inscribed diameter of a block, in min-size mode: implies --mode min-size and is"
+    _add_project_and_mode(
+        parser,
+        "minimum inscribed diameter of a block, in min-size mode: implies --mode min-size and is"
         " refused with another --mode",
     )
     parser.add_argument(
@@ -380,14 +383,7 @@ def _add_stability_parser(commands: argparse._SubParsersAction) -> None:
         "removed (Goodman & Shi), its failure mode under gravity and its factor of safety; print one "
         "summary line. Units: m, kN/m³, kPa; 2-D per metre of width.",
     )
-    parser.add_argument("project", metavar="PROJECT", help="a *.rockslice.json project file")
-    parser.add_argument("--mode", metavar="M", help=f"slicing mode: {', '.join(MODES)}")
-    parser.add_argument(
-        "--min-size",
-        metavar="D",
-        type=number,
-        help="minimum inscribed diameter of a block: implies --mode min-size",
-    )
+    _add_project_and_mode(parser, "minimum inscribed diameter of a block: implies --mode min-size")
     parser.add_argument(
         "--unit-weight",
         metavar="G",

@@ -5,23 +5,12 @@ loaded as the view scrolls, so a mode switch never measures a thousand rows."""
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QAbstractSpinBox
 from shiboken6 import isValid
+from test_window import open_cell_editor
 
 from rockslice_gui.ui.joint_table import CHUNK, JointTableModel
 
 from helpers import wait_for_result
-
-
-def _open_editor(qtbot, table, row: int, column: int):
-    index = table.model().index(row, column)
-    table.scrollTo(index)
-    rect = table.visualRect(index)
-    qtbot.mouseClick(table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
-    qtbot.mouseDClick(table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
-    editors = [w for w in table.viewport().findChildren(QAbstractSpinBox) if w.isVisible()]
-    assert len(editors) == 1, "double-clicking the cell opened no editor"
-    return editors[0], rect
 
 
 def _closed(editor) -> bool:
@@ -41,7 +30,7 @@ def test_a_refused_value_keeps_the_editor_open_with_the_reason_beside_the_cell(o
     table, model = panel.table, panel.model
     message = table.itemDelegate().message
     dip = model.column("dip")
-    editor, cell = _open_editor(qtbot, table, 1, dip)
+    editor, cell = open_cell_editor(qtbot, table, 1, dip)
     for typed, reason in (("abc", '"abc" must be a number'), ("95", "95 is not in [0, 90]")):
         _type(qtbot, editor, typed)
         assert editor.isVisible(), f"{typed!r}: the editor closed on a refused value"
@@ -61,12 +50,12 @@ def test_a_refused_value_keeps_the_editor_open_with_the_reason_beside_the_cell(o
 def test_a_good_edit_elsewhere_clears_an_old_refusal(open_window, qtbot):
     window = open_window("hudson-limestone-3d")
     table, model = window.sets_panel.table, window.sets_panel.model
-    editor, _ = _open_editor(qtbot, table, 0, model.column("kappa"))
+    editor, _ = open_cell_editor(qtbot, table, 0, model.column("kappa"))
     _type(qtbot, editor, "-3")
     assert window.statusBar().currentMessage() == "Not changed: Row 1, Fisher κ: -3 must be > 0"
     qtbot.keyClick(editor, Qt.Key.Key_Escape)
     qtbot.waitUntil(lambda: _closed(editor))
-    editor, _ = _open_editor(qtbot, table, 0, model.column("friction"))
+    editor, _ = open_cell_editor(qtbot, table, 0, model.column("friction"))
     _type(qtbot, editor, "33")
     qtbot.waitUntil(lambda: _closed(editor))
     assert window.session.project.joint_sets[0].friction == 33

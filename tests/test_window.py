@@ -23,8 +23,8 @@ def _blocks_label(window) -> str:
     return window.status.labels["blocks"].text()
 
 
-def _edit_cell(qtbot, table, row: int, column: int, text: str) -> None:
-    """Double-click a cell, type into its editor and press Enter, as a user does."""
+def open_cell_editor(qtbot, table, row: int, column: int):
+    """Click, then double-click a cell, as a user does; its (one, visible) editor and the cell's rect."""
     index = table.model().index(row, column)
     table.scrollTo(index)
     rect = table.visualRect(index)
@@ -32,7 +32,12 @@ def _edit_cell(qtbot, table, row: int, column: int, text: str) -> None:
     qtbot.mouseDClick(table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
     editors = [w for w in table.viewport().findChildren(QAbstractSpinBox) if w.isVisible()]
     assert len(editors) == 1, "double-clicking the cell opened no editor"
-    editor = editors[0]
+    return editors[0], rect
+
+
+def _edit_cell(qtbot, table, row: int, column: int, text: str) -> None:
+    """Double-click a cell, type into its editor and press Enter, as a user does."""
+    editor, _ = open_cell_editor(qtbot, table, row, column)
     editor.selectAll()
     qtbot.keyClicks(editor, text)
     qtbot.keyClick(editor, Qt.Key.Key_Return)
