@@ -13,11 +13,14 @@ and comes back as one, with its step records in its own ids. ``Executor`` is any
 ``Client``'s executor (``--scheduler``, ``dask_scheduler``).
 
 The one thing a group cannot know is how many blocks the others have made, so processes of
-one pool share a counter of blocks alive and all stop once it reaches ``settings.max_blocks``
-(on a cluster, where no memory is shared, a group stops at the limit on its own). The merge
-then keeps every step that all groups finished before the one at which a sequential run would
-reach the limit, and slices sequentially from there: only a sequential run knows exactly where
-to stop.
+one pool share a tally (``_Tally``): after each step a group records the cuts it has made so
+far, and stops once its own count and what the others have recorded for that step (or their
+latest, if they are behind) reach ``settings.max_blocks``. A count that is behind is only ever
+too low, so no group stops before the step at which a sequential run reaches the limit, and a
+group that is ahead goes on only while the others catch up (on a cluster, where no memory is
+shared, a group stops at the limit on its own). The merge then keeps every step before the one
+at which a sequential run reaches the limit, and slices that one step sequentially: only a
+sequential run knows exactly where within it to stop.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
-from multiprocessing.sharedctypes import Synchronized
+from multiprocessing.sharedctypes import SynchronizedArray
 
 import numpy as np
 
@@ -98,6 +101,37 @@ class _Group:
     first_step: int
     total: int
     final: bool
+    index: int = 0
+    alive_before: int = 0
+    """Blocks alive in all groups together when they were shared out."""
+
+
+@dataclass(frozen=True)
+class _Tally:
+    """The cuts each group of a pool has made, step by step, in memory the processes share:
+    ``made[g * steps + k]`` is group g's count after its first k + 1 steps, ``done[g]`` how many
+    steps it has finished."""
+
+    made: SynchronizedArray
+    done: SynchronizedArray
+    steps: int
+
+    @classmethod
+    def new(cls, context: multiprocessing.context.BaseContext, groups: int, steps: int) -> _Tally:
+        return cls(context.Array("q", groups * steps), context.Array("q", groups), steps)
+
+    def reaches(self, group: _Group, done: int, made: int) -> bool:
+        """Record that ``group`` has made ``made`` cuts in its first ``done`` steps; whether all
+        groups together had then reached ``max_blocks`` (at least: a group behind counts what it
+        has made so far)."""
+        with self.done.get_lock():
+            self.made[group.index * self.steps + done - 1] = made
+            self.done[group.index] = done
+            total = group.alive_before
+            for other in range(len(self.done)):
+                upto = min(done, self.done[other])
+                total += self.made[other * self.steps + upto - 1] if upto else 0
+        return total >= group.settings.max_blocks
 
 
 @dataclass(frozen=True)
@@ -169,13 +203,13 @@ class _GroupResult:
     measure_lps: int
 
 
-_alive_count: Synchronized | None = None
-"""In a worker of a process pool: the number of blocks alive in all groups together."""
+_tally: _Tally | None = None
+"""In a worker of a process pool: the cuts made by all its groups (``_Tally``)."""
 
 
-def _share_count(counter: Synchronized) -> None:
-    global _alive_count
-    _alive_count = counter
+def _share_tally(tally: _Tally) -> None:
+    global _tally
+    _tally = tally
 
 
 def _warm() -> None:
@@ -183,24 +217,18 @@ def _warm() -> None:
     compiled kernels) while the first joints are sliced sequentially."""
 
 
-def _count_reaches(added: int, alive: int, limit: int) -> bool:
-    """Add this group's new blocks to the shared count; whether the whole has reached ``limit``
-    (``alive``, the group's own count, where no count is shared)."""
-    if _alive_count is None:
-        return alive >= limit
-    with _alive_count.get_lock():
-        _alive_count.value += added
-        return _alive_count.value >= limit
-
-
 def _slice_group(group: _Group) -> _GroupResult:
     """Run in a worker: slice one group of lineages by the rest of the sequence."""
     slicer = Slicer(group.settings, group.tolerances, group.store, [])
-    limited = False
+    limited, made = False, 0
     for offset, joint in enumerate(group.joints):
         slicer.introduce(joint, group.first_step + offset, group.total)
-        if _count_reaches(len(slicer.steps[-1].cuts), slicer.alive_count, group.settings.max_blocks):
-            limited = True  # the merge keeps the steps before the limit; the rest is sequential
+        made += len(slicer.steps[-1].cuts)
+        if _tally is None:
+            limited = slicer.alive_count >= group.settings.max_blocks
+        else:
+            limited = _tally.reaches(group, offset + 1, made)
+        if limited:  # the merge keeps the steps before the limit; the rest is sequential
             break
     before = slicer.lp.solves
     if group.final and not limited:
@@ -217,10 +245,10 @@ def _measure_group(group: _Group) -> _GroupResult:
 
 
 @contextmanager
-def process_pool(workers: int, context: multiprocessing.context.BaseContext, counter: Synchronized):
-    """``workers`` processes (``_processes``) sharing ``counter``, started at once (``_warm``)."""
+def process_pool(workers: int, context: multiprocessing.context.BaseContext, tally: _Tally):
+    """``workers`` processes (``_processes``) sharing ``tally``, started at once (``_warm``)."""
     with ProcessPoolExecutor(
-        workers, mp_context=context, initializer=_share_count, initargs=(counter,)
+        workers, mp_context=context, initializer=_share_tally, initargs=(tally,)
     ) as pool:
         for _ in range(workers):
             pool.submit(_warm)
@@ -241,10 +269,10 @@ def slice_in_parallel(
     measuring the final blocks."""
     if executor is None:
         context = _processes()
-        counter = context.Value("q", 0)
-        with process_pool(workers, context, counter) as pool:
-            return _slice_on(slicer, joints, first_step, last_step, workers, final, pool.map, counter)
-    return _slice_on(slicer, joints, first_step, last_step, workers, final, executor.map, None)
+        tally = _Tally.new(context, workers, max(1, last_step - first_step + 1))
+        with process_pool(workers, context, tally) as pool:
+            return _slice_on(slicer, joints, first_step, last_step, workers, final, pool.map)
+    return _slice_on(slicer, joints, first_step, last_step, workers, final, executor.map)
 
 
 def _slice_on(
@@ -255,7 +283,6 @@ def _slice_on(
     workers: int,
     final: bool,
     run: Callable[[Callable, Iterable], Iterable],
-    counter: Synchronized | None,
 ) -> int:
     step = first_step
     while step <= last_step and slicer.alive_count < workers * BLOCKS_PER_WORKER and not slicer.stopped:
@@ -263,8 +290,6 @@ def _slice_on(
         step += 1
     if step <= last_step and not slicer.stopped:
         shares = _balanced(slicer.store, slicer.alive, workers)
-        if counter is not None:
-            counter.value = slicer.alive_count
         groups = [
             _Group(
                 slicer.settings,
@@ -274,8 +299,10 @@ def _slice_on(
                 step,
                 len(joints),
                 final,
+                index,
+                slicer.alive_count,
             )
-            for ids in shares
+            for index, ids in enumerate(shares)
         ]
         outputs = list(run(_slice_group, groups))
         wanted = last_step - step + 1
