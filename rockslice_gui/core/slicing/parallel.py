@@ -29,6 +29,7 @@ import multiprocessing
 import os
 import sys
 import threading
+import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import contextmanager
@@ -65,6 +66,8 @@ BLOCKS_PER_WORKER = 16
 """Slice sequentially until there are this many blocks per worker, then share them out."""
 MEASURE_SHARES = 4
 """Groups per worker for measuring the final blocks of a run that reached ``max_blocks``."""
+LEAD = 3
+"""How many steps a group may run ahead of the slowest (``_Tally.wait_for_others``)."""
 
 
 PARALLEL_FROM_JOINTS = 1000
@@ -114,11 +117,30 @@ class _Tally:
 
     made: SynchronizedArray
     done: SynchronizedArray
+    ended: SynchronizedArray
     steps: int
 
     @classmethod
     def new(cls, context: multiprocessing.context.BaseContext, groups: int, steps: int) -> _Tally:
-        return cls(context.Array("q", groups * steps), context.Array("q", groups), steps)
+        return cls(
+            context.Array("q", groups * steps), context.Array("q", groups), context.Array("b", groups), steps
+        )
+
+    def end(self, group: _Group) -> None:
+        """``group`` slices no further: nobody waits for it (``wait_for_others``)."""
+        with self.done.get_lock():
+            self.ended[group.index] = True
+
+    def wait_for_others(self, group: _Group, done: int) -> None:
+        """Hold ``group``, ``done`` steps in, while another group still slicing is more than
+        ``LEAD`` steps behind: steps past the limit are sliced for nothing, and on a busy machine
+        they take the time of the groups that are behind."""
+        while True:
+            with self.done.get_lock():
+                behind = [self.done[g] for g in range(len(self.done)) if not self.ended[g]]
+            if min(behind, default=done) >= done - LEAD:
+                return
+            time.sleep(0.002)
 
     def reaches(self, group: _Group, done: int, made: int) -> bool:
         """Record that ``group`` has made ``made`` cuts in its first ``done`` steps; whether all
@@ -217,19 +239,31 @@ def _warm() -> None:
     compiled kernels) while the first joints are sliced sequentially."""
 
 
-def _slice_group(group: _Group) -> _GroupResult:
-    """Run in a worker: slice one group of lineages by the rest of the sequence."""
-    slicer = Slicer(group.settings, group.tolerances, group.store, [])
-    limited, made = False, 0
+def _slice_steps(slicer: Slicer, group: _Group) -> bool:
+    """Introduce the group's joints until the whole reaches ``max_blocks`` (``_Tally``); whether
+    it did."""
+    made = 0
     for offset, joint in enumerate(group.joints):
         slicer.introduce(joint, group.first_step + offset, group.total)
         made += len(slicer.steps[-1].cuts)
         if _tally is None:
-            limited = slicer.alive_count >= group.settings.max_blocks
+            if slicer.alive_count >= group.settings.max_blocks:
+                return True
+        elif _tally.reaches(group, offset + 1, made):
+            return True
         else:
-            limited = _tally.reaches(group, offset + 1, made)
-        if limited:  # the merge keeps the steps before the limit; the rest is sequential
-            break
+            _tally.wait_for_others(group, offset + 1)
+    return False
+
+
+def _slice_group(group: _Group) -> _GroupResult:
+    """Run in a worker: slice one group of lineages by the rest of the sequence."""
+    slicer = Slicer(group.settings, group.tolerances, group.store, [])
+    try:
+        limited = _slice_steps(slicer, group)
+    finally:
+        if _tally is not None:
+            _tally.end(group)
     before = slicer.lp.solves
     if group.final and not limited:
         slicer.measure_final()
