@@ -30,6 +30,13 @@ def _private_data_folder(monkeypatch, tmp_path_factory) -> None:
 
 
 @pytest.fixture(autouse=True)
+def _small_parallel_shares(monkeypatch) -> None:
+    """Parallel runs share lineages out from 16 blocks a worker, not ``BLOCKS_PER_WORKER``'s
+    1,024: the tests' small samples then really slice in several processes."""
+    monkeypatch.setattr("rockslice_gui.core.slicing.parallel.BLOCKS_PER_WORKER", 16)
+
+
+@pytest.fixture(autouse=True)
 def _private_settings(request, tmp_path_factory) -> None:
     """Keep QSettings (recent files) of the tests away from the user's."""
     if "qapp" not in request.fixturenames and "qtbot" not in request.fixturenames:

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from rockslice_gui.core.geometry.block import box_faces
 from rockslice_gui.core.geometry.joint import FaceKind, joint_2d, joint_3d
-from rockslice_gui.core.slicing.parallel import BLOCKS_PER_WORKER
+from rockslice_gui.core.slicing import parallel as lineages
 from rockslice_gui.core.slicing.settings import SliceSettings
 from rockslice_gui.core.slicing.slicer import slice_blocks
 
@@ -38,7 +38,7 @@ def test_two_workers_give_the_sequential_result(mode):
     options = SliceSettings(mode=mode, min_size=0.6)
     sequential = slice_blocks(domain, joints, options)
     parallel = slice_blocks(domain, joints, options, workers=2)
-    assert len(sequential.final_blocks()) > 2 * BLOCKS_PER_WORKER  # the parallel path really ran
+    assert len(sequential.final_blocks()) > 2 * lineages.BLOCKS_PER_WORKER  # the parallel path really ran
     assert fingerprint(parallel) == fingerprint(sequential)
 
 
@@ -50,8 +50,32 @@ def test_parallel_run_that_reaches_max_blocks_stops_where_a_sequential_one_does(
     sequential = slice_blocks(domain, joints, options)
     parallel = slice_blocks(domain, joints, options, workers=2)
     assert sequential.stopped and len(sequential.final_blocks()) == 60
-    shared_out = next(k for k in range(99) if len(sequential.alive_after(k)) >= 2 * BLOCKS_PER_WORKER)
+    share = 2 * lineages.BLOCKS_PER_WORKER
+    shared_out = next(k for k in range(99) if len(sequential.alive_after(k)) >= share)
     assert shared_out < sequential.joint_steps  # the limit is reached after the groups were shared out
+    assert fingerprint(parallel) == fingerprint(sequential)
+
+
+def test_groups_reaching_max_blocks_leave_only_the_last_step_to_slice_sequentially(monkeypatch):
+    """Each group slices on until the whole has reached the limit by its step count (the shared
+    tally), so the merge keeps every step before the one at which a sequential run stops, and
+    only that step is sliced again in one process."""
+    rng = np.random.default_rng(7)
+    joints = [
+        joint_3d(dip, direction, rng.uniform(0.0, 10.0, 3), index=i)
+        for i, (dip, direction) in enumerate([(10, 120), (80, 110), (85, 10)] * 14)
+    ]
+    domain = box_faces(np.zeros(3), np.full(3, 10.0))
+    options = SliceSettings(mode="persistent", max_blocks=1500)
+    sequential = slice_blocks(domain, joints, options)
+    tails = []
+    real = lineages.slice_sequentially
+    monkeypatch.setattr(
+        lineages, "slice_sequentially", lambda slicer, *args: tails.append(args[1:]) or real(slicer, *args)
+    )
+    parallel = slice_blocks(domain, joints, options, workers=2)
+    assert sequential.stopped and len(sequential.final_blocks()) == 1500
+    assert tails == [(sequential.joint_steps, len(joints))]
     assert fingerprint(parallel) == fingerprint(sequential)
 
 

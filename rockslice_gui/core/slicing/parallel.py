@@ -62,8 +62,10 @@ def _processes() -> multiprocessing.context.BaseContext:
     return multiprocessing.get_context("spawn")
 
 
-BLOCKS_PER_WORKER = 16
-"""Slice sequentially until there are this many blocks per worker, then share them out."""
+BLOCKS_PER_WORKER = 1024
+"""Slice sequentially until there are this many blocks per worker, then share them out: enough
+for each group's share of every region to even out their work (``_balanced``); at 2,048 blocks
+Table 3 persistent has done under 1 % of its work to 100,000."""
 MEASURE_SHARES = 4
 """Groups per worker for measuring the final blocks of a run that reached ``max_blocks``."""
 LEAD = 3
@@ -353,23 +355,31 @@ def _slice_on(
 
 
 def _balanced(store: BlockStore, alive: np.ndarray, workers: int) -> list[np.ndarray]:
-    """Share the blocks out in slabs of about the same volume of rock.
+    """Deal the blocks out so that each group has about the same volume of rock, from all over
+    the domain.
 
     In a rock mass of even joint density a block's descendants are about proportional to its
-    volume, which its bounding box (Eq. 17) measures well enough. The blocks are ordered along
-    the axis their centres spread furthest on and cut into ``workers`` runs of equal volume, so
-    that a small joint mostly reaches one group's blocks and the others skip the step. Without
-    measured extents the blocks are dealt in turn. Each group keeps id order.
+    volume, which its bounding box (Eq. 17) measures well enough; but what makes some lineages
+    far costlier than others (denser patches, layers of slivers that need exact certification)
+    is local. So the blocks are taken in order along the axis their centres spread furthest on,
+    each to the group with the least volume so far: every region is shared by all the groups
+    and their work evens out (Table 3 persistent, 2,048 blocks dealt so: 3.5 and 3.8 s of CPU
+    for the two groups; cut into two slabs of equal volume: 2.9 and 5.2 s). Without measured
+    extents the blocks are dealt in turn. Each group keeps id order.
     """
     if np.any(store.status[alive] == UNKNOWN):
         return [alive[w::workers] for w in range(workers)]
     lower, upper = store.lower[alive], store.upper[alive]
     centres = (lower + upper) / 2.0
     axis = int(np.argmax(centres.max(axis=0) - centres.min(axis=0)))
-    order = np.argsort(centres[:, axis], kind="stable")
-    volumes = np.cumsum(np.prod(upper - lower, axis=1)[order])
-    cuts = np.searchsorted(volumes, volumes[-1] * np.arange(1, workers) / workers)
-    return [np.sort(alive[part]) for part in np.split(order, cuts)]
+    volumes = np.prod(upper - lower, axis=1)
+    shares: list[list[int]] = [[] for _ in range(workers)]
+    totals = np.zeros(workers)
+    for k in np.argsort(centres[:, axis], kind="stable"):
+        least = int(np.argmin(totals))
+        shares[least].append(int(alive[k]))
+        totals[least] += volumes[k]
+    return [np.sort(np.array(share, dtype=np.int64)) for share in shares]
 
 
 def _measure_on(slicer: Slicer, workers: int, run: Callable[[Callable, Iterable], Iterable]) -> int:
