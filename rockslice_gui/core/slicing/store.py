@@ -252,13 +252,7 @@ class BlockStore:
             theirs = flat_ranges(other.face_start[others], other.face_count[others])
             self.codes[mine] = other.codes[theirs]
             self.redundant_faces[mine] = other.redundant_faces[theirs]
-            self.failed.update(
-                {
-                    int(b): other.failed[int(o)]
-                    for o, b in zip(others, ids, strict=True)
-                    if int(o) in other.failed
-                }
-            )
+            self.failed.update(_failed_of(other, others, ids))
         self.size += count
         self.code_size += int(counts.sum())
 
@@ -271,10 +265,9 @@ class BlockStore:
         self.redundant_faces[mine] = other.redundant_faces[
             flat_ranges(other.face_start[others], other.face_count[others])
         ]
-        for block, source in zip(ids, others, strict=True):
-            self.failed.pop(int(block), None)
-            if int(source) in other.failed:
-                self.failed[int(block)] = other.failed[int(source)]
+        for block in np.intersect1d(ids, list(self.failed)):
+            del self.failed[int(block)]
+        self.failed.update(_failed_of(other, others, ids))
 
     def compact(self) -> BlockStore:
         """This store with its columns cut to its blocks (no room to grow): for shipping."""
@@ -310,6 +303,17 @@ class BlockStore:
         """The first ``count`` blocks (all by default) as an independent store, ids kept."""
         count = self.size if count is None else count
         return self.subset(np.arange(count))
+
+
+def _failed_of(other: BlockStore, others: np.ndarray, ids: np.ndarray) -> dict[int, str]:
+    """``other.failed`` of its blocks ``others``, keyed by the ids ``ids`` they take: a walk over
+    the few failed blocks, not over 100,000 ids."""
+    failed = np.array(sorted(other.failed), dtype=np.int64)
+    order = np.argsort(others, kind="stable")
+    at = np.searchsorted(others, failed, sorter=order)
+    found = at < len(others)
+    found[found] = others[order[at[found]]] == failed[found]
+    return {int(ids[order[k]]): other.failed[int(b)] for k, b in zip(at[found], failed[found], strict=True)}
 
 
 class BlockList(Sequence[Block]):
