@@ -70,6 +70,8 @@ def _row(name: str, argv: list[str], repeats: int, written: Path | None = None) 
     peak = max(r[1] for r in runs)
     line = runs[-1][2].splitlines()[0] if runs[-1][2] else ""
     sliced = line.split(" LP solves, ")[1].split(" s")[0] + " s" if " LP solves, " in line else "–"
+    if "one process, not" in line:  # --workers N not followed (too few joints or idle cores)
+        sliced += " in one process"
     size = f", {written.stat().st_size / 1e6:,.1f} MB file" if written is not None else ""
     return name, f"{seconds:6.2f} s wall (slicing {sliced}), {peak:,.0f} MB peak{size}", seconds
 
@@ -122,6 +124,14 @@ def cli_rows(folder: Path, repeats: int, large: bool) -> list[tuple[str, str, fl
                 )
             )
             rows.append(_row(f"  stats of its {out.suffix}", ["stats", str(out)], repeats))
+        for workers in ("1", "2"):
+            rows.append(
+                _row(
+                    f"table3 to 100,000, --workers {workers}",
+                    ["slice", str(table3), "--quiet", "--workers", workers],
+                    repeats,
+                )
+            )
     return rows
 
 

@@ -272,7 +272,7 @@ def _run_slice(args: argparse.Namespace) -> int:
     from .core.files.project import load_project, run_project, with_settings
     from .core.slicing.block_shapes import final_polytopes
     from .core.slicing.dask_scheduler import SchedulerUnreachable
-    from .core.slicing.parallel import choose_workers
+    from .core.slicing.parallel import choose_workers, workers_note
     from .core.slicing.progress import UNWATCHED, SliceMonitor
 
     overrides = _slice_overrides(args)
@@ -302,7 +302,8 @@ def _run_slice(args: argparse.Namespace) -> int:
         from .viz.vtk_export import write_result_vtk  # pyvista is only needed here
 
         _write(vtk, write_result_vtk, project, result, batch)
-    print(summary_line(project.source, result) + (f"; {fallback}" if fallback else ""))
+    note = None if args.scheduler else workers_note(args.workers, fallback, result.processes)
+    print(summary_line(project.source, result) + (f"; {note}" if note else ""))
     for warning in (*result.warnings, *unshaped):
         if warning != result.stopped:  # already on the summary line
             print(f"{PROGRAM}: warning: {warning}", file=sys.stderr)

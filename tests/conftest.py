@@ -31,9 +31,11 @@ def _private_data_folder(monkeypatch, tmp_path_factory) -> None:
 
 @pytest.fixture(autouse=True)
 def _small_parallel_shares(monkeypatch) -> None:
-    """Parallel runs share lineages out from 16 blocks a worker, not ``BLOCKS_PER_WORKER``'s
-    1,024: the tests' small samples then really slice in several processes."""
+    """Parallel runs share lineages out from 16 blocks a worker (not ``BLOCKS_PER_WORKER``'s
+    1,024) however late in the run (not only in its first half, ``SHARE_BY``): the tests' small
+    samples then really slice in several processes."""
     monkeypatch.setattr("rockslice_gui.core.slicing.parallel.BLOCKS_PER_WORKER", 16)
+    monkeypatch.setattr("rockslice_gui.core.slicing.parallel.SHARE_BY", 1.0)
 
 
 @pytest.fixture(autouse=True)

@@ -5,13 +5,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from rockslice_gui.core.files.project import load_project, run_project
 from rockslice_gui.core.geometry.block import box_faces
 from rockslice_gui.core.geometry.joint import FaceKind, joint_2d, joint_3d
 from rockslice_gui.core.slicing import parallel as lineages
 from rockslice_gui.core.slicing.settings import SliceSettings
 from rockslice_gui.core.slicing.slicer import slice_blocks
 
-from helpers import fingerprint
+from helpers import SAMPLES, fingerprint
 
 
 def _grid_and_fractures(seed):
@@ -79,6 +80,17 @@ def test_groups_reaching_max_blocks_leave_only_the_last_step_to_slice_sequential
     assert fingerprint(parallel) == fingerprint(sequential)
 
 
+def test_blocks_are_not_shared_out_in_the_second_half_of_a_run(monkeypatch):
+    """Hudson has 32 blocks only at step 31 of 56: the rest would not pay for two processes, so
+    none is started and the run is the sequential one."""
+    monkeypatch.setattr(lineages, "SHARE_BY", 0.5)
+    monkeypatch.setattr(lineages, "process_pool", None)  # starting a pool would raise
+    project = load_project(SAMPLES / "hudson-limestone-3d.rockslice.json")
+    sequential = run_project(project)
+    assert len(sequential.alive_after(28)) < 2 * lineages.BLOCKS_PER_WORKER <= len(sequential.final_blocks())
+    assert fingerprint(run_project(project, workers=2)) == fingerprint(sequential)
+
+
 @settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 10_000), workers=st.sampled_from([2, 3]))
 def test_result_does_not_depend_on_the_number_of_workers(seed, workers):
@@ -119,3 +131,34 @@ def test_workers_started_from_a_thread_are_spawned_and_agree():
     thread.join()
     assert found["method"] == "spawn"
     assert fingerprint(found["result"]) == fingerprint(sequential)
+
+
+@pytest.mark.parametrize(
+    ("requested", "joints", "load", "processes", "note"),
+    [
+        (None, 1036, 0.0, 2, "2 processes (--workers auto)"),
+        (None, 1036, 1.6, 1, "one process (--workers auto): 1 of 2 cores idle"),
+        (None, 56, 0.0, 1, None),  # a small project: auto says nothing
+        (2, 56, 0.0, 1, "one process, not 2: 56 joints are too few for parallel slicing to pay (from 1000)"),
+        (2, 1036, 0.0, 2, None),
+    ],
+)
+def test_the_summary_line_says_what_workers_auto_or_n_chose(
+    monkeypatch, requested, joints, load, processes, note
+):
+    monkeypatch.setattr("os.cpu_count", lambda: 2)
+    monkeypatch.setattr("os.getloadavg", lambda: (load, load, load))
+    chosen, reason = lineages.choose_workers(requested, joints)
+    assert chosen == processes
+    assert lineages.workers_note(requested, reason, chosen) == note
+
+
+def test_a_run_that_never_shared_out_says_so(monkeypatch):
+    """Two processes chosen, but the run had its blocks to share out only in its second half."""
+    monkeypatch.setattr(lineages, "BLOCKS_PER_WORKER", 1024)
+    monkeypatch.setattr(lineages, "SHARE_BY", 0.5)
+    late = lineages.workers_note(None, None, 1)
+    assert late == (
+        "one process (--workers auto): the run had 1,024 blocks a worker only past 50% of its steps"
+    )
+    assert lineages.workers_note(2, None, 1) == "one process, not 2: " + late.split(": ", 1)[1]

@@ -45,7 +45,14 @@ from .steplog import Cuts, JointStep, LPSolves, Refusal
 from .store import UNKNOWN, BlockStore
 from .subdivision import Slicer, slice_sequentially
 
-__all__ = ["BLOCKS_PER_WORKER", "PARALLEL_FROM_JOINTS", "choose_workers", "process_pool", "slice_in_parallel"]
+__all__ = [
+    "BLOCKS_PER_WORKER",
+    "PARALLEL_FROM_JOINTS",
+    "choose_workers",
+    "process_pool",
+    "slice_in_parallel",
+    "workers_note",
+]
 
 _GUI_TOOLKITS = ("PySide6", "PyQt6", "PyQt5")
 
@@ -68,6 +75,8 @@ for each group's share of every region to even out their work (``_balanced``); a
 Table 3 persistent has done under 1 % of its work to 100,000."""
 MEASURE_SHARES = 4
 """Groups per worker for measuring the final blocks of a run that reached ``max_blocks``."""
+SHARE_BY = 0.5
+"""The part of the run's steps after which the blocks are no longer shared out."""
 LEAD = 3
 """How many steps a group may run ahead of the slowest (``_Tally.wait_for_others``)."""
 
@@ -81,20 +90,36 @@ one; Table 3 persistent to 100,000 blocks, 147 of its 1036 joints, 18.5 s agains
 def choose_workers(requested: int | None, joints: int) -> tuple[int, str | None]:
     """How many processes to slice ``joints`` joints in: ``requested`` (``None`` for auto), or one
     where more would not pay — too few joints (``PARALLEL_FROM_JOINTS``), or fewer idle cores than
-    workers (the load average says how many are busy). Returns the count and, when a request was
-    not followed, why (for the summary line). The blocks are the same whatever is chosen."""
+    workers (the load average says how many are busy). Returns the count and, when one process
+    is chosen for a reason, why (for ``workers_note``). The blocks are the same whatever is chosen."""
     cores = os.cpu_count() or 1
     idle = max(1, int(cores - os.getloadavg()[0] + 0.5)) if hasattr(os, "getloadavg") else cores
-    wanted = min(cores, idle) if requested is None else requested
+    wanted = cores if requested is None else requested
     if wanted <= 1:
         return 1, None
     if joints < PARALLEL_FROM_JOINTS:
-        reason = f"{joints} joints are too few for parallel slicing to pay (from {PARALLEL_FROM_JOINTS})"
-    elif idle < wanted:
-        reason = f"{idle} of {cores} cores idle"
-    else:
-        return wanted, None
-    return 1, None if requested is None else f"one process, not {requested}: {reason}"
+        return 1, f"{joints} joints are too few for parallel slicing to pay (from {PARALLEL_FROM_JOINTS})"
+    if idle < wanted:
+        if requested is None and idle > 1:
+            return idle, None
+        return 1, f"{idle} of {cores} cores idle"
+    return wanted, None
+
+
+def workers_note(requested: int | None, reason: str | None, processes: int) -> str | None:
+    """What the summary line adds about ``--workers`` (``requested``, ``None`` for auto), given
+    ``choose_workers``' reason and the ``processes`` the run used: nothing for auto on a project
+    too small to share out, else the choice and why."""
+    late = f"the run had {BLOCKS_PER_WORKER:,} blocks a worker only past {SHARE_BY:.0%} of its steps"
+    if requested is None:
+        if reason is not None and reason.endswith(f"(from {PARALLEL_FROM_JOINTS})"):
+            return None
+        if processes > 1:
+            return f"{processes} processes (--workers auto)"
+        return f"one process (--workers auto): {reason or late}"
+    if processes < requested:
+        return f"one process, not {requested}: {reason or late}"
+    return None
 
 
 @dataclass(frozen=True)
@@ -299,59 +324,60 @@ def slice_in_parallel(
     workers: int,
     final: bool,
     executor: Executor | None = None,
-) -> int:
+) -> tuple[int, int]:
     """Introduce steps ``first_step..last_step`` in ``workers`` groups, on ``executor`` or else on
-    a pool of spawned processes; measure the final blocks if ``final``. Returns the LPs spent
-    measuring the final blocks."""
+    a pool of forked or spawned processes (``_processes``); measure the final blocks if ``final``.
+    Returns the LPs spent measuring the final blocks and the number of processes that sliced.
+
+    The first steps are sliced here until there are ``BLOCKS_PER_WORKER`` blocks a worker; only
+    if by then no more than ``SHARE_BY`` of the steps are done are the blocks shared out (and the
+    processes started), since the rest of the run would not pay for them otherwise.
+    """
+    step = first_step
+    while step <= last_step and slicer.alive_count < workers * BLOCKS_PER_WORKER and not slicer.stopped:
+        slicer.introduce(joints[step - 1], step, len(joints))
+        step += 1
+    late = step - first_step > SHARE_BY * (last_step - first_step + 1)
+    if step > last_step or slicer.stopped or late:
+        if not slicer.stopped:
+            slice_sequentially(slicer, joints, step, last_step)
+        before = slicer.lp.solves
+        if final:
+            slicer.measure_final()
+        return slicer.lp.solves - before, 1
     if executor is None:
         context = _processes()
-        tally = _Tally.new(context, workers, max(1, last_step - first_step + 1))
+        tally = _Tally.new(context, workers, last_step - step + 1)
         with process_pool(workers, context, tally) as pool:
-            return _slice_on(slicer, joints, first_step, last_step, workers, final, pool.map)
-    return _slice_on(slicer, joints, first_step, last_step, workers, final, executor.map)
+            return _slice_on(slicer, joints, step, last_step, workers, final, pool.map), workers
+    return _slice_on(slicer, joints, step, last_step, workers, final, executor.map), workers
 
 
 def _slice_on(
     slicer: Slicer,
     joints: Sequence[Joint],
-    first_step: int,
+    step: int,
     last_step: int,
     workers: int,
     final: bool,
     run: Callable[[Callable, Iterable], Iterable],
 ) -> int:
-    step = first_step
-    while step <= last_step and slicer.alive_count < workers * BLOCKS_PER_WORKER and not slicer.stopped:
-        slicer.introduce(joints[step - 1], step, len(joints))
-        step += 1
-    if step <= last_step and not slicer.stopped:
-        shares = _balanced(slicer.store, slicer.alive, workers)
-        groups = [
-            _Group(
-                slicer.settings,
-                slicer.tol,
-                slicer.store.subset(ids),
-                joints[step - 1 : last_step],
-                step,
-                len(joints),
-                final,
-                index,
-                slicer.alive_count,
-            )
-            for index, ids in enumerate(shares)
-        ]
-        outputs = list(run(_slice_group, groups))
-        wanted = last_step - step + 1
-        kept = _merge(slicer, shares, outputs, slicer.alive_count, wanted)
-        if kept == wanted:
-            return sum(output.measure_lps for output in outputs)
-        slice_sequentially(slicer, joints, step + kept, last_step)
-        if final:
-            return _measure_on(slicer, workers, run)
-    before = slicer.lp.solves
-    if final:
-        slicer.measure_final()
-    return slicer.lp.solves - before
+    """Slice steps ``step..last_step`` in ``workers`` groups with ``run`` (an executor's ``map``),
+    merge them, finish sequentially what the groups could not and measure the final blocks."""
+    shares = _balanced(slicer.store, slicer.alive, workers)
+    ahead = joints[step - 1 : last_step]
+    groups = [
+        _Group(slicer.settings, slicer.tol, slicer.store.subset(ids), ahead, step, len(joints), final, index,
+               slicer.alive_count)
+        for index, ids in enumerate(shares)
+    ]  # fmt: skip
+    outputs = list(run(_slice_group, groups))
+    wanted = last_step - step + 1
+    kept = _merge(slicer, shares, outputs, slicer.alive_count, wanted)
+    if kept == wanted:
+        return sum(output.measure_lps for output in outputs)
+    slice_sequentially(slicer, joints, step + kept, last_step)
+    return _measure_on(slicer, workers, run) if final else 0
 
 
 def _balanced(store: BlockStore, alive: np.ndarray, workers: int) -> list[np.ndarray]:

@@ -36,6 +36,8 @@ class SliceResult:
     lp_solves: int
     seconds: float
     stopped: str | None = None
+    processes: int = 1
+    """How many processes sliced the lineages (``parallel``: more than one only where shared out)."""
 
     def __repr__(self) -> str:
         """Short: a run of 100,000 blocks must not print them all (in a failed test, say)."""

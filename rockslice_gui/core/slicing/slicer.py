@@ -42,9 +42,12 @@ def _complete(
 ) -> SliceResult:
     """Introduce the joints from ``first_step`` on, finish, and gather the result."""
     last = len(joints) if stop_after is None else min(stop_after, len(joints))
+    processes = 1
     if workers > 1 or executor is not None:
         final = stop_after is None
-        measured_lps = slice_in_parallel(slicer, joints, first_step, last, workers, final, executor)
+        measured_lps, processes = slice_in_parallel(
+            slicer, joints, first_step, last, workers, final, executor
+        )
     else:
         slice_sequentially(slicer, joints, first_step, last)
         before = slicer.lp.solves
@@ -71,6 +74,7 @@ def _complete(
         lp_solves=sum(step.lp_solves for step in slicer.steps) + outside_steps,
         seconds=time.perf_counter() - started,
         stopped=slicer.stopped,
+        processes=processes,
     )
 
 
