@@ -172,3 +172,17 @@ def crossings(result: SliceResult) -> list[tuple[int, int, int]]:
         and sets[earlier] is not None
         and sets[earlier] < sets[later]
     )
+
+
+def version_1(document: dict) -> dict:
+    """A version 2 blocks document as version 1 wrote it: each face of each block in full, its
+    plane's keys and its ``redundant`` verdict (docs/files.md)."""
+    planes = document["planes"]
+    blocks = []
+    for block in document["blocks"]:
+        flags = block["redundant"] or [None] * len(block["faces"])
+        faces = [planes[code] | {"redundant": flag} for code, flag in zip(block["faces"], flags, strict=True)]
+        rest = {key: value for key, value in block.items() if key not in ("faces", "redundant")}
+        blocks.append({"id": rest.pop("id"), "faces": faces, **rest})
+    head = {key: value for key, value in document.items() if key not in ("planes", "blocks")}
+    return head | {"version": 1, "blocks": blocks}

@@ -1,30 +1,31 @@
-"""Blocks files: what ``rockslice slice --out`` writes, format ``rockslice-blocks`` version 1.
+"""Blocks files: what ``rockslice slice --out`` writes, format ``rockslice-blocks`` version 2.
 
-The layout is DESIGN.md section 4::
+The layout is docs/files.md's (DESIGN.md section 4 lists the keys)::
 
-    {"format": "rockslice-blocks", "version": 1, "dimension": 3,
+    {"format": "rockslice-blocks", "version": 2, "dimension": 3,
      "domain": {"min": [0, 0, 0], "max": [10, 10, 10]},
      "summary": {"blocks": 18, "clusters": 0, "removed": 0, "lp_solves": 212, "seconds": 0.05,
                  "warnings": 0,                       # plus "stopped": "..." if max_blocks was hit
                  "mode": "non-persistent", "min_size": 0.0},
-     "blocks": [{"id": 7,
-                 "faces": [{"normal": [...], "d": 5.0, "kind": "joint", "joint": 2,
-                            "friction": 30.0, "cohesion": 0.0, "redundant": false}, ...],
+     "planes": [{"normal": [...], "d": 5.0, "kind": "joint", "joint": 2,
+                 "friction": 30.0, "cohesion": 0.0}, ...],
+     "blocks": [{"id": 7, "faces": [0, 3, 8, ...], "redundant": [true, false, false, ...],
                  "volume": 55.5, "centroid": [...], "chebyshev_centre": [...],
                  "inscribed_radius": 1.6, "bounding_radius": 4.1, "boundary": false,
                  "cluster": null}, ...]}
 
-Faces are ``normal . x <= d`` in global coordinates; ``joint`` is the index of the joint in the
-project's ``joints`` list, ``null`` for a domain face; ``redundant`` is ``null`` when redundancy
-was not checked. ``volume`` is the area in 2-D. Numbers are written at full precision.
-``domain`` (the project's box) and the summary's ``mode`` and ``min_size`` (the settings the
-blocks were made with) were added within version 1, so that ``rockslice stats`` can tell
-slivers and blocks below the minimum size; files without them still read.
+``planes`` is the run's face table (``BlockStore.table``: the domain's faces, then each joint's
+two sides, section 2.2) written once; a block's ``faces`` are rows of it, each the half-space
+``normal . x <= d`` in global coordinates, and ``redundant`` their Eq. 8 verdicts (``null`` when
+redundancy was not checked). Version 1 wrote every face of every block in full (about 4.5 KB a
+block); ``blocksreader`` reads both. ``joint`` is the index of the joint in the project's
+``joints`` list, ``null`` for a domain face. ``volume`` is the area in 2-D. Numbers are written at
+full precision.
 
-``write_blocks_file`` writes it without indentation and streamed, one block a line after a first
-line that holds everything but the blocks (``blocksreader`` reads it back the same way, at any
-size); a path ending in ``.npz`` gets the same content as columns of a numpy archive instead
-(``npz_columns``, docs/files.md).
+``write_blocks_file`` writes it without indentation and streamed, one plane and one block a line
+(``blocksreader`` reads it back the same way, at any size); a path ending in ``.npz`` gets the
+same content as columns of a numpy archive instead (``npz_columns``, the same face rows:
+``face_rows``).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from ..geometry.block import Block
+from ..geometry.block import Block, flat_ranges
 from ..geometry.joint import FaceKind
 from ..geometry.polytopes import Polytopes
 from ..geometry.vertices import BlockGeometry
@@ -52,6 +53,7 @@ __all__ = [
     "NPZ_SUFFIX",
     "VERSION",
     "blocks_document",
+    "face_rows",
     "final_geometries",
     "npz_columns",
     "write_blocks",
@@ -76,40 +78,6 @@ def final_geometries(
 def _floats(values: np.ndarray | None) -> list[float] | None:
     """A vector as JSON numbers; ``+ 0.0`` writes ``-0.0`` (from a normal such as ``-sin 0``) as ``0.0``."""
     return None if values is None else [float(v) + 0.0 for v in values]
-
-
-def _optional_float(value: float | None) -> float | None:
-    return None if value is None else float(value)
-
-
-def _faces(block: Block) -> list[dict[str, Any]]:
-    faces = block.faces
-    return [
-        {
-            "normal": _floats(faces.normals[i]),
-            "d": float(faces.offsets[i]) + 0.0,
-            "kind": FaceKind(int(faces.kinds[i])).label,
-            "joint": None if faces.joints[i] < 0 else int(faces.joints[i]),
-            "friction": float(faces.friction[i]),
-            "cohesion": float(faces.cohesion[i]),
-            "redundant": None if block.redundant is None else bool(block.redundant[i]),
-        }
-        for i in range(len(faces))
-    ]
-
-
-def _block(block: Block, geometry: BlockGeometry) -> dict[str, Any]:
-    return {
-        "id": block.id,
-        "faces": _faces(block),
-        "volume": float(geometry.volume),
-        "centroid": _floats(geometry.centroid),
-        "chebyshev_centre": _floats(block.chebyshev_centre),
-        "inscribed_radius": _optional_float(block.inscribed_radius),
-        "bounding_radius": _optional_float(block.sphere_radius),
-        "boundary": bool(block.boundary),
-        "cluster": None if block.cluster is None else int(block.cluster),
-    }
 
 
 def _summary(result: SliceResult, block_count: int) -> dict[str, Any]:
@@ -139,22 +107,14 @@ def _header(result: SliceResult, project: Project, block_count: int) -> dict[str
     }
 
 
-def blocks_document(
-    result: SliceResult,
-    project: Project,
-    geometries: list[tuple[Block, BlockGeometry]] | None = None,
-) -> dict[str, Any]:
-    """The blocks file of a slicing run as one document; pass ``geometries`` (``final_geometries``)
-    if already made. ``write_blocks_file`` writes the same without building it."""
-    if geometries is None:
-        geometries = final_geometries(result)
-    document = _header(result, project, len(geometries))
-    document["blocks"] = [_block(block, geometry) for block, geometry in geometries]
-    return document
+def blocks_document(result: SliceResult, project: Project) -> dict[str, Any]:
+    """The blocks file of a slicing run as one document: what ``write_blocks_file`` streams, read
+    back (so the two cannot differ)."""
+    return json.loads("".join(_document_text(result, project, final_polytopes(result))))
 
 
 def write_blocks(path: str | os.PathLike[str], document: dict[str, Any]) -> None:
-    """Write a blocks document atomically (indented: the window's small exports)."""
+    """Write a blocks document atomically, indented."""
     write_json_atomic(path, document)
 
 
@@ -162,18 +122,35 @@ def write_blocks_file(
     path: str | os.PathLike[str], result: SliceResult, project: Project, batch: tuple[np.ndarray, Polytopes]
 ) -> None:
     """Write the run's final blocks (``batch``: ``final_polytopes``) atomically: columns of a
-    numpy archive if ``path`` ends in ``.npz``, else the JSON document streamed, one block a line."""
-    ids, polytopes = batch
+    numpy archive if ``path`` ends in ``.npz``, else the JSON document streamed, one plane and
+    one block a line."""
     if str(path).lower().endswith(NPZ_SUFFIX):
         with atomic_path(path, suffix=NPZ_SUFFIX) as temporary:
-            np.savez(temporary, **npz_columns(result, project, ids, polytopes))
+            np.savez(temporary, **npz_columns(result, project, *batch))
         return
-    header = json.dumps(_header(result, project, len(ids)), separators=_COMPACT, ensure_ascii=False)
     with atomic_text_file(path) as stream:
-        stream.write(header[:-1] + ',"blocks":[')
-        for count, line in enumerate(_block_lines(result, ids, polytopes)):
-            stream.write(("\n" if count == 0 else ",\n") + line)
-        stream.write("\n]}\n")
+        for piece in _document_text(result, project, batch):
+            stream.write(piece)
+
+
+def _document_text(
+    result: SliceResult, project: Project, batch: tuple[np.ndarray, Polytopes]
+) -> Iterator[str]:
+    """The streamed JSON document in pieces: the header line ending ``"planes":[``, one plane a
+    line, the line ``],"blocks":[``, one block a line, the last line ``]}``."""
+    ids, polytopes = batch
+    header = json.dumps(_header(result, project, len(ids)), separators=_COMPACT, ensure_ascii=False)
+    yield header[:-1] + ',"planes":['
+    yield from _lines(_plane_lines(result))
+    yield '\n],"blocks":['
+    yield from _lines(_block_lines(result, ids, polytopes))
+    yield "\n]}\n"
+
+
+def _lines(lines: Iterator[str]) -> Iterator[str]:
+    """Each line after a line break, a comma ending every one but the last."""
+    for count, line in enumerate(lines):
+        yield ("\n" if count == 0 else ",\n") + line
 
 
 def _numbers(values: np.ndarray) -> str:
@@ -185,44 +162,64 @@ def _optional(value: float) -> str:
     return "null" if np.isnan(value) else repr(float(value))
 
 
-def _face_prefixes(result: SliceResult) -> list[str]:
-    """Each face code's JSON object up to its ``redundant`` value (a face is its code's row)."""
+def _plane_lines(result: SliceResult) -> Iterator[str]:
+    """Each row of the run's face table (``BlockStore.table``) as a JSON object: ``normal . x <= d``
+    with the face's kind, joint, friction and cohesion (section 2.2)."""
     normals, offsets, kinds, joints, friction, cohesion = result.blocks.store.table
-    prefixes = []
     for code in range(len(offsets)):
-        face = {
+        plane = {
             "normal": _floats(normals[code]),
             "d": float(offsets[code]) + 0.0,
             "kind": FaceKind(int(kinds[code])).label,
             "joint": None if joints[code] < 0 else int(joints[code]),
             "friction": float(friction[code]),
             "cohesion": float(cohesion[code]),
-            "redundant": None,
         }
-        prefixes.append(json.dumps(face, separators=_COMPACT).removesuffix("null}"))
-    return prefixes
+        yield json.dumps(plane, separators=_COMPACT)
+
+
+def face_rows(result: SliceResult, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The faces of blocks ``ids`` as the files hold them: each block's first row and count, then
+    one row per face, its code (its row of ``BlockStore.table``) and its redundancy (Eq. 8) as 1,
+    0, or -1 when the block's was not checked."""
+    store = result.blocks.store
+    counts = store.face_count[ids].astype(np.int64)
+    rows = flat_ranges(store.face_start[ids], counts)
+    redundant = np.where(
+        np.repeat(store.has_redundant[ids], counts), store.redundant_faces[rows].astype(np.int8), np.int8(-1)
+    )
+    return (
+        (np.cumsum(counts) - counts).astype(np.int64),
+        counts,
+        store.codes[rows].astype(np.int32),
+        redundant,
+    )
+
+
+_FLAGS = {-1: "null", 0: "false", 1: "true"}
 
 
 def _block_lines(result: SliceResult, ids: np.ndarray, polytopes: Polytopes) -> Iterator[str]:
-    """Each final block as one line of JSON, the keys in ``_block``'s order."""
+    """Each final block as one line of JSON: its faces as codes into the planes, their
+    redundancy, its measures."""
     store = result.blocks.store
-    prefixes = _face_prefixes(result)
-    radius = store.radius[ids]
-    sphere = _sphere_radii(result, ids)
+    starts, counts, codes, redundant = face_rows(result, ids)
+    codes, redundant = codes.tolist(), redundant.tolist()
+    radius = store.radius[ids].tolist()
+    sphere = _sphere_radii(result, ids).tolist()
+    measured = (store.status[ids] != UNKNOWN).tolist()
+    volume = polytopes.volume.tolist()
     for k, block in enumerate(ids.tolist()):
-        start, count = int(store.face_start[block]), int(store.face_count[block])
-        codes = store.codes[start : start + count].tolist()
-        if store.has_redundant[block]:
-            flags = [
-                "true}" if r else "false}" for r in store.redundant_faces[start : start + count].tolist()
-            ]
+        start, end = int(starts[k]), int(starts[k] + counts[k])
+        faces = ",".join(map(str, codes[start:end]))
+        if end > start and redundant[start] >= 0:
+            flags = "[" + ",".join([_FLAGS[r] for r in redundant[start:end]]) + "]"
         else:
-            flags = ["null}"] * count
+            flags = "null"
         cluster = int(store.cluster[block])
-        faces = ",".join(prefixes[c] + f for c, f in zip(codes, flags, strict=True))
-        centre = _numbers(store.centre[block]) if store.status[block] != UNKNOWN else "null"
+        centre = _numbers(store.centre[block]) if measured[k] else "null"
         yield (
-            f'{{"id":{block},"faces":[{faces}],"volume":{float(polytopes.volume[k])!r},'
+            f'{{"id":{block},"faces":[{faces}],"redundant":{flags},"volume":{volume[k]!r},'
             f'"centroid":{_numbers(polytopes.centroid[k])},"chebyshev_centre":{centre},'
             f'"inscribed_radius":{_optional(radius[k])},"bounding_radius":{_optional(sphere[k])},'
             f'"boundary":{"true" if store.boundary[block] else "false"},'
@@ -255,12 +252,7 @@ def npz_columns(
     ``redundant`` 1 / 0 / -1 for ``null``) and one per face code (``normal``, ``d``, ``kind``, ``joint``
     with -1 for ``null``, ``friction``, ``cohesion``)."""
     store = result.blocks.store
-    counts = store.face_count[ids].astype(np.int64)
-    starts = store.face_start[ids]
-    rows = np.repeat(starts - (np.cumsum(counts) - counts), counts) + np.arange(counts.sum())
-    redundant = np.where(
-        np.repeat(store.has_redundant[ids], counts), store.redundant_faces[rows].astype(np.int8), np.int8(-1)
-    )
+    starts, counts, codes, redundant = face_rows(result, ids)
     normals, offsets, kinds, joints, friction, cohesion = store.table
     header = json.dumps(_header(result, project, len(ids)), separators=_COMPACT, ensure_ascii=False)
     return {
@@ -273,9 +265,9 @@ def npz_columns(
         "bounding_radius": _sphere_radii(result, ids),
         "boundary": store.boundary[ids],
         "cluster": store.cluster[ids].astype(np.int32),
-        "face_start": (np.cumsum(counts) - counts).astype(np.int64),
+        "face_start": starts,
         "face_count": counts.astype(np.int32),
-        "face_code": store.codes[rows].astype(np.int32),
+        "face_code": codes,
         "redundant": redundant,
         "normal": normals + 0.0,
         "d": offsets + 0.0,

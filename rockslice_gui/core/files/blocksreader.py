@@ -3,14 +3,17 @@
 A blocks file is read in one of three ways, told apart by its first bytes:
 
 * a numpy archive (``.npz``, a zip: ``PK``): its columns, loaded one at a time, no pickles;
-* the streamed JSON ``write_blocks_file`` writes (a first line ending ``"blocks":[``, then one
-  block a line): the first line, then a line at a time, so memory does not grow with the file;
+* the streamed JSON ``write_blocks_file`` writes (version 2: a first line ending ``"planes":[``,
+  one plane a line, a line ``],"blocks":[``, one block a line; version 1: a first line ending
+  ``"blocks":[``, then one block a line): a line at a time, so memory grows with the planes
+  (a few per joint) but not with the blocks;
 * any other JSON (an indented file, as earlier versions and the window's export wrote it): as
   one document through ``jsonfile.read_json`` and its limits (``MAX_BLOCKS_BYTES``).
 
-``read_blocks`` gives the header as a document (everything but ``blocks``) and an iterator of
-the blocks, each a ``Field`` named ``blocks[i]`` for messages; the numpy form gives each block
-as the same dictionary the JSON holds, less its faces (no reader of this module needs them).
+``read_blocks`` gives the header as a document (everything but ``blocks``: version 2's
+``planes`` among it) and an iterator of the blocks, each a ``Field`` named ``blocks[i]`` for
+messages; the numpy form gives each block as the same dictionary the JSON holds, less its faces
+(``rockslice stats`` does not need them; ``npz_archive`` opens the whole archive).
 """
 
 from __future__ import annotations
@@ -20,26 +23,32 @@ import json
 import os
 import stat
 import zipfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
 
 from ..validation.errors import MISSING, InputError
-from ..validation.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_CEILING, MAX_BLOCKS_VALUES
+from ..validation.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_CEILING, MAX_BLOCKS_VALUES, MAX_JOINTS_CEILING
 from ..validation.validate import Field
 from .jsonfile import read_json
 
-__all__ = ["FORMAT", "VERSION", "read_blocks"]
+__all__ = ["FORMAT", "OLDEST_VERSION", "VERSION", "npz_archive", "read_blocks"]
 
 FORMAT = "rockslice-blocks"
-VERSION = 1
+VERSION = 2
+OLDEST_VERSION = 1
+"""Version 1 wrote each face of each block in full; version 2 writes the planes once (``blocksfile``)."""
 
 _STREAMED = b',"blocks":['
+_PLANES = b',"planes":['
+_PLANES_END = b'],"blocks":['
 _HEADER_LIMIT = 1_000_000
 """The longest first line of a streamed file read (it holds the header: a few hundred bytes)."""
 _LINE_LIMIT = 64_000_000
 """The longest line of a streamed file read (a block of 10,000 faces takes about 2 MB)."""
+_MAX_PLANES = 2 * MAX_JOINTS_CEILING + 6
+"""The most planes a run makes: the domain's faces and each joint's two sides."""
 _NPZ_COLUMNS = ("id", "volume", "inscribed_radius", "bounding_radius", "boundary", "cluster")
 
 
@@ -54,7 +63,9 @@ def read_blocks(path: str | os.PathLike[str]) -> tuple[dict[str, Any], Iterator[
     if first.startswith(b"PK"):
         return _read_npz(path, source)
     if first.rstrip(b"\r\n").endswith(_STREAMED):
-        return _header(first, source), _streamed_blocks(path, source)
+        return _header(first, _STREAMED, source), _streamed_blocks(path, source)
+    if first.rstrip(b"\r\n").endswith(_PLANES):
+        return _planes_and_blocks(path, first, source)
     document = read_json(path, max_bytes=MAX_BLOCKS_BYTES, max_values=MAX_BLOCKS_VALUES, what="a blocks file")
     if not isinstance(document, dict):
         return document, iter(())  # the header's check names what is wrong
@@ -67,9 +78,9 @@ def _document_blocks(document: dict[str, Any], source: str) -> Iterator[Field]:
     yield from Field(source, "", document).child("blocks").items()
 
 
-def _header(first: bytes, source: str) -> dict[str, Any]:
+def _header(first: bytes, ending: bytes, source: str) -> dict[str, Any]:
     try:
-        header = json.loads(first.rstrip(b"\r\n")[: -len(_STREAMED)] + b"}")
+        header = json.loads(first.rstrip(b"\r\n")[: -len(ending)] + b"}")
     except (ValueError, RecursionError) as error:
         raise InputError(source, "", MISSING, f"line 1 is not JSON: {error}") from None
     if not isinstance(header, dict):
@@ -77,11 +88,53 @@ def _header(first: bytes, source: str) -> dict[str, Any]:
     return header
 
 
-def _streamed_blocks(path: str | os.PathLike[str], source: str) -> Iterator[Field]:
+def _line_field(text: bytes, source: str, path: str, number: int) -> Any:
+    """One line's JSON value (less the comma that ends it); ``path`` names it in a message."""
+    try:
+        return json.loads(text.removesuffix(b","))
+    except (ValueError, RecursionError) as error:
+        raise InputError(source, path, MISSING, f"line {number} is not JSON: {error}") from None
+
+
+def _planes_and_blocks(
+    path: str | os.PathLike[str], first: bytes, source: str
+) -> tuple[dict[str, Any], Iterator[Field]]:
+    """A streamed version 2 file: its header with its ``planes`` (read now), and its blocks."""
+    header = _header(first, _PLANES, source)
+    planes = header["planes"] = []
+    number = 1
     with open(path, "rb") as stream:
         stream.readline(_HEADER_LIMIT)
-        index = 0
         for number, line in enumerate(iter(lambda: stream.readline(_LINE_LIMIT), b""), start=2):
+            text = line.strip()
+            if text == _PLANES_END:
+                return header, _streamed_blocks(path, source, stream.tell(), number)
+            if not line.endswith(b"\n"):
+                raise InputError(
+                    source, f"planes[{len(planes)}]", MISSING, f"line {number} is cut short or too long"
+                )
+            if len(planes) >= _MAX_PLANES:
+                raise InputError(
+                    source, "planes", MISSING, f"has more than the {_MAX_PLANES:,} planes a run makes"
+                )
+            planes.append(_line_field(text, source, f"planes[{len(planes)}]", number))
+    raise InputError(source, "planes", MISSING, f"ends at line {number}, before the list of planes does")
+
+
+def _streamed_blocks(
+    path: str | os.PathLike[str], source: str, offset: int | None = None, lines_before: int = 1
+) -> Iterator[Field]:
+    """The blocks of a streamed file, a line at a time from byte ``offset`` (after the header
+    line if ``None``), ``lines_before`` lines into the file."""
+    with open(path, "rb") as stream:
+        if offset is None:
+            stream.readline(_HEADER_LIMIT)
+        else:
+            stream.seek(offset)
+        index = 0
+        for number, line in enumerate(
+            iter(lambda: stream.readline(_LINE_LIMIT), b""), start=lines_before + 1
+        ):
             text = line.strip()
             if text == b"]}":
                 return
@@ -93,26 +146,30 @@ def _streamed_blocks(path: str | os.PathLike[str], source: str) -> Iterator[Fiel
                 raise InputError(
                     source, "blocks", MISSING, f"has more than the {MAX_BLOCKS_CEILING:,} blocks a run makes"
                 )
-            try:
-                block = json.loads(text.removesuffix(b","))
-            except (ValueError, RecursionError) as error:
-                raise InputError(
-                    source, f"blocks[{index}]", MISSING, f"line {number} is not JSON: {error}"
-                ) from None
-            yield Field(source, f"blocks[{index}]", block)
+            yield Field(source, f"blocks[{index}]", _line_field(text, source, f"blocks[{index}]", number))
             index += 1
     raise InputError(source, "blocks", MISSING, "ends before the list of blocks does (no closing ]})")
 
 
-def _read_npz(path: str | os.PathLike[str], source: str) -> tuple[dict[str, Any], Iterator[Field]]:
+def npz_archive(
+    path: str | os.PathLike[str], names: Sequence[str]
+) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+    """The header of the blocks archive at ``path`` and its columns ``names``, loaded (no
+    pickles); a file that is not such an archive is refused in one line."""
+    source = str(path)
     try:
         archive = np.load(path, allow_pickle=False)
         header = json.loads(str(archive["header"]))
-        columns = {name: archive[name] for name in _NPZ_COLUMNS}
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as error:
+        columns = {name: archive[name] for name in names}
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as error:
         raise InputError(source, "", MISSING, f"is not a blocks archive (.npz): {error}") from None
     if not isinstance(header, dict):
         raise InputError(source, "header", MISSING, "is not a JSON object")
+    return header, columns
+
+
+def _read_npz(path: str | os.PathLike[str], source: str) -> tuple[dict[str, Any], Iterator[Field]]:
+    header, columns = npz_archive(path, _NPZ_COLUMNS)
     count = len(columns["id"])
     if any(len(column) != count for column in columns.values()):
         raise InputError(source, "", MISSING, "has columns of different lengths")

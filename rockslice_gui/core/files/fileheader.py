@@ -11,8 +11,9 @@ from ..validation.validate import Field
 __all__ = ["check_header"]
 
 
-def check_header(root: Field, file_format: str, version: int, what: str) -> None:
-    """Refuse a document that is not a JSON object of ``file_format`` at ``version``.
+def check_header(root: Field, file_format: str, version: int, what: str, oldest: int | None = None) -> int:
+    """Refuse a document that is not a JSON object of ``file_format`` at a version from ``oldest``
+    (``version`` if not given) to ``version``; the document's version.
 
     ``what`` names the kind of file in the message (``"a rockslice project file"``).
     """
@@ -25,5 +26,8 @@ def check_header(root: Field, file_format: str, version: int, what: str) -> None
     number = version_field.integer()
     if number > version:
         version_field.fail(f"is newer than this program understands ({version})")
-    if number < version:
-        version_field.fail(f"is not a valid version (this program reads version {version})")
+    first = version if oldest is None else oldest
+    if number < first:
+        versions = f"version {version}" if first == version else f"versions {first} to {version}"
+        version_field.fail(f"is not a valid version (this program reads {versions})")
+    return number

@@ -29,8 +29,8 @@ from ..slicing.result import SliceResult
 from ..slicing.settings import MODES
 from ..validation.validate import Field
 from .blocksreader import FORMAT as BLOCKS_FORMAT
+from .blocksreader import OLDEST_VERSION, read_blocks
 from .blocksreader import VERSION as BLOCKS_VERSION
-from .blocksreader import read_blocks
 from .fileheader import check_header
 
 if TYPE_CHECKING:
@@ -227,7 +227,7 @@ def _diagonal(field: Field, dimension: int) -> float | None:
 def _document_measures(document: Any, source: str) -> tuple[int, int, int, list[float], list[float], dict]:
     """The same from a blocks file's document, each field checked (errors name ``source``)."""
     root = Field(source, "", document)
-    check_header(root, BLOCKS_FORMAT, BLOCKS_VERSION, "a rockslice blocks file")
+    check_header(root, BLOCKS_FORMAT, BLOCKS_VERSION, "a rockslice blocks file", OLDEST_VERSION)
     return _stream_measures(document, root.child("blocks").items(), source)
 
 
@@ -236,7 +236,7 @@ def _stream_measures(
 ) -> tuple[int, int, int, list[float], list[float], dict]:
     """The same from a blocks file's header and its blocks, read one at a time (``blocksreader``)."""
     root = Field(source, "", header)
-    check_header(root, BLOCKS_FORMAT, BLOCKS_VERSION, "a rockslice blocks file")
+    check_header(root, BLOCKS_FORMAT, BLOCKS_VERSION, "a rockslice blocks file", OLDEST_VERSION)
     dimension = root.child("dimension").choice((2, 3))
     diagonal = _diagonal(root.child("domain"), dimension)
     summary = root.child("summary")
