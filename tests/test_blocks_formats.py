@@ -1,5 +1,5 @@
 """Every form of blocks file ``slice`` writes (streamed JSON, numpy columns) holds the run's blocks
-and reads back through ``rockslice stats``; the window's VTK and the CLI's are built from the
+and reads back through ``rockslice stats``, as files of version 1 still do; the window's VTK and the CLI's are built from the
 batch geometry and equal the block-by-block meshes."""
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from rockslice_gui.core.slicing.block_shapes import final_polytopes
 from rockslice_gui.viz.batchmeshes import polytope_faces, polytopes_grid
 from rockslice_gui.viz.meshes import blocks_grid, faces_polydata
 
-from helpers import SAMPLES
+from helpers import SAMPLES, version_1
 
 CASES = ["kim-2d", "hudson-limestone-3d"]
 
@@ -44,24 +44,21 @@ def npz_document(path: Path) -> dict:
     columns = np.load(path, allow_pickle=False)
     document = json.loads(str(columns["header"]))
     labels = {int(kind): kind.label for kind in FaceKind}
+    document["planes"] = [
+        {
+            "normal": columns["normal"][code].tolist(),
+            "d": float(columns["d"][code]),
+            "kind": labels[int(columns["kind"][code])],
+            "joint": None if columns["joint"][code] < 0 else int(columns["joint"][code]),
+            "friction": float(columns["friction"][code]),
+            "cohesion": float(columns["cohesion"][code]),
+        }
+        for code in range(len(columns["d"]))
+    ]
     blocks = []
     for k, block in enumerate(columns["id"].tolist()):
         start, count = int(columns["face_start"][k]), int(columns["face_count"][k])
-        faces = []
-        for row in range(start, start + count):
-            code, redundant = int(columns["face_code"][row]), int(columns["redundant"][row])
-            joint = int(columns["joint"][code])
-            faces.append(
-                {
-                    "normal": columns["normal"][code].tolist(),
-                    "d": float(columns["d"][code]),
-                    "kind": labels[int(columns["kind"][code])],
-                    "joint": None if joint < 0 else joint,
-                    "friction": float(columns["friction"][code]),
-                    "cohesion": float(columns["cohesion"][code]),
-                    "redundant": None if redundant < 0 else bool(redundant),
-                }
-            )
+        flags = columns["redundant"][start : start + count].tolist()
         radius, sphere, cluster = (
             float(columns["inscribed_radius"][k]),
             float(columns["bounding_radius"][k]),
@@ -70,7 +67,8 @@ def npz_document(path: Path) -> dict:
         blocks.append(
             {
                 "id": block,
-                "faces": faces,
+                "faces": columns["face_code"][start : start + count].tolist(),
+                "redundant": None if count and flags[0] < 0 else [bool(flag) for flag in flags],
                 "volume": float(columns["volume"][k]),
                 "centroid": columns["centroid"][k].tolist(),
                 "chebyshev_centre": columns["chebyshev_centre"][k].tolist(),
@@ -89,21 +87,24 @@ def test_each_form_holds_the_runs_document_and_stats_reads_it(tmp_path, capsys, 
     project, result = sliced(name)
     expected = without_seconds(blocks_document(result, project))
     statistics = format_statistics(block_statistics(result))
-    indented = tmp_path / "indented.json"
-    write_blocks(indented, blocks_document(result, project))  # the layout of earlier versions
+    indented, old = tmp_path / "indented.json", tmp_path / "version-1.json"
+    write_blocks(indented, blocks_document(result, project))
+    write_blocks(old, version_1(blocks_document(result, project)))  # as version 1 wrote it
     for form in ("blocks.json", "blocks.npz"):
         path = tmp_path / form
         assert main(["slice", str(SAMPLES / f"{name}.rockslice.json"), "--out", str(path)]) == 0
         capsys.readouterr()
         if form.endswith(".json"):
             text = path.read_text(encoding="utf-8")
-            assert text.count("\n") == len(expected["blocks"]) + 2  # header, a block a line, the end
+            lines = len(expected["planes"]) + len(expected["blocks"]) + 3  # and the header, "blocks", end
+            assert text.count("\n") == lines
             written = json.loads(text)
         else:
             written = npz_document(path)
         assert without_seconds(written) == expected
         assert stats_output(capsys, path) == f"{path}: {statistics}\n"
-    assert stats_output(capsys, indented) == f"{indented}: {statistics}\n"
+    for path in (indented, old):
+        assert stats_output(capsys, path) == f"{path}: {statistics}\n"
 
 
 def test_a_streamed_file_cut_short_is_refused_in_one_line(tmp_path, capsys):
@@ -111,12 +112,16 @@ def test_a_streamed_file_cut_short_is_refused_in_one_line(tmp_path, capsys):
     assert main(["slice", str(SAMPLES / "kim-2d.rockslice.json"), "--out", str(path)]) == 0
     capsys.readouterr()
     lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
-    path.write_text("".join(lines[:5]), encoding="utf-8")
+    blocks = lines.index('],"blocks":[\n') + 1  # the first block's line
+    path.write_text("".join(lines[:3]), encoding="utf-8")
+    assert main(["stats", str(path)]) == 2
+    assert capsys.readouterr().err == f"rockslice: {path}: planes: ends at line 3, before the list of planes does\n"
+    path.write_text("".join(lines[: blocks + 2]), encoding="utf-8")
     assert main(["stats", str(path)]) == 2
     assert capsys.readouterr().err == (
         f"rockslice: {path}: blocks: ends before the list of blocks does (no closing ]}})\n"
     )
-    lines[3] = lines[3].replace('"volume":', '"volume":-')
+    lines[blocks + 2] = lines[blocks + 2].replace('"volume":', '"volume":-')
     path.write_text("".join(lines), encoding="utf-8")
     assert main(["stats", str(path)]) == 2
     assert capsys.readouterr().err.startswith(f"rockslice: {path}: blocks[2].volume: ")

@@ -15,6 +15,8 @@ import pyvista as pv
 
 from rockslice_gui.cli import main
 
+from helpers import version_1
+
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
 SAMPLE_2D = SAMPLES / "classroom-2d.rockslice.json"
 SAMPLE_3D = SAMPLES / "classroom-3d.rockslice.json"
@@ -181,9 +183,11 @@ def test_out_writes_a_blocks_file_whose_volumes_fill_the_domain(tmp_path, capsys
     out_path = tmp_path / "blocks.json"
     status, out, _ = run(capsys, "slice", sample, "--out", out_path)
     assert status == 0
-    blocks_file = json.loads(out_path.read_text(encoding="utf-8"))
-    assert list(blocks_file) == ["format", "version", "dimension", "domain", "summary", "blocks"]
-    assert (blocks_file["format"], blocks_file["version"]) == ("rockslice-blocks", 1)
+    written = json.loads(out_path.read_text(encoding="utf-8"))
+    assert list(written) == ["format", "version", "dimension", "domain", "summary", "planes", "blocks"]
+    assert (written["format"], written["version"]) == ("rockslice-blocks", 2)
+    assert [list(block)[:3] for block in written["blocks"][:1]] == [["id", "faces", "redundant"]]
+    blocks_file = version_1(written)  # each face in full, to check
     summary, blocks = blocks_file["summary"], blocks_file["blocks"]
     assert list(summary) == [
         "blocks", "clusters", "removed", "lp_solves", "seconds", "warnings", "mode", "min_size",
@@ -231,7 +235,9 @@ def test_redundancy_off_writes_null_for_unknown_redundancy(tmp_path, capsys):
     project = sample_with(tmp_path, SAMPLE_2D, settings={"redundancy": "off"})
     out_path = tmp_path / "blocks.json"
     assert run(capsys, "slice", project, "--out", out_path)[0] == 0
-    faces = [face for block in json.loads(out_path.read_text())["blocks"] for face in block["faces"]]
+    blocks = json.loads(out_path.read_text())["blocks"]
+    assert {block["redundant"] for block in blocks} == {None}
+    faces = [face for block in version_1(json.loads(out_path.read_text()))["blocks"] for face in block["faces"]]
     assert {face["redundant"] for face in faces} == {None}
 
 
@@ -463,7 +469,7 @@ def test_stats_prints_the_block_statistics_of_a_blocks_file(tmp_path, capsys):
         ),
         (
             '{"format": "rockslice-blocks", "version": 3}',
-            "version: 3 is newer than this program understands (1)",
+            "version: 3 is newer than this program understands (2)",
         ),
         ('{"format": "rockslice-blocks", "version": 1, "dimension": 3}', "summary: is missing"),
     ],
@@ -505,7 +511,7 @@ def test_min_size_mode_says_how_many_blocks_construction_joints_left_below_it(tm
     note = "13 blocks below min_size 15, made by construction joints (their cuts are never refused)"
     assert status == 0 and out.endswith(f" s; {note}\n")
     assert run(capsys, "stats", blocks)[1].splitlines()[-1] == note
-    document = json.loads(blocks.read_text())
+    document = version_1(json.loads(blocks.read_text()))
     below = [b for b in document["blocks"] if 2 * b["inscribed_radius"] < 15]
     assert len(below) == 13 and all(any(f["kind"] == "construction" for f in b["faces"]) for b in below)
 

@@ -177,7 +177,7 @@ def good_document() -> dict:
         (lambda d: [d], "must contain a JSON object {...} at the top level"),
         (lambda d: {**d, "format": "rockslice-project"},
          'format: "rockslice-project" is not "rockslice-blocks" (this is not a rockslice blocks file)'),
-        (lambda d: {**d, "version": 2}, "version: 2 is newer than this program understands (1)"),
+        (lambda d: {**d, "version": 3}, "version: 3 is newer than this program understands (2)"),
         (lambda d: {k: v for k, v in d.items() if k != "blocks"}, "blocks: is missing"),
         (lambda d: {**d, "summary": []}, "summary: [] must be an object {...}"),
         (lambda d: {**d, "blocks": [{**d["blocks"][0], "volume": "big"}]},
