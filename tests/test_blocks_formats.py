@@ -1,6 +1,6 @@
 """Every form of blocks file ``slice`` writes (streamed JSON, numpy columns) holds the run's blocks
-and reads back through ``rockslice stats``, as files of version 1 still do; the window's VTK and the CLI's are built from the
-batch geometry and equal the block-by-block meshes."""
+and reads back through ``rockslice stats``, as files of version 1 still do; the window's VTK and
+the CLI's are built from the batch geometry and equal the block-by-block meshes."""
 
 from __future__ import annotations
 
@@ -115,7 +115,8 @@ def test_a_streamed_file_cut_short_is_refused_in_one_line(tmp_path, capsys):
     blocks = lines.index('],"blocks":[\n') + 1  # the first block's line
     path.write_text("".join(lines[:3]), encoding="utf-8")
     assert main(["stats", str(path)]) == 2
-    assert capsys.readouterr().err == f"rockslice: {path}: planes: ends at line 3, before the list of planes does\n"
+    refusal = f"rockslice: {path}: planes: ends at line 3, before the list of planes does\n"
+    assert capsys.readouterr().err == refusal
     path.write_text("".join(lines[: blocks + 2]), encoding="utf-8")
     assert main(["stats", str(path)]) == 2
     assert capsys.readouterr().err == (

@@ -235,9 +235,9 @@ def test_redundancy_off_writes_null_for_unknown_redundancy(tmp_path, capsys):
     project = sample_with(tmp_path, SAMPLE_2D, settings={"redundancy": "off"})
     out_path = tmp_path / "blocks.json"
     assert run(capsys, "slice", project, "--out", out_path)[0] == 0
-    blocks = json.loads(out_path.read_text())["blocks"]
-    assert {block["redundant"] for block in blocks} == {None}
-    faces = [face for block in version_1(json.loads(out_path.read_text()))["blocks"] for face in block["faces"]]
+    document = json.loads(out_path.read_text())
+    assert {block["redundant"] for block in document["blocks"]} == {None}
+    faces = [face for block in version_1(document)["blocks"] for face in block["faces"]]
     assert {face["redundant"] for face in faces} == {None}
 
 
