@@ -21,6 +21,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import stat
 import zipfile
 from collections.abc import Iterator, Sequence
@@ -33,13 +34,15 @@ from ..validation.limits import MAX_BLOCKS_BYTES, MAX_BLOCKS_CEILING, MAX_BLOCKS
 from ..validation.validate import Field
 from .jsonfile import read_json
 
-__all__ = ["FORMAT", "OLDEST_VERSION", "VERSION", "npz_archive", "read_blocks"]
+__all__ = ["FORMAT", "OLDEST_VERSION", "VERSION", "blocks_file_kind", "npz_archive", "read_blocks"]
 
 FORMAT = "rockslice-blocks"
 VERSION = 2
 OLDEST_VERSION = 1
 """Version 1 wrote each face of each block in full; version 2 writes the planes once (``blocksfile``)."""
 
+_SNIFF = 4096
+_FORMAT_KEY = re.compile(rb'"format"\s*:\s*"rockslice-blocks"')
 _STREAMED = b',"blocks":['
 _PLANES = b',"planes":['
 _PLANES_END = b'],"blocks":['
@@ -50,6 +53,22 @@ _LINE_LIMIT = 64_000_000
 _MAX_PLANES = 2 * MAX_JOINTS_CEILING + 6
 """The most planes a run makes: the domain's faces and each joint's two sides."""
 _NPZ_COLUMNS = ("id", "volume", "inscribed_radius", "bounding_radius", "boundary", "cluster")
+
+
+def blocks_file_kind(path: str | os.PathLike[str]) -> str | None:
+    """``"npz"`` for a numpy archive, ``"json"`` for a JSON file whose first kilobytes say
+    ``"format": "rockslice-blocks"``, ``None`` for anything else (a project, say, or a file that
+    cannot be read: its reader then says why)."""
+    try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return None
+        with open(path, "rb") as stream:
+            start = stream.read(_SNIFF)
+    except OSError:
+        return None
+    if start.startswith(b"PK"):
+        return "npz"
+    return "json" if _FORMAT_KEY.search(start) else None
 
 
 def read_blocks(path: str | os.PathLike[str]) -> tuple[dict[str, Any], Iterator[Field]]:
