@@ -18,15 +18,18 @@ from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox, QWidget
 
 from ..bundled import bundled_folder, samples
 from ..core.files.blocksfile import write_blocks_file
+from ..core.files.blocksreader import blocks_file_kind
 from ..core.files.jsonfile import atomic_text_file
 from ..core.slicing.block_shapes import final_polytopes
 from ..core.validation.errors import InputError
 from ..viz.vtk_export import write_result_vtk
+from .blocksopen import open_blocks_file
 from .session import Session
 
 __all__ = ["FileActions", "block_rows"]
 
 _PROJECT_FILTER = "rockslice projects (*.rockslice.json *.json);;All files (*)"
+_OPEN_FILTER = "rockslice projects and blocks files (*.json *.npz);;All files (*)"
 _RECENT_KEY = "recent_files"
 _RECENT_COUNT = 8
 
@@ -129,14 +132,20 @@ class FileActions(QObject):
     def open_dialog(self) -> None:
         if not self.confirm_discard():
             return
-        path, _ = QFileDialog.getOpenFileName(self.window, "Open a project", self._folder(), _PROJECT_FILTER)
+        path, _ = QFileDialog.getOpenFileName(self.window, "Open a project", self._folder(), _OPEN_FILTER)
         if path:
             self.open_path(path, confirmed=True)
 
     def open_path(self, path: str | os.PathLike[str], confirmed: bool = False) -> bool:
-        """Open a project file; a bad one gets the loader's message in a dialog. True if opened."""
+        """Open a project file, or a blocks file (``blocksopen``); a bad one gets the loader's
+        message in a dialog. True if opened."""
         if not confirmed and not self.confirm_discard():
             return False
+        if blocks_file_kind(path) is not None:
+            opened = open_blocks_file(self.window, path)
+            if opened:
+                self._remember(Path(path))
+            return opened
         try:
             self.session.open_file(path)
         except InputError as error:

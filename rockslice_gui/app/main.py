@@ -1,7 +1,8 @@
 """``rockslice-gui``: the window (DESIGN.md section 4).
 
 ``rockslice-gui [PROJECT] [--mode M] [--step K] [--screenshot OUT.png [--size WxH]]`` opens the
-window on PROJECT (on the bundled 3-D classroom sample when none is given). With ``--screenshot``
+window on PROJECT (on the bundled 3-D classroom sample when none is given), or on the blocks of
+a blocks file (``rockslice slice --out``: ``blocksopen``). With ``--screenshot``
 it slices, renders, writes the PNG and exits 0, for documentation and handouts (it needs a
 display: run it under ``xvfb-run`` on a machine without one). A project the loader refuses
 exits 2 with its one-line message; a picture that cannot be written exits 1.
@@ -23,9 +24,12 @@ from .. import __version__
 from ..bundled import DEFAULT_SAMPLE, bundled_folder, resource
 from ..core.editing import edits
 from ..core.editing.document import ProjectDocument
+from ..core.files.blocksload import load_blocks_file
+from ..core.files.blocksreader import blocks_file_kind
 from ..core.slicing.settings import MODES
 from ..core.validation.errors import InputError
 from ..desktop import DESKTOP_FLAGS
+from .blocksopen import show_blocks_file
 from .crashguard import install
 from .mainwindow import APP_NAME, MainWindow
 from .recovery import offer_leftovers
@@ -51,7 +55,10 @@ def build_parser() -> argparse.ArgumentParser:
         description="The rock slicing method of Boon, Houlsby & Utili, step by step, in a window.",
     )
     parser.add_argument(
-        "project", nargs="?", metavar="PROJECT", help="a *.rockslice.json project (default: a sample)"
+        "project",
+        nargs="?",
+        metavar="PROJECT",
+        help="a *.rockslice.json project, or a blocks file (default: a sample)",
     )
     parser.add_argument("--mode", choices=MODES, help="slice in this mode instead of the project's")
     parser.add_argument("--step", type=int, metavar="K", help="show the blocks alive after step K")
@@ -111,8 +118,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     for flag, (action, _) in DESKTOP_FLAGS.items():
         if getattr(args, flag.removeprefix("--").replace("-", "_")):
             return action()
+    blocks = None
     try:
-        document = _open(args)
+        if args.project is not None and blocks_file_kind(args.project) is not None:
+            blocks = load_blocks_file(args.project)  # a blocks file: shown, not sliced (blocksopen)
+        document = ProjectDocument.new(blocks.dimension) if blocks is not None else _open(args)
     except InputError as error:
         print(f"{PROGRAM}: {error}", file=sys.stderr)
         return _EXIT_BAD_INPUT
@@ -122,8 +132,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     guard = install(window)  # an uncaught exception is logged and shown, never fatal
     window.resize(*args.size)
     window.show()
-    restored = not args.screenshot and offer_leftovers(window)  # slices the restored project
-    if not restored:
+    restored = not args.screenshot and blocks is None and offer_leftovers(window)  # slices it
+    if blocks is not None:
+        show_blocks_file(window, blocks)
+    elif not restored:
         if args.mode and args.mode != session.project.settings.mode:
             session.edit(edits.set_setting(session.document, "mode", args.mode))  # slices
         else:

@@ -164,12 +164,14 @@ class Session(QObject):
     def busy(self) -> bool:
         return self.runner.busy
 
-    def replace_document(self, document: ProjectDocument) -> None:
-        """Show another project (opened, new or a sample) and slice it."""
+    def replace_document(self, document: ProjectDocument, outcome: Outcome | None = None) -> None:
+        """Show another project (opened, new or a sample) and slice it; or, given its ``outcome``
+        (a blocks file's blocks: ``blocksopen``), show that without slicing."""
         self.runner.reset()
         self.document = document
         self.stack = CommandStack(document)
-        self.outcome = None
+        self.outcome = outcome
+        self.stale = False
         self.step = 0
         self.selection = Selection()
         self._attach()
@@ -177,7 +179,8 @@ class Session(QObject):
         self.outcome_changed.emit()
         self.step_changed.emit(0)
         self.selection_changed.emit()
-        self.reslice()
+        if outcome is None:
+            self.reslice()
 
     def open_file(self, path: str | os.PathLike[str]) -> None:
         """Open a project file; a bad one raises the loader's ``InputError`` and changes nothing."""

@@ -1,0 +1,148 @@
+"""A blocks file in the window (File > Open, ``rockslice-gui FILE``): its blocks, read-only.
+
+A blocks file (``rockslice slice --out``: JSON version 1 or 2, or ``.npz``) holds the final
+blocks of a run, not its project nor the steps that made them. ``open_blocks_file`` reads it
+(``core.files.blocksload``) into the session as an outcome without steps, over a project that is
+only the file's dimension, domain and mode: the 3-D or 2-D view draws the blocks and the Block
+panel measures the one picked, by the same path as a slice's final blocks. ``BlocksFileMode``
+says so in the step bar's caption, the LP inspector and the status bar, and disables what has
+nothing to act on while the file is shown: the step player (no steps to play), the joint
+tables and the stereonet (no joints to edit), the modes, re-slicing, saving and the blocks
+export (the file is the export). A file the reader refuses gets a dialog with its one line
+(file, field, value), and the window keeps what it had open.
+"""
+
+from __future__ import annotations
+
+import html
+import os
+from pathlib import Path
+
+from PySide6.QtCore import QObject, Qt
+from PySide6.QtWidgets import QApplication, QMessageBox
+
+from ..core.editing.document import ProjectDocument, blank_project
+from ..core.editing.reslicing import Run
+from ..core.files.blocksload import LoadedBlocks, load_blocks_file
+from ..core.validation.errors import InputError
+from .runner import Outcome
+
+__all__ = ["BlocksFileMode", "open_blocks_file", "read_blocks_file", "show_blocks_file"]
+
+_TITLE = "Cannot open the blocks file"
+
+
+def read_blocks_file(window, path: str | os.PathLike[str]) -> LoadedBlocks | None:
+    """The blocks file at ``path`` read (a busy cursor meanwhile), or ``None`` after a dialog
+    saying why it cannot be."""
+    QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
+    try:
+        return load_blocks_file(path)
+    except InputError as error:
+        refusal = str(error)
+    except OSError as error:
+        refusal = f"{path}: {error.strerror or error}"
+    finally:
+        QApplication.restoreOverrideCursor()
+    QMessageBox.warning(window, _TITLE, refusal)
+    return None
+
+
+def open_blocks_file(window, path: str | os.PathLike[str]) -> bool:
+    """Show the blocks file at ``path`` in ``window``; ``False`` (after a dialog) if it cannot be read."""
+    loaded = read_blocks_file(window, path)
+    if loaded is not None:
+        show_blocks_file(window, loaded)
+    return loaded is not None
+
+
+def show_blocks_file(window, loaded: LoadedBlocks) -> None:
+    """Show a blocks file already read in ``window`` (the session's project replaced)."""
+    mode = window.findChild(BlocksFileMode)
+    if mode is None:  # made on first use, so that it speaks after the widgets it corrects
+        mode = BlocksFileMode(window)
+    mode.show(loaded)
+
+
+def _document(loaded: LoadedBlocks) -> ProjectDocument:
+    """A read-only project of the file's dimension, domain and mode, without joints."""
+    tree = blank_project(loaded.dimension)
+    tree["title"] = f"Blocks of {Path(loaded.source).name}"
+    tree["description"] = "The final blocks of a run, read from a blocks file."
+    tree["domain"] = {"min": loaded.lower.tolist(), "max": loaded.upper.tolist()}
+    tree["settings"] = {"mode": loaded.result.settings.mode}
+    return ProjectDocument(tree, loaded.source, read_only=True)
+
+
+class BlocksFileMode(QObject):
+    """While a blocks file is shown: what the window says, and what it disables (module docstring)."""
+
+    def __init__(self, window) -> None:
+        super().__init__(window)
+        self.window = window
+        self.document: ProjectDocument | None = None
+        self.loaded: LoadedBlocks | None = None
+        session = window.session
+        session.document_replaced.connect(self._apply)
+        session.outcome_changed.connect(self._say)
+        session.step_changed.connect(lambda _: self._say())
+        session.selection_changed.connect(self._say)
+
+    @property
+    def active(self) -> bool:
+        """Whether the window shows a blocks file now."""
+        return self.document is not None and self.window.session.document is self.document
+
+    def show(self, loaded: LoadedBlocks) -> None:
+        self.loaded, self.document = loaded, _document(loaded)
+        outcome = Outcome(Run(self.document.project, loaded.result), loaded.shapes, 0.0)
+        self.window.session.replace_document(self.document, outcome)
+        self.window.statusBar().showMessage(self.caption())
+
+    def caption(self) -> str:
+        """The step bar's caption while the file is shown."""
+        count = len(self.loaded.ids)
+        noun = "block" if count == 1 else "blocks"
+        return (
+            f"{Path(self.loaded.source).name}: {count:,} {noun} from a blocks file"
+            " — it has no steps to play and no joint tables to edit"
+        )
+
+    def _controls(self) -> list:
+        window = self.window
+        bar = window.step_bar
+        return [
+            bar.first, bar.back, bar.play, bar.forward, bar.last, bar.timeline, bar.speed, bar.animate,
+            bar.jumps, window.sets_panel, window.joints_panel, window.stereonet, window.mode_bar,
+            window.reslice_action, window.compare_action, window.files.save, window.files.save_as,
+            window.files.export_json,
+        ]  # fmt: skip
+
+    def _apply(self) -> None:
+        active = self.active
+        if not active:
+            self.document = self.loaded = None  # another project: the file is let go
+        for control in self._controls():
+            control.setEnabled(not active)
+        self._say()
+
+    def _say(self) -> None:
+        """The caption, the explanation and the LP inspector's text for the file (after the step
+        bar and the inspector have written theirs for step 0 of a run)."""
+        if not self.active or self.window.session.result is None:
+            return
+        bar = self.window.step_bar
+        bar.caption.setText(self.caption())
+        bar.badge.hide()
+        bar.note.hide()
+        bar.explanation.setText(
+            "A blocks file holds the final blocks of a run (rockslice slice --out), not the project"
+            " nor the steps that made them. Pick a block to see its measures and faces; open the"
+            " project to watch it being sliced step by step."
+        )
+        for control in (bar.first, bar.back, bar.forward, bar.last):
+            control.setEnabled(False)
+        self.window.inspector.text.setHtml(
+            f"<p>{html.escape(self.caption())}.</p><p>The LPs that decided each cut are in the slice"
+            " that made it: open the project to see them.</p>"
+        )

@@ -1,0 +1,148 @@
+"""The window opens a blocks file (File > Open, ``rockslice-gui FILE``): it shows exactly the
+file's blocks, measures a picked one, says it has no steps to play, and refuses a damaged file
+in a dialog that names the file, the field and the value, keeping the project it had."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QFileDialog, QMessageBox
+
+from rockslice_gui.app import main as gui
+from rockslice_gui.cli import main
+
+from helpers import SAMPLES
+
+
+def written(tmp_path: Path, name: str, suffix: str, capsys) -> Path:
+    """``rockslice slice SAMPLE --out blocks.SUFFIX``."""
+    path = tmp_path / f"blocks{suffix}"
+    assert main(["slice", str(SAMPLES / f"{name}.rockslice.json"), "--out", str(path)]) == 0
+    capsys.readouterr()
+    return path
+
+
+def json_blocks(path: Path) -> dict[int, dict]:
+    return {block["id"]: block for block in json.loads(path.read_text(encoding="utf-8"))["blocks"]}
+
+
+def open_through_the_menu(window, monkeypatch, path: Path) -> None:
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", lambda *args, **kwargs: (str(path), ""))
+    window.files.open.trigger()
+
+
+@pytest.mark.parametrize(("name", "suffix"), [("hudson-limestone-3d", ".json"), ("kim-2d", ".npz")])
+def test_file_open_shows_exactly_the_files_blocks_and_measures_a_picked_one(
+    open_window, qtbot, monkeypatch, tmp_path, capsys, name, suffix
+):
+    path = written(tmp_path, name, suffix, capsys)
+    blocks = json_blocks(written(tmp_path, name, ".json", capsys))  # the same run's, to read
+    window = open_window("classroom-2d" if name.endswith("3d") else "classroom-3d")
+    open_through_the_menu(window, monkeypatch, path)
+    session, bar = window.session, window.step_bar
+    three_d = name.endswith("3d")
+    view = window.block_view if three_d else window.section_view
+    assert window.views.currentWidget() is view and session.project.dimension == (3 if three_d else 2)
+    moment = view.frame.moment
+    assert moment.ids.tolist() == sorted(blocks)
+    assert moment.volumes.tolist() == [blocks[b]["volume"] for b in sorted(blocks)]
+    assert session.result.last_step == 0 and not session.busy
+    assert "no steps to play and no joint tables to edit" in bar.caption.text()
+    assert str(len(blocks)) in window.statusBar().currentMessage()
+    for control in (bar.play, bar.forward, bar.timeline, window.sets_panel, window.joints_panel):
+        assert not control.isEnabled()
+    assert not window.files.save.isEnabled() and not window.reslice_action.isEnabled()
+    block = blocks[sorted(blocks)[len(blocks) // 2]]
+    if three_d:  # look down on the domain and click its middle
+        view.view_plan()
+        widget = view.plotter.interactor
+        centre = widget.rect().center()
+        qtbot.waitUntil(lambda: view.block_at(centre) is not None)  # drawn
+        qtbot.mouseClick(widget, Qt.MouseButton.LeftButton, pos=centre)
+        block = blocks[session.selection.block]
+    else:
+        point = view.screen_point(*block["chebyshev_centre"])
+        qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=point.toPoint())
+    assert session.selection.block == block["id"]
+    info = window.block_info.values
+    unit = "m³" if three_d else "m²"
+    assert info["volume"].text() == f"{block['volume']:.4g} {unit}"
+    assert info["inscribed radius"].text().startswith(f"{block['inscribed_radius']:.4g} m")
+    assert info["bounding radius"].text() == f"{block['bounding_radius']:.4g} m"
+    assert window.block_info.faces.topLevelItemCount() == len(block["faces"])
+    window.files.open_path(SAMPLES / "classroom-2d.rockslice.json")  # a project again: all back
+    qtbot.waitUntil(lambda: session.result is not None and not session.busy and session.result.last_step > 0)
+    assert window.sets_panel.isEnabled() and bar.timeline.isEnabled() and window.files.save.isEnabled()
+    assert "blocks file" not in bar.caption.text()
+
+
+def test_a_damaged_blocks_file_is_refused_in_a_dialog_and_the_project_stays(
+    open_window, monkeypatch, tmp_path, capsys
+):
+    path = written(tmp_path, "hudson-limestone-3d", ".json", capsys)
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    first = lines.index('],"blocks":[\n') + 1
+    planes = first - 2
+    lines[first + 3] = lines[first + 3].replace('"faces":[', f'"faces":[{planes},', 1)
+    path.write_text("".join(lines), encoding="utf-8")
+    window = open_window("classroom-2d")
+    session = window.session
+    document, result = session.document, session.result
+    shown: list[tuple[str, str]] = []
+    monkeypatch.setattr(QMessageBox, "warning", lambda parent, title, text: shown.append((title, text)))
+    open_through_the_menu(window, monkeypatch, path)
+    assert shown == [
+        ("Cannot open the blocks file", f"{path}: blocks[3].faces[0]: {planes} is not in [0, {planes})")
+    ]
+    assert session.document is document and session.result is result and window.sets_panel.isEnabled()
+
+
+def test_the_command_line_opens_a_blocks_file_and_refuses_a_damaged_one(tmp_path, capsys):
+    path = written(tmp_path, "classroom-3d", ".npz", capsys)
+    picture = tmp_path / "blocks.png"
+    assert gui.main([str(path), "--screenshot", str(picture), "--size", "800x600"]) == 0
+    assert picture.stat().st_size > 0
+    path.write_bytes(path.read_bytes()[:300])
+    assert gui.main([str(path)]) == 2
+    error = capsys.readouterr().err
+    assert (
+        error.startswith(f"rockslice-gui: {path}: is not a blocks archive (.npz): ")
+        and error.count("\n") == 1
+    )
+
+
+def test_every_form_reads_into_the_same_blocks(tmp_path, capsys):
+    """Version 2, the archive and version 1 (each face in full) give one store: faces, verdicts,
+    centres, radii, flags, and the ids the file has."""
+    from rockslice_gui.core.files.blocksfile import blocks_document, write_blocks
+    from rockslice_gui.core.files.blocksload import load_blocks_file
+    from rockslice_gui.core.files.project import load_project, run_project
+
+    from helpers import version_1
+
+    project = load_project(SAMPLES / "vajont-2d.rockslice.json")
+    result = run_project(project)
+    old = tmp_path / "version-1.json"
+    write_blocks(old, version_1(blocks_document(result, project)))
+    paths = [written(tmp_path, "vajont-2d", suffix, capsys) for suffix in (".json", ".npz")] + [old]
+    expected = result.final_blocks()
+    for path in paths:
+        loaded = load_blocks_file(path)
+        got = loaded.result.final_blocks()
+        assert [b.id for b in got] == [b.id for b in expected] == loaded.ids.tolist()
+        for mine, theirs in zip(got, expected, strict=True):
+            assert np.array_equal(mine.faces.normals, theirs.faces.normals)
+            assert np.array_equal(mine.faces.offsets, theirs.faces.offsets)
+            for column in ("kinds", "joints", "friction", "cohesion"):
+                assert np.array_equal(getattr(mine.faces, column), getattr(theirs.faces, column))
+            assert np.array_equal(mine.redundant, theirs.redundant)
+            assert np.array_equal(mine.chebyshev_centre, theirs.chebyshev_centre)
+            assert (mine.inscribed_radius, mine.boundary, mine.cluster) == (
+                theirs.inscribed_radius,
+                theirs.boundary,
+                theirs.cluster,
+            )
