@@ -173,11 +173,19 @@ def _plane(field: Field, dimension: int) -> tuple:
     )
 
 
+_PLAIN_NUMBERS = {float, int}
+_WHOLE = {int}
+_TRUTH = {bool}
+
+
 def _plain_vector(value: Any, dimension: int) -> bool:
+    """A list of ``dimension`` finite numbers (a sum that overflows is left to ``_plane`` and
+    ``_block``, which look at each number)."""
     return (
         type(value) is list
         and len(value) == dimension
-        and all(type(v) in (float, int) and math.isfinite(v) for v in value)
+        and set(map(type, value)) <= _PLAIN_NUMBERS
+        and math.isfinite(sum(value))
     )
 
 
@@ -193,12 +201,11 @@ def _quick_block(value: Any, planes: int, dimension: int) -> tuple | None:
         type(number) is int
         and 0 <= number <= _MAX_ID
         and type(faces) is list
-        and len(faces) > 0
-        and all(type(code) is int for code in faces)
+        and set(map(type, faces)) == _WHOLE
         and 0 <= min(faces)
         and max(faces) < planes
         and (flags is None or (type(flags) is list and len(flags) == len(faces)))
-        and (flags is None or all(type(flag) is bool for flag in flags))
+        and (flags is None or set(map(type, flags)) == _TRUTH)
         and (centre is None or _plain_vector(centre, dimension))
         and (radius is None or _number(radius, 0.0, math.inf))
         and type(boundary) is bool
