@@ -153,13 +153,8 @@ def _lines(lines: Iterator[str]) -> Iterator[str]:
         yield ("\n" if count == 0 else ",\n") + line
 
 
-def _numbers(values: np.ndarray) -> str:
-    """A vector as a JSON list at full precision (``-0.0`` as ``0.0``, as ``_floats``)."""
-    return "[" + ",".join(repr(v + 0.0) for v in values.tolist()) + "]"
-
-
 def _optional(value: float) -> str:
-    return "null" if np.isnan(value) else repr(float(value))
+    return "null" if value != value else repr(value)  # NaN is not itself: null
 
 
 def _plane_lines(result: SliceResult) -> Iterator[str]:
@@ -201,29 +196,33 @@ _FLAGS = {-1: "null", 0: "false", 1: "true"}
 
 def _block_lines(result: SliceResult, ids: np.ndarray, polytopes: Polytopes) -> Iterator[str]:
     """Each final block as one line of JSON: its faces as codes into the planes, their
-    redundancy, its measures."""
+    redundancy, its measures (every column turned into Python numbers at once)."""
     store = result.blocks.store
     starts, counts, codes, redundant = face_rows(result, ids)
     codes, redundant = codes.tolist(), redundant.tolist()
+    starts, ends = starts.tolist(), (starts + counts).tolist()
     radius = store.radius[ids].tolist()
     sphere = _sphere_radii(result, ids).tolist()
     measured = (store.status[ids] != UNKNOWN).tolist()
     volume = polytopes.volume.tolist()
+    centroids = (np.asarray(polytopes.centroid, dtype=float) + 0.0).tolist()  # -0.0 as 0.0
+    centres = (store.centre[ids] + 0.0).tolist()
+    boundary = store.boundary[ids].tolist()
+    cluster = store.cluster[ids].tolist()
     for k, block in enumerate(ids.tolist()):
-        start, end = int(starts[k]), int(starts[k] + counts[k])
+        start, end = starts[k], ends[k]
         faces = ",".join(map(str, codes[start:end]))
         if end > start and redundant[start] >= 0:
             flags = "[" + ",".join([_FLAGS[r] for r in redundant[start:end]]) + "]"
         else:
             flags = "null"
-        cluster = int(store.cluster[block])
-        centre = _numbers(store.centre[block]) if measured[k] else "null"
+        centre = "[" + ",".join(map(repr, centres[k])) + "]" if measured[k] else "null"
         yield (
             f'{{"id":{block},"faces":[{faces}],"redundant":{flags},"volume":{volume[k]!r},'
-            f'"centroid":{_numbers(polytopes.centroid[k])},"chebyshev_centre":{centre},'
+            f'"centroid":[{",".join(map(repr, centroids[k]))}],"chebyshev_centre":{centre},'
             f'"inscribed_radius":{_optional(radius[k])},"bounding_radius":{_optional(sphere[k])},'
-            f'"boundary":{"true" if store.boundary[block] else "false"},'
-            f'"cluster":{"null" if cluster < 0 else cluster}}}'
+            f'"boundary":{"true" if boundary[k] else "false"},'
+            f'"cluster":{"null" if cluster[k] < 0 else cluster[k]}}}'
         )
 
 
