@@ -15,7 +15,8 @@ writes one, the size of its file. The cases:
 
 ``--window`` (under Xvfb) adds the window's rows: from launch to the first picture of the
 default sample and of table3-box (``rockslice-gui --screenshot``: the picture written, an upper
-bound on the first paint), a step forward on table3-box in 3-D and the Hudson pole drag
+bound on the first paint) and, unless ``--skip-large``, of the 100,000 blocks' ``.json`` and
+``.npz`` opened as blocks files, a step forward on table3-box in 3-D and the Hudson pole drag
 (``window_benchmark``). The load average is printed with the table: these 2-core machines are
 shared, so read ratios and per-block costs beside the seconds.
 """
@@ -125,6 +126,31 @@ def cli_rows(folder: Path, repeats: int, large: bool) -> list[tuple[str, str, fl
     return rows
 
 
+def _launch_to_picture(arguments: list[str], folder: Path, repeats: int) -> float:
+    """Median seconds from launching ``rockslice-gui ARGUMENTS --screenshot`` to its exit."""
+    runs = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-m", "rockslice_gui", *arguments, "--screenshot", str(folder / "w.png")],
+            check=True,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        runs.append(time.perf_counter() - started)
+    return statistics.median(runs)
+
+
+def blocks_file_rows(folder: Path, repeats: int) -> list[tuple[str, str, float]]:
+    """The window opening the 100,000 blocks' files ``cli_rows`` left (``b.json``, ``b.npz``)."""
+    rows = []
+    for name in ("b.json", "b.npz"):
+        seconds = _launch_to_picture([str(folder / name)], folder, repeats)
+        label = f"window, the 100,000 blocks' {Path(name).suffix}: launch to picture written"
+        rows.append((label, f"{seconds:6.2f} s wall", seconds))
+    return rows
+
+
 def window_rows(folder: Path, repeats: int) -> list[tuple[str, str, float]]:
     """The window: launch to first picture (a process each), then the step and drag rows."""
     rows = []
@@ -164,6 +190,8 @@ def main() -> None:
         rows = cli_rows(Path(folder), args.repeats, not args.skip_large)
         if args.window:
             rows += window_rows(Path(folder), args.repeats)
+            if not args.skip_large:
+                rows += blocks_file_rows(Path(folder), args.repeats)
     after = os.getloadavg()
     width = max(len(name) for name, _, _ in rows)
     print(f"| {'what the user does'.ljust(width)} | what the user waits (median of {args.repeats}) |")
