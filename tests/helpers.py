@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import json
 from pathlib import Path
 from typing import Any
 
@@ -186,3 +187,11 @@ def version_1(document: dict) -> dict:
         blocks.append({"id": rest.pop("id"), "faces": faces, **rest})
     head = {key: value for key, value in document.items() if key not in ("planes", "blocks")}
     return head | {"version": 1, "blocks": blocks}
+
+
+def streamed_version_1(document: dict) -> str:
+    """A version 1 document as version 1 streamed it: a first line ending ``"blocks":[``, then
+    one block a line."""
+    head = json.dumps({key: value for key, value in document.items() if key != "blocks"})
+    lines = ",\n".join(json.dumps(block) for block in document["blocks"])
+    return f'{head[:-1]},"blocks":[\n{lines}\n]}}\n'

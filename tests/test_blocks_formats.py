@@ -19,7 +19,7 @@ from rockslice_gui.core.slicing.block_shapes import final_polytopes
 from rockslice_gui.viz.batchmeshes import polytope_faces, polytopes_grid
 from rockslice_gui.viz.meshes import blocks_grid, faces_polydata
 
-from helpers import SAMPLES, version_1
+from helpers import SAMPLES, streamed_version_1, version_1
 
 CASES = ["kim-2d", "hudson-limestone-3d"]
 
@@ -87,9 +87,10 @@ def test_each_form_holds_the_runs_document_and_stats_reads_it(tmp_path, capsys, 
     project, result = sliced(name)
     expected = without_seconds(blocks_document(result, project))
     statistics = format_statistics(block_statistics(result))
-    indented, old = tmp_path / "indented.json", tmp_path / "version-1.json"
+    indented, old, streamed = (tmp_path / f"{name}.json" for name in ("indented", "old", "old-streamed"))
     write_blocks(indented, blocks_document(result, project))
     write_blocks(old, version_1(blocks_document(result, project)))  # as version 1 wrote it
+    streamed.write_text(streamed_version_1(version_1(blocks_document(result, project))), encoding="utf-8")
     for form in ("blocks.json", "blocks.npz"):
         path = tmp_path / form
         assert main(["slice", str(SAMPLES / f"{name}.rockslice.json"), "--out", str(path)]) == 0
@@ -103,7 +104,7 @@ def test_each_form_holds_the_runs_document_and_stats_reads_it(tmp_path, capsys, 
             written = npz_document(path)
         assert without_seconds(written) == expected
         assert stats_output(capsys, path) == f"{path}: {statistics}\n"
-    for path in (indented, old):
+    for path in (indented, old, streamed):
         assert stats_output(capsys, path) == f"{path}: {statistics}\n"
 
 

@@ -14,8 +14,11 @@ from PySide6.QtWidgets import QFileDialog, QMessageBox
 
 from rockslice_gui.app import main as gui
 from rockslice_gui.cli import main
+from rockslice_gui.core.files.blocksfile import blocks_document, write_blocks
+from rockslice_gui.core.files.blocksload import load_blocks_file
+from rockslice_gui.core.files.project import load_project, run_project
 
-from helpers import SAMPLES
+from helpers import SAMPLES, streamed_version_1, version_1
 
 
 def written(tmp_path: Path, name: str, suffix: str, capsys) -> Path:
@@ -118,17 +121,12 @@ def test_the_command_line_opens_a_blocks_file_and_refuses_a_damaged_one(tmp_path
 def test_every_form_reads_into_the_same_blocks(tmp_path, capsys):
     """Version 2, the archive and version 1 (each face in full) give one store: faces, verdicts,
     centres, radii, flags, and the ids the file has."""
-    from rockslice_gui.core.files.blocksfile import blocks_document, write_blocks
-    from rockslice_gui.core.files.blocksload import load_blocks_file
-    from rockslice_gui.core.files.project import load_project, run_project
-
-    from helpers import version_1
-
     project = load_project(SAMPLES / "vajont-2d.rockslice.json")
     result = run_project(project)
-    old = tmp_path / "version-1.json"
+    old, streamed = tmp_path / "version-1.json", tmp_path / "version-1-streamed.json"
     write_blocks(old, version_1(blocks_document(result, project)))
-    paths = [written(tmp_path, "vajont-2d", suffix, capsys) for suffix in (".json", ".npz")] + [old]
+    streamed.write_text(streamed_version_1(version_1(blocks_document(result, project))), encoding="utf-8")
+    paths = [written(tmp_path, "vajont-2d", suffix, capsys) for suffix in (".json", ".npz")] + [old, streamed]
     expected = result.final_blocks()
     for path in paths:
         loaded = load_blocks_file(path)
