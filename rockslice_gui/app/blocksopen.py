@@ -17,15 +17,18 @@ from __future__ import annotations
 import html
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QObject, Qt
 from PySide6.QtWidgets import QApplication, QMessageBox
 
 from ..core.editing.document import ProjectDocument, blank_project
 from ..core.editing.reslicing import Run
-from ..core.files.blocksload import LoadedBlocks, load_blocks_file
 from ..core.validation.errors import InputError
 from .runner import Outcome
+
+if TYPE_CHECKING:
+    from ..core.files.blocksload import LoadedBlocks
 
 __all__ = ["BlocksFileMode", "open_blocks_file", "read_blocks_file", "show_blocks_file"]
 
@@ -35,6 +38,8 @@ _TITLE = "Cannot open the blocks file"
 def read_blocks_file(window, path: str | os.PathLike[str]) -> LoadedBlocks | None:
     """The blocks file at ``path`` read (a busy cursor meanwhile), or ``None`` after a dialog
     saying why it cannot be."""
+    from ..core.files.blocksload import load_blocks_file  # its kernels load only when needed
+
     QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
     try:
         return load_blocks_file(path)

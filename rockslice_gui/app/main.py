@@ -24,7 +24,6 @@ from .. import __version__
 from ..bundled import DEFAULT_SAMPLE, bundled_folder, resource
 from ..core.editing import edits
 from ..core.editing.document import ProjectDocument
-from ..core.files.blocksload import load_blocks_file
 from ..core.files.blocksreader import blocks_file_kind
 from ..core.slicing.settings import MODES
 from ..core.validation.errors import InputError
@@ -121,6 +120,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     blocks = None
     try:
         if args.project is not None and blocks_file_kind(args.project) is not None:
+            from ..core.files.blocksload import load_blocks_file  # the kernels: only for a blocks file
+
             blocks = load_blocks_file(args.project)  # a blocks file: shown, not sliced (blocksopen)
         document = ProjectDocument.new(blocks.dimension) if blocks is not None else _open(args)
     except InputError as error:
