@@ -30,8 +30,9 @@ from .crashguard import install
 from .mainwindow import APP_NAME, MainWindow
 from .recovery import offer_leftovers
 from .session import Session
+from .startup import StartupReport
 
-__all__ = ["application", "build_parser", "main", "wait_for_slicing"]
+__all__ = ["application", "build_parser", "main", "wait_for_first_paint", "wait_for_slicing"]
 
 PROGRAM = "rockslice-gui"
 _EXIT_BAD_INPUT = 2
@@ -60,6 +61,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--size", type=_size, default=(1600, 1000), metavar="WxH", help="window size (1600x1000)"
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    parser.add_argument(  # for benchmarks/end_to_end.py: seconds to first paint and first picture
+        "--report-startup", action="store_true", help=argparse.SUPPRESS
+    )
     for flag, (_, text) in DESKTOP_FLAGS.items():
         parser.add_argument(flag, action="store_true", help=text)
     return parser
@@ -95,6 +99,16 @@ def wait_for_slicing(session: Session) -> None:
     check.stop()
 
 
+def wait_for_first_paint(window: MainWindow, timeout_ms: int = 10000) -> None:
+    """Run the event loop until the window has painted once (``MainWindow.first_painted``)."""
+    if window.painted:
+        return
+    loop = QEventLoop()
+    window.first_painted.connect(loop.quit)
+    QTimer.singleShot(timeout_ms, loop.quit)  # a platform that never paints does not hang here
+    loop.exec()
+
+
 def _open(args: argparse.Namespace) -> ProjectDocument:
     if args.project is None:
         return ProjectDocument.open(bundled_folder("samples") / DEFAULT_SAMPLE, read_only=True)
@@ -120,8 +134,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     session = Session(document)
     window = MainWindow(session)
     guard = install(window)  # an uncaught exception is logged and shown, never fatal
+    if args.report_startup:
+        StartupReport(window)
     window.resize(*args.size)
     window.show()
+    wait_for_first_paint(window)  # on screen before the slice and the 3-D view start
     restored = not args.screenshot and offer_leftovers(window)  # slices the restored project
     if not restored:
         if args.mode and args.mode != session.project.settings.mode:
@@ -140,6 +157,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _screenshot(app: QApplication, window: MainWindow, path: Path) -> int:
+    if window.session.project.dimension == 3:
+        window.ensure_block_view()
     app.processEvents()
     if window.block_view is not None:
         window.block_view.plotter.render()

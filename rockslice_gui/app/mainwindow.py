@@ -2,15 +2,22 @@
 section (2-D) or block (3-D) view in the middle, the slicing toolbar above and its status below.
 
 The window only lays out widgets and actions; every one of them reads and edits the ``Session``.
+
+Cold start (issue 16): the window paints its tables, stereonet and a placeholder where the 3-D
+view goes before pyvista and VTK are imported; the 3-D view is built just after that first paint
+(``first_painted``) or when something needs it (``ensure_block_view``).
 """
 
 from __future__ import annotations
 
-from PySide6.QtCore import QSize, Qt
+from typing import TYPE_CHECKING
+
+from PySide6.QtCore import QEvent, QSize, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QActionGroup, QCloseEvent, QIcon, QKeySequence
 from PySide6.QtWidgets import (
     QAbstractItemView,
     QDockWidget,
+    QLabel,
     QMainWindow,
     QMessageBox,
     QStackedWidget,
@@ -39,6 +46,9 @@ from .recovery import Autosave
 from .release import Release
 from .session import Session
 
+if TYPE_CHECKING:
+    from ..ui.view3d import BlockView3D
+
 __all__ = ["MainWindow"]
 
 APP_NAME = "rockslice"
@@ -53,8 +63,12 @@ def _ancestors(widget: QWidget | None):
 class MainWindow(QMainWindow):
     """The rockslice window over one ``Session``."""
 
+    first_painted = Signal()  # the window is on screen, drawn once (the 3-D view is built next)
+    block_view_ready = Signal()  # the 3-D view was built and shows the session's outcome
+
     def __init__(self, session: Session | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
+        self.painted = False
         self.session = session or Session(parent=self)
         self._saved_layout = None
         self._was_maximised = False
@@ -85,9 +99,12 @@ class MainWindow(QMainWindow):
         self.view_bar = ViewBar(self.options, self)
         self.view_bar.standard_view.connect(self._standard_view)
         self.section_view = SectionView(self.session, self.options, self.player)
-        self.block_view = None  # the 3-D view, made when a 3-D project is first shown
+        self.block_view = None  # the 3-D view, made after the first paint when a 3-D project is shown
         self.views = QStackedWidget()
         self.views.addWidget(self.section_view)
+        self.view_placeholder = QLabel("Preparing the 3-D view…")
+        self.view_placeholder.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.views.addWidget(self.view_placeholder)
         centre = QWidget()
         layout = QVBoxLayout(centre)
         layout.setContentsMargins(0, 0, 0, 0)
@@ -246,15 +263,44 @@ class MainWindow(QMainWindow):
     # ---- following the session ---------------------------------------------------------------
     def _new_document(self) -> None:
         dimension = self.session.project.dimension
-        if dimension == 3 and self.block_view is None:
+        if dimension == 3 and self.painted:
+            self.ensure_block_view()
+        self.views.setCurrentWidget(self._view_for(dimension))
+        self.view_bar.show_for(dimension)
+        self.setWindowTitle(f"{self.session.document.source}[*] — {APP_NAME}")
+        self.setWindowModified(self.session.document.modified)
+
+    def _view_for(self, dimension: int) -> QWidget:
+        if dimension == 2:
+            return self.section_view
+        return self.view_placeholder if self.block_view is None else self.block_view
+
+    def event(self, event: QEvent) -> bool:
+        if not self.painted and event.type() == QEvent.Type.Paint:
+            self.painted = True
+            QTimer.singleShot(0, self._after_first_paint)  # once this paint is done and on screen
+        return super().event(event)
+
+    def _after_first_paint(self) -> None:
+        self.first_painted.emit()
+        if self.session.project.dimension == 3:
+            QTimer.singleShot(0, self.ensure_block_view)  # after first_painted's slots have run
+
+    def ensure_block_view(self) -> BlockView3D:
+        """The 3-D view, built now if it was not yet (pyvista and VTK load here, ~1.5 s) and made
+        to show the session's project and outcome; it replaces the placeholder."""
+        if self.block_view is None:
             from ..ui.view3d import BlockView3D  # VTK starts only when a 3-D project is shown
 
             self.block_view = BlockView3D(self.session, self.options, self.player)
             self.views.addWidget(self.block_view)
-        self.views.setCurrentWidget(self.block_view if dimension == 3 else self.section_view)
-        self.view_bar.show_for(dimension)
-        self.setWindowTitle(f"{self.session.document.source}[*] — {APP_NAME}")
-        self.setWindowModified(self.session.document.modified)
+            self.block_view._new_document()
+            if self.session.outcome is not None:
+                self.block_view._new_outcome()
+            if self.views.currentWidget() is self.view_placeholder:
+                self.views.setCurrentWidget(self.block_view)
+            self.block_view_ready.emit()
+        return self.block_view
 
     def _relabel_history(self) -> None:
         stack = self.session.stack
