@@ -13,7 +13,8 @@ from rockslice_gui.core.geometry.joint import FaceKind, Joint, joint_2d, joint_3
 from rockslice_gui.core.geometry.vertices import BlockGeometry, block_geometry, geometry_of
 from rockslice_gui.core.slicing.settings import SliceSettings
 from rockslice_gui.core.slicing.slicer import slice_blocks
-from rockslice_gui.viz import block_mesh, blocks_grid, faces_polydata, joint_polydata, write_vtk
+from rockslice_gui.viz.meshes import block_mesh, blocks_grid, faces_polydata, joint_polydata
+from rockslice_gui.viz.vtk_export import write_vtk
 
 TOL = 1e-9
 LOWER = np.zeros(3)

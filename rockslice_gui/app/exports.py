@@ -31,14 +31,6 @@ from PySide6.QtWidgets import (
 )
 
 from ..core.editing.replay import StepStory, joint_names
-from ..ui.exporter import (
-    ANIMATION_SUFFIXES,
-    animation_frames,
-    caption_strip,
-    record_animation,
-    view_picture,
-    write_picture,
-)
 from ..ui.player import StepPlayer
 from .files import FileActions
 
@@ -194,6 +186,8 @@ class ViewExports(QObject):
         caption = self._caption()
 
         def write() -> None:
+            from ..ui.exporter import caption_strip, view_picture, write_picture  # imageio loads here
+
             picture = view_picture(view, scale)
             if caption is not None:
                 picture = np.concatenate(
@@ -222,6 +216,8 @@ class ViewExports(QObject):
             f"steps{animation.first}-{animation.last}",
         )
         if path is not None:
+            from ..ui.exporter import ANIMATION_SUFFIXES  # imageio loads with it
+
             if path.suffix.lower() not in ANIMATION_SUFFIXES:
                 path = path.with_suffix(".gif")
             self.write_animation(path, animation, view)
@@ -251,6 +247,8 @@ class ViewExports(QObject):
             return not progress.wasCanceled()
 
         def record() -> bool:
+            from ..ui.exporter import animation_frames, record_animation  # imageio loads here
+
             frames = animation_frames(animation.first, animation.last, animation.per_step)
             size = (animation.width, animation.height)
             return record_animation(

@@ -17,11 +17,8 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox, QWidget
 
 from ..bundled import bundled_folder, samples
-from ..core.files.blocksfile import write_blocks_file
 from ..core.files.jsonfile import atomic_text_file
-from ..core.slicing.block_shapes import final_polytopes
 from ..core.validation.errors import InputError
-from ..viz.vtk_export import write_result_vtk
 from .session import Session
 
 __all__ = ["FileActions", "block_rows"]
@@ -201,6 +198,9 @@ class FileActions(QObject):
             self.write_blocks_json(path)
 
     def write_blocks_json(self, path: Path) -> None:
+        from ..core.files.blocksfile import write_blocks_file  # compiled kernels load with these
+        from ..core.slicing.block_shapes import final_polytopes
+
         run = self.session.outcome.run  # the project as sliced, which the blocks belong to
         batch = final_polytopes(run.result)
         self.write(path, lambda: write_blocks_file(path, run.result, run.project, batch))
@@ -213,6 +213,9 @@ class FileActions(QObject):
     def write_vtk_file(self, path: Path) -> None:
         if path.suffix.lower() not in (".vtm", ".vtu"):
             path = path.with_suffix(".vtm")
+        from ..core.slicing.block_shapes import final_polytopes  # compiled kernels, pyvista, VTK
+        from ..viz.vtk_export import write_result_vtk
+
         run = self.session.outcome.run
         self.write(path, lambda: write_result_vtk(path, run.project, run.result, final_polytopes(run.result)))
 

@@ -18,13 +18,16 @@ from __future__ import annotations
 import threading
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QCoreApplication, QObject, Signal
 
-from ..core.editing.reslicing import Run, reslice
 from ..core.files.project import Project
 from ..core.slicing.block_shapes import BlockShapes
 from ..core.slicing.progress import Cancelled, Progress, SliceMonitor
+
+if TYPE_CHECKING:
+    from ..core.editing.reslicing import Run
 
 __all__ = ["Outcome", "SliceRunner"]
 
@@ -124,6 +127,8 @@ class SliceRunner(QObject):
 
     def _work(self, job: _Job, base: Outcome | None) -> None:
         """In the worker thread: slice, then the final blocks' geometry; report the end."""
+        from ..core.editing.reslicing import reslice  # the compiled kernels load here, not in the GUI thread
+
         began = time.perf_counter()
         last_report = [0.0]
 

@@ -16,6 +16,7 @@ import os
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QObject, Signal
@@ -27,9 +28,11 @@ from ..core.files.project import Project
 from ..core.slicing.block_shapes import BlockShapes
 from ..core.slicing.progress import Progress
 from ..core.slicing.result import SliceResult
-from ..core.stability.analysis import StabilityResult, analyse_result
 from ..core.validation.errors import InputError
 from .runner import Outcome, SliceRunner
+
+if TYPE_CHECKING:
+    from ..core.stability.analysis import StabilityResult
 
 __all__ = ["Selection", "Session"]
 
@@ -145,6 +148,8 @@ class Session(QObject):
         ).start()
 
     def _analyse(self, outcome: Outcome) -> StabilityResult:
+        from ..core.stability.analysis import analyse_result  # compiled kernels: in the worker thread
+
         project = self.project
         return analyse_result(
             outcome.run.result, project.free_faces, project.unit_weight, geometry=outcome.shapes.geometry

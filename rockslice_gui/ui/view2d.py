@@ -24,7 +24,6 @@ from ..core.geometry.joint import FaceKind
 from ..core.geometry.vertices import BlockGeometry
 from ..viz.colours import ARROW, MARKS, faded, hex_rgb, joint_colour, step_joint_colour, viridis
 from ..viz.frame import bounding_sphere
-from ..viz.meshes import drawn_joint, drawn_joints, joint_segments_2d
 from ..viz.selection import face_chord
 from .framed import FramedView
 from .view_options import ViewOptions
@@ -229,6 +228,8 @@ class SectionView(FramedView, QWidget):
         result = self.session.result
         if not self.options.show_joints:
             return
+        from ..viz.meshes import drawn_joints, joint_segments_2d  # pyvista loads with it
+
         project = self.session.project
         segments = joint_segments_2d(drawn_joints(result), project.domain_lower, project.domain_upper)
         for joint, (a, b) in segments:
@@ -240,6 +241,8 @@ class SectionView(FramedView, QWidget):
         story = self.frame.story
         if story.kind != "joint" or not self.options.show_marks or self.frame.story.step == 0:
             return
+        from ..viz.meshes import drawn_joint, joint_segments_2d  # pyvista loads with it
+
         project = self.session.project
         colour = QColor(step_joint_colour(project, story.joint))
         joint = drawn_joint(story.joint, story.persistent)
@@ -467,6 +470,8 @@ class SectionView(FramedView, QWidget):
             clear.append(QRectF(at.x() - 9, at.y() - 9, 18, 18))
         story = self.frame.story
         if story.kind == "joint" and self.options.show_marks:
+            from ..viz.meshes import drawn_joint, joint_segments_2d  # pyvista loads with it
+
             project = self.session.project
             joint = drawn_joint(story.joint, story.persistent)
             for _, (a, b) in joint_segments_2d([joint], project.domain_lower, project.domain_upper):

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -29,9 +30,11 @@ from ..core.editing.replay import StepStory
 from ..core.geometry.vertices import BlockGeometry
 from ..core.slicing.block_shapes import BlockShapes
 from ..core.slicing.result import SliceResult
-from ..core.stability.analysis import StabilityResult
 from .colours import cluster_colours
 from .scene import Moment
+
+if TYPE_CHECKING:  # the analysis loads compiled kernels: not at the window's start
+    from ..core.stability.analysis import StabilityResult
 
 __all__ = [
     "RELEASE_DISTANCE",

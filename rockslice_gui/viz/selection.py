@@ -19,7 +19,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.editing.replay import lp_decision
-from ..core.lp.highs import LPSolver
 from ..core.slicing.block_shapes import BlockShapes
 from ..core.slicing.result import SliceResult
 from .frame import bounding_sphere
@@ -78,6 +77,8 @@ def _children_spheres(result: SliceResult, step: int, block_id: int) -> tuple[tu
     """The inscribed spheres (Eq. 18) of the two children a refused cut would have made."""
     joint = next(j for j in result.joints if j.index == result.steps[step - 1].joint)
     faces = result.blocks[block_id].faces
+    from ..core.lp.highs import LPSolver  # its compiled kernels load on the first pick
+
     solver = LPSolver(result.tolerances)
     spheres = []
     for sign in (1.0, -1.0):

@@ -21,7 +21,6 @@ from ..geometry.joint import FaceKind, Joint
 from ..lp.programs import IntersectionLP
 from ..slicing.result import SliceResult
 from ..slicing.steplog import ClusterStep, Cut, ExcavationStep, JointStep, LPSolve, RedundancyStep, Refusal
-from ..slicing.subdivision import joint_lp, uses_extent
 
 __all__ = [
     "REFUSAL_WORDS",
@@ -95,6 +94,8 @@ class StepStory:
 
     @classmethod
     def of(cls, result: SliceResult, step: int) -> StepStory:
+        from ..slicing.subdivision import uses_extent  # the compiled kernels load with it
+
         last = result.last_step
         if step <= 0:
             return cls(0, last, "domain", faces=len(result.blocks[0].faces))
@@ -270,6 +271,8 @@ def culling_test(block, joint: Joint, settings) -> tuple[str, str]:
     ``("box", ...)`` (the plane passes beside its bounding box, while the sphere reaches it),
     ``("joint sphere", ...)`` (Fig. 18a), ``("polygon box", ...)``; ``("", ...)`` if none does
     (the block was ruled out with its parent). The order is the slicer's (``core.lp.culling``)."""
+    from ..slicing.subdivision import uses_extent  # the compiled kernels load with it
+
     if block.lower is None:
         return "", "its bounding volumes were not measured"
     lower, upper = np.asarray(block.lower), np.asarray(block.upper)
@@ -307,6 +310,8 @@ def why_culled(block, joint: Joint, settings) -> str:
 
 def lp_decision(result: SliceResult, step: int, block: int) -> LPDecision:
     """How step ``step`` (a joint step) decided about ``block`` (see ``LPDecision``)."""
+    from ..slicing.subdivision import joint_lp  # the compiled kernels load with it
+
     story = StepStory.of(result, step)
     if story.kind != "joint":
         return LPDecision(step, block, "absent", f"Step {step} introduces no joint: no LP decides it.")

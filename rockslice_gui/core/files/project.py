@@ -24,7 +24,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from ..geometry.block import Faces, box_faces
 from ..geometry.joint import FaceKind, Joint
@@ -40,14 +39,11 @@ from ..rockmass.jointfields import (
     refuse_other_dimension,
 )
 from ..rockmass.jointsets import DEFAULT_MAX_JOINTS, JointSet, parse_joint_sets
-from ..slicing.genesis import slice_ending_at_earlier_sets
 from ..slicing.progress import UNWATCHED, SliceMonitor
 from ..slicing.result import SliceResult
 from ..slicing.sequence import SEQUENCES, order_joints
 from ..slicing.settings import LP_BACKENDS, MODES, REDUNDANCY, SliceSettings
-from ..slicing.slicer import slice_blocks
-from ..stability.analysis import DEFAULT_UNIT_WEIGHT
-from ..stability.pieces import DOMAIN_FACES
+from ..stability.pieces import DEFAULT_UNIT_WEIGHT, DOMAIN_FACES
 from ..validation.limits import MAX_BLOCKS_CEILING, MAX_EXCAVATIONS, MAX_JOINTS_CEILING, MAX_ZONE_VERTICES
 from ..validation.validate import Field, Interval
 from .fileheader import check_header
@@ -317,6 +313,8 @@ def _hull(field: Field, dimension: int) -> Faces:
         minimum=dimension + 1, maximum=MAX_ZONE_VERTICES, what=f"points ({dimension}-D)"
     )
     points = np.array([corner.vector(dimension, what=f"the project is {dimension}-D") for corner in corners])
+    from scipy.spatial import ConvexHull, QhullError  # only for excavations: a plain project loads fast
+
     try:
         hull = ConvexHull(points)
     except QhullError:
@@ -415,6 +413,9 @@ def run_project(
     ``scheduler`` (``local:N`` or an address) on a Dask cluster's workers (``dask_scheduler``); the
     result is the same. ``monitor`` hears of every joint step and may cancel the run (``progress``).
     """
+    from ..slicing.genesis import slice_ending_at_earlier_sets  # the compiled kernels load here,
+    from ..slicing.slicer import slice_blocks  # not when a project is only read (the window's start)
+
     if overrides:
         project = with_settings(project, overrides)
     joints = order_joints(project.joints, project.sequence)

@@ -10,7 +10,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 if TYPE_CHECKING:
     pass
@@ -96,6 +95,8 @@ def pole_density(
     if n == 0:
         counts = np.zeros(nodes.shape[0])
     else:
+        from scipy.spatial import cKDTree  # only when contours are asked for
+
         tree = cKDTree(np.vstack([poles, -poles]))  # |u.p| >= c  <=>  |u -/+ p| <= sqrt(2 - 2c)
         counts = tree.query_ball_point(nodes, np.sqrt(2.0 * area), return_length=True).astype(float)
     counts = counts.reshape(resolution, resolution)

@@ -30,7 +30,6 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
-from scipy.stats import vonmises
 
 from ..geometry.joint import Joint
 from ..geometry.orientation import dips_from_normals, orthonormal_frame, plane_frame
@@ -249,6 +248,8 @@ def von_mises_half_width(kappa: float, probability: float = 0.95) -> float:
         raise ValueError(f"kappa must be > 0, got {kappa}")
     if not 0.0 < probability < 1.0:
         raise ValueError(f"probability must be in (0, 1), got {probability}")
+    from scipy.stats import vonmises  # 0.5 s to import: not at the window's start
+
     return float(np.degrees(vonmises.interval(probability, kappa)[1]))
 
 

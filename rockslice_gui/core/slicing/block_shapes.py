@@ -10,17 +10,20 @@ step k shares the geometry of every block born by then (``carried_into``).
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..geometry.block import Block, Faces
 from ..geometry.joint import Joint
-from ..geometry.polytopes import QHULL_BELOW, Polytopes, polytopes
 from ..geometry.vertices import BlockGeometry, DegenerateBlockError, block_geometry, vertex_tolerance
-from ..lp.highs import LPSolver
 from .progress import CHECK_EVERY, UNWATCHED, SliceMonitor
 from .result import SliceResult
 from .store import UNKNOWN
+
+if TYPE_CHECKING:  # both load compiled kernels: imported where used (the window's cold start)
+    from ..geometry.polytopes import Polytopes
+    from ..lp.highs import LPSolver
 
 __all__ = ["BlockShapes", "final_polytopes", "store_polytopes"]
 
@@ -32,6 +35,8 @@ def store_polytopes(result: SliceResult, block_ids: np.ndarray) -> Polytopes:
     """The geometry of the measured blocks ``block_ids`` of a run in one compiled call
     (``polytopes``), seeded at their Chebyshev centres (Eq. 18) and merged at each one's vertex
     tolerance (``vertex_tolerance``), centred on the domain as ``geometry_of``."""
+    from ..geometry.polytopes import QHULL_BELOW, polytopes
+
     store, tolerances = result.blocks.store, result.tolerances
     ids = np.asarray(block_ids, dtype=np.int64)
     codes, counts = store.codes_of(ids)
@@ -126,6 +131,8 @@ class BlockShapes:
 
     def _lp(self) -> LPSolver:
         if self._solver is None:
+            from ..lp.highs import LPSolver
+
             self._solver = LPSolver(self.result.tolerances)
         return self._solver
 

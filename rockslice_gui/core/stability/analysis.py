@@ -10,7 +10,7 @@ The classes (Goodman & Shi 1985, ch. 8):
 * ``potential-key-block``: a mode exists and ``FS >= 1``;
 * ``key-block``: a mode exists and ``FS < 1`` (a falling block, FS 0, among them).
 
-Units: lengths in m, unit weight in kN/m³ (``DEFAULT_UNIT_WEIGHT``), cohesion in kPa, forces in
+Units: lengths in m, unit weight in kN/m³ (``pieces.DEFAULT_UNIT_WEIGHT``), cohesion in kPa, forces in
 kN; in 2-D everything is per metre of width (areas are lengths x 1 m, weights kN/m).
 """
 
@@ -30,11 +30,10 @@ from ..slicing.block_shapes import final_polytopes
 from ..slicing.result import SliceResult
 from .contacts import Contact, FaceCover, find_contacts
 from .modes import Mode, Plane, failure_mode
-from .pieces import Piece, domain_face_normals, gravity_of, pieces_of
+from .pieces import DEFAULT_UNIT_WEIGHT, Piece, domain_face_normals, gravity_of, pieces_of
 
 __all__ = [
     "CLASSES",
-    "DEFAULT_UNIT_WEIGHT",
     "BodyStability",
     "StabilityResult",
     "analyse_pieces",
@@ -43,8 +42,6 @@ __all__ = [
 ]
 
 CLASSES = ("non-removable", "safe-removable", "potential-key-block", "key-block")
-DEFAULT_UNIT_WEIGHT = 26.0
-"""kN/m³: a typical rock (2,650 kg/m³ x 9.81 m/s²)."""
 
 _SAME_PLANE = 1.0 - 1e-9
 

@@ -26,7 +26,18 @@ from ..geometry.joint import FaceKind
 from ..geometry.vertices import BlockGeometry, geometry_of
 from ..slicing.result import SliceResult
 
-__all__ = ["DOMAIN_FACES", "Piece", "domain_face_normals", "gravity_of", "piece_from_geometry", "pieces_of"]
+__all__ = [
+    "DEFAULT_UNIT_WEIGHT",
+    "DOMAIN_FACES",
+    "Piece",
+    "domain_face_normals",
+    "gravity_of",
+    "piece_from_geometry",
+    "pieces_of",
+]
+
+DEFAULT_UNIT_WEIGHT = 26.0
+"""kN/m³: a typical rock (2,650 kg/m³ x 9.81 m/s²)."""
 
 DOMAIN_FACES = {
     3: {

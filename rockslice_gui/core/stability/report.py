@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
-from .analysis import BodyStability
+if TYPE_CHECKING:
+    from .analysis import BodyStability
 
 __all__ = ["factor_of_safety_text"]
 
