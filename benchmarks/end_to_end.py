@@ -1,6 +1,6 @@
 """From joints to picture and file, as the user waits for it (issue 16; run by hand, never in the tests).
 
-    .venv/bin/python benchmarks/end_to_end.py [--repeats 3] [--window] [--skip-large]
+    .venv/bin/python benchmarks/end_to_end.py [--repeats 3] [--window | --window-only] [--skip-large]
 
 Every ``rockslice`` row is the wall clock of the command as a process (``python -m
 rockslice_gui.cli ...``: interpreter, imports, compiled-code loading, slicing, geometry, writing),
@@ -13,11 +13,15 @@ writes one, the size of its file. The cases:
   joints, 18,606 blocks), the issue's held-out persistent project rebuilt from the sample;
 * ``table3 to 100,000``: table3-box in persistent mode, stopped at ``max_blocks`` (100,000).
 
-``--window`` (under Xvfb) adds the window's rows: from launch to the first picture of the
-default sample and of table3-box (``rockslice-gui --screenshot``: the picture written, an upper
-bound on the first paint), a step forward on table3-box in 3-D and the Hudson pole drag
-(``window_benchmark``). The load average is printed with the table: these 2-core machines are
-shared, so read ratios and per-block costs beside the seconds.
+``--window`` (under Xvfb) adds the window's rows (``--window-only``: only those): for the default
+sample, table3-box and the persistent 18,606 project, ``rockslice-gui PROJECT --report-startup
+--screenshot OUT.png`` as a process, which prints the seconds from its launch (the kernel's start
+time of the process) to the window's first paint and to its first picture of the blocks; the row
+gives their medians, the process's wall clock to the picture written and exited, and its CPU
+time (user + system, all threads: what other sessions on the machine disturb least). Then a
+step forward on table3-box in 3-D and the Hudson pole drag (``window_benchmark``). The load
+average is printed with the table: these 2-core machines are shared, so read ratios and
+per-block costs beside the seconds.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -125,25 +130,42 @@ def cli_rows(folder: Path, repeats: int, large: bool) -> list[tuple[str, str, fl
     return rows
 
 
+def _window_start(argv: list[str]) -> tuple[float, float, float, float]:
+    """First paint, first picture (seconds after launch, as the process reports them), wall
+    seconds to the picture written and the process ended, and its CPU seconds."""
+    started = time.perf_counter()
+    process = subprocess.Popen(
+        [sys.executable, "-m", "rockslice_gui", *argv, "--report-startup"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
+    error = process.stderr.read().decode() if process.stderr else ""
+    _, status, usage = os.wait4(process.pid, 0)
+    seconds = time.perf_counter() - started
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise SystemExit(f"rockslice-gui {' '.join(argv)} failed: {error.strip()}")
+    said = dict(re.findall(r"^startup: (first paint|first picture) ([\d.]+) s", error, re.MULTILINE))
+    return float(said["first paint"]), float(said["first picture"]), seconds, usage.ru_utime + usage.ru_stime
+
+
 def window_rows(folder: Path, repeats: int) -> list[tuple[str, str, float]]:
-    """The window: launch to first picture (a process each), then the step and drag rows."""
+    """The window's cold start (a process each), then the step and drag rows."""
     rows = []
     for label, project in (
         ("default sample", []),
         ("table3-box", [str(SAMPLES / "table3-box.rockslice.json")]),
+        ("persistent 18,606", [str(_persistent(folder, 2.6e-5, "persistent-18606"))]),
     ):
-        runs = []
-        for _ in range(repeats):
-            started = time.perf_counter()
-            subprocess.run(
-                [sys.executable, "-m", "rockslice_gui", *project, "--screenshot", str(folder / "w.png")],
-                check=True,
-                stdout=subprocess.DEVNULL,
-                stderr=subprocess.DEVNULL,
+        runs = [_window_start([*project, "--screenshot", str(folder / "w.png")]) for _ in range(repeats)]
+        paint, picture, written, cpu = (statistics.median(r[i] for r in runs) for i in range(4))
+        rows.append((f"window, {label}: first paint", f"{paint:6.2f} s after launch", paint))
+        rows.append(
+            (
+                f"window, {label}: first picture",
+                f"{picture:6.2f} s after launch ({written:.2f} s to written and exit, {cpu:.2f} s CPU)",
+                picture,
             )
-            runs.append(time.perf_counter() - started)
-        seconds = statistics.median(runs)
-        rows.append((f"window, {label}: launch to picture written", f"{seconds:6.2f} s wall", seconds))
+        )
     sys.path.insert(0, str(Path(__file__).parent))
     import window_benchmark  # Qt only when the window rows are asked for
 
@@ -157,12 +179,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="runs of each row, for the median")
     parser.add_argument("--window", action="store_true", help="add the window's rows (needs a display)")
+    parser.add_argument("--window-only", action="store_true", help="only the window's rows")
     parser.add_argument("--skip-large", action="store_true", help="leave out Table 3 to 100,000 blocks")
     args = parser.parse_args()
     load = os.getloadavg()
     with tempfile.TemporaryDirectory() as folder:
-        rows = cli_rows(Path(folder), args.repeats, not args.skip_large)
-        if args.window:
+        rows = [] if args.window_only else cli_rows(Path(folder), args.repeats, not args.skip_large)
+        if args.window or args.window_only:
             rows += window_rows(Path(folder), args.repeats)
     after = os.getloadavg()
     width = max(len(name) for name, _, _ in rows)
