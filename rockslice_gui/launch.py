@@ -2,11 +2,15 @@
 kernels with a word about it (``warmup``), then the command runs.
 
 Nothing heavy is imported before the check: on a start whose kernels are cached (``warmup.ready``)
-it costs a few file reads, and the command imports what it needs as usual.
+it costs a few file reads, and the command imports what it needs as usual. A ``--screenshot`` run
+of the window ends its process as soon as the picture is written and the window closed: tearing
+down Qt, VTK and the interpreter's modules would add 1-3 s that the caller waits for and nothing
+is left to save.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Sequence
 from functools import cache
@@ -30,9 +34,14 @@ def gui(argv: Sequence[str] | None = None) -> int:
 
         _app = QApplication.instance() or QApplication(sys.argv[:1])  # kept; app.main.application() styles it
         compile_with_splash(kernels)
-    from .app.main import main
+    from .app.main import build_parser, main
 
-    return main(args)
+    status = main(args)
+    if status == 0 and build_parser().parse_args(args).screenshot is not None:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)  # the picture is written and the window closed (see the module's docstring)
+    return status
 
 
 def cli(argv: Sequence[str] | None = None) -> int:
