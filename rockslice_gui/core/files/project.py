@@ -313,7 +313,7 @@ def _hull(field: Field, dimension: int) -> Faces:
         minimum=dimension + 1, maximum=MAX_ZONE_VERTICES, what=f"points ({dimension}-D)"
     )
     points = np.array([corner.vector(dimension, what=f"the project is {dimension}-D") for corner in corners])
-    from scipy.spatial import ConvexHull, QhullError  # only for excavations: a plain project loads fast
+    from scipy.spatial import ConvexHull, QhullError  # SciPy's spatial: only for a zone given by vertices
 
     try:
         hull = ConvexHull(points)
