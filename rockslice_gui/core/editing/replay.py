@@ -119,7 +119,7 @@ class StepStory:
         if isinstance(record, ClusterStep):
             return cls(kind="cluster", clusters=tuple(record.clusters), **common)
         assert isinstance(record, RedundancyStep)
-        faces = sum(len(result.blocks[b].faces) for b in record.blocks)
+        faces = int(result.blocks.store.face_count[np.asarray(record.blocks, dtype=np.int64)].sum())
         return cls(kind="redundancy", redundant=sum(record.redundant), faces=faces, **common)
 
     # ---- what the caption and the explanation say -------------------------------------------
