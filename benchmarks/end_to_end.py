@@ -18,10 +18,11 @@ sample, table3-box and the persistent 18,606 project, ``rockslice-gui PROJECT --
 --screenshot OUT.png`` as a process, which prints the seconds from its launch (the kernel's start
 time of the process) to the window's first paint and to its first picture of the blocks; the row
 gives their medians, the process's wall clock to the picture written and exited, and its CPU
-time (user + system, all threads: what other sessions on the machine disturb least). Then a
-step forward on table3-box in 3-D and the Hudson pole drag (``window_benchmark``). The load
-average is printed with the table: these 2-core machines are shared, so read ratios and
-per-block costs beside the seconds.
+time (user + system, all threads: what other sessions on the machine disturb least). Unless
+``--skip-large`` (or ``--window-only``), the same for the 100,000 blocks' ``.json`` and ``.npz``
+opened as blocks files. Then a step forward on table3-box in 3-D and the Hudson pole drag
+(``window_benchmark``). The load average is printed with the table: these 2-core machines are
+shared, so read ratios and per-block costs beside the seconds.
 """
 
 from __future__ import annotations
@@ -148,6 +149,28 @@ def _window_start(argv: list[str]) -> tuple[float, float, float, float]:
     return float(said["first paint"]), float(said["first picture"]), seconds, usage.ru_utime + usage.ru_stime
 
 
+def _start_rows(label: str, argv: list[str], folder: Path, repeats: int) -> list[tuple[str, str, float]]:
+    """The window's first paint and first picture of ``argv`` (medians of ``repeats`` processes)."""
+    runs = [_window_start([*argv, "--screenshot", str(folder / "w.png")]) for _ in range(repeats)]
+    paint, picture, written, cpu = (statistics.median(r[i] for r in runs) for i in range(4))
+    return [
+        (f"window, {label}: first paint", f"{paint:6.2f} s after launch", paint),
+        (
+            f"window, {label}: first picture",
+            f"{picture:6.2f} s after launch ({written:.2f} s to written and exit, {cpu:.2f} s CPU)",
+            picture,
+        ),
+    ]
+
+
+def blocks_file_rows(folder: Path, repeats: int) -> list[tuple[str, str, float]]:
+    """The window opening the 100,000 blocks' files ``cli_rows`` left (``b.json``, ``b.npz``)."""
+    rows = []
+    for name in ("b.json", "b.npz"):
+        rows += _start_rows(f"the 100,000 blocks' {Path(name).suffix}", [str(folder / name)], folder, repeats)
+    return rows
+
+
 def window_rows(folder: Path, repeats: int) -> list[tuple[str, str, float]]:
     """The window's cold start (a process each), then the step and drag rows."""
     rows = []
@@ -156,16 +179,7 @@ def window_rows(folder: Path, repeats: int) -> list[tuple[str, str, float]]:
         ("table3-box", [str(SAMPLES / "table3-box.rockslice.json")]),
         ("persistent 18,606", [str(_persistent(folder, 2.6e-5, "persistent-18606"))]),
     ):
-        runs = [_window_start([*project, "--screenshot", str(folder / "w.png")]) for _ in range(repeats)]
-        paint, picture, written, cpu = (statistics.median(r[i] for r in runs) for i in range(4))
-        rows.append((f"window, {label}: first paint", f"{paint:6.2f} s after launch", paint))
-        rows.append(
-            (
-                f"window, {label}: first picture",
-                f"{picture:6.2f} s after launch ({written:.2f} s to written and exit, {cpu:.2f} s CPU)",
-                picture,
-            )
-        )
+        rows += _start_rows(label, project, folder, repeats)
     sys.path.insert(0, str(Path(__file__).parent))
     import window_benchmark  # Qt only when the window rows are asked for
 
@@ -187,6 +201,8 @@ def main() -> None:
         rows = [] if args.window_only else cli_rows(Path(folder), args.repeats, not args.skip_large)
         if args.window or args.window_only:
             rows += window_rows(Path(folder), args.repeats)
+            if not args.skip_large and not args.window_only:  # the files cli_rows wrote
+                rows += blocks_file_rows(Path(folder), args.repeats)
     after = os.getloadavg()
     width = max(len(name) for name, _, _ in rows)
     print(f"| {'what the user does'.ljust(width)} | what the user waits (median of {args.repeats}) |")
