@@ -17,13 +17,9 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox, QWidget
 
 from ..bundled import bundled_folder, samples
-from ..core.files.blocksfile import write_blocks_file
 from ..core.files.blocksreader import blocks_file_kind
 from ..core.files.jsonfile import atomic_text_file
-from ..core.slicing.block_shapes import final_polytopes
 from ..core.validation.errors import InputError
-from ..viz.vtk_export import write_result_vtk
-from .blocksopen import open_blocks_file
 from .session import Session
 
 __all__ = ["FileActions", "block_rows"]
@@ -142,6 +138,8 @@ class FileActions(QObject):
         if not confirmed and not self.confirm_discard():
             return False
         if blocks_file_kind(path) is not None:
+            from .blocksopen import open_blocks_file  # the compiled kernels load with it
+
             opened = open_blocks_file(self.window, path)
             if opened:
                 self._remember(Path(path))
@@ -210,6 +208,9 @@ class FileActions(QObject):
             self.write_blocks_json(path)
 
     def write_blocks_json(self, path: Path) -> None:
+        from ..core.files.blocksfile import write_blocks_file  # compiled kernels load with these
+        from ..core.slicing.block_shapes import final_polytopes
+
         run = self.session.outcome.run  # the project as sliced, which the blocks belong to
         batch = final_polytopes(run.result)
         self.write(path, lambda: write_blocks_file(path, run.result, run.project, batch))
@@ -222,6 +223,9 @@ class FileActions(QObject):
     def write_vtk_file(self, path: Path) -> None:
         if path.suffix.lower() not in (".vtm", ".vtu"):
             path = path.with_suffix(".vtm")
+        from ..core.slicing.block_shapes import final_polytopes  # compiled kernels, pyvista, VTK
+        from ..viz.vtk_export import write_result_vtk
+
         run = self.session.outcome.run
         self.write(path, lambda: write_result_vtk(path, run.project, run.result, final_polytopes(run.result)))
 
