@@ -14,7 +14,7 @@ import textwrap
 
 import numpy as np
 import pyvista as pv
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QPoint, Qt, QTimer
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 from pyvistaqt import QtInteractor
 from vtkmodules.vtkCommonDataModel import vtkPlane
@@ -39,6 +39,10 @@ _SELECTED = MARKS["selected"]
 _CONSTRUCTION = "#d62728"
 _MOST_SPHERES = 600  # beyond this many, Fig. 18's spheres hide more than they show
 _MOST_MARKED = 400  # blocks whose redundant faces "all" draws in 3-D
+_SMOOTH_AFTER_MS = 300
+"""On a software renderer a new frame is drawn without FXAA (a third of the cost), and smoothed
+this long after the last one: steps, animation and drags move at the rough frame's speed, and
+the picture at rest (and every screenshot or export) is the smoothed one."""
 
 
 class BlockView3D(FramedView, QWidget):
@@ -66,6 +70,7 @@ class BlockView3D(FramedView, QWidget):
         self._press: QPoint | None = None
         self._camera_set = False
         self._joints_shown = False
+        self._step_joint: tuple[tuple[int, bool], pv.PolyData, pv.PolyData] | None = None  # drawn last
         self._clip_plane = vtkPlane()
         # The step's joint and its marks lie inside the rock: they are drawn over it, in a second
         # renderer on top that shares the camera (VTK's layers), so the class sees them.
@@ -74,6 +79,14 @@ class BlockView3D(FramedView, QWidget):
         self._overlay.InteractiveOff()
         self.plotter.ren_win.SetNumberOfLayers(2)
         self.plotter.ren_win.AddRenderer(self._overlay)
+        # Its one translucent mesh (the step's joint) needs no order-independent blending, whose
+        # full-window passes cost a software renderer as much as the rock itself.
+        self._overlay.SetUseOIT(False)
+        self._smoothed = False  # FXAA in use: a software renderer (``_fit_anti_aliasing``)
+        self._smooth = QTimer(self)
+        self._smooth.setSingleShot(True)
+        self._smooth.setInterval(_SMOOTH_AFTER_MS)
+        self._smooth.timeout.connect(self.plotter.render)
         self._overlay_actors: dict[str, pv.Actor] = {}
         self.plotter.interactor.installEventFilter(self)
         session.outcome_changed.connect(self._new_outcome)
@@ -98,6 +111,7 @@ class BlockView3D(FramedView, QWidget):
 
     def _new_outcome(self) -> None:
         shapes = self.session.shapes
+        self._step_joint = None
         self._surfaces = None if shapes is None else BlockSurfaces(shapes)
         self._draw_joints()
         self.refresh()
@@ -134,13 +148,15 @@ class BlockView3D(FramedView, QWidget):
             return
         options = self.options
         centre = (project.domain_lower + project.domain_upper) / 2.0
-        shown = [b for b in self.moment.ids.tolist() if b not in frame.hidden and b not in frame.fading]
+        shown = self.moment.ids
+        if frame.hidden or frame.fading:
+            shown = shown[~np.isin(shown, [*frame.hidden, *frame.fading])]
         arrays = self._surfaces.arrays(shown, options.explode, centre, self.shell_only(), frame.offsets)
         mesh = arrays.polydata()
         if len(arrays.block):
             where = np.searchsorted(self.moment.ids, arrays.block)
             colours = self.moment.colours[where]
-            culled = np.array([frame.roles.get(b) == "culled" for b in arrays.block.tolist()], dtype=bool)
+            culled = np.isin(arrays.block, [b for b, role in frame.roles.items() if role == "culled"])
             colours[culled] = faded(colours[culled])
             mesh.cell_data["rgb"] = colours
             if options.colour_by == "volume":
@@ -161,7 +177,26 @@ class BlockView3D(FramedView, QWidget):
             self._camera_set = True
         self._fit_anti_aliasing()
         self._overlay.SetActiveCamera(plotter.renderer.GetActiveCamera())
-        plotter.render()
+        self._render()
+
+    def _render(self) -> None:
+        """Render the frame once: with FXAA on, first without it, smoothed when the frames stop
+        (``_SMOOTH_AFTER_MS``); FXAA stays on for every other render (screenshots, the mouse)."""
+        if not self._smoothed:
+            self.plotter.render()
+            return
+        renderer = self.plotter.renderer
+        renderer.SetUseFXAA(False)
+        self.plotter.render()
+        renderer.SetUseFXAA(True)
+        self._smooth.start()
+
+    def flush(self) -> None:
+        """Draw a pending picture now, smoothed (before a screenshot or an export)."""
+        super().flush()
+        if self._smooth.isActive():
+            self._smooth.stop()
+            self.plotter.render()
 
     # ---- the step player's marks ----------------------------------------------------------------
     def _line_width(self, width: float) -> float:
@@ -251,11 +286,17 @@ class BlockView3D(FramedView, QWidget):
             self._draw_over("step-joint-edge", None, "white")
             return
         project = self.session.project
-        mesh = step_joint(story.joint, story.persistent, project.domain_lower, project.domain_upper)
+        key = (story.joint.index, story.persistent)
+        if self._step_joint is None or self._step_joint[0] != key:
+            mesh = step_joint(story.joint, story.persistent, project.domain_lower, project.domain_upper)
+            edges = mesh.extract_feature_edges(
+                boundary_edges=True, feature_edges=False, manifold_edges=False
+            )
+            self._step_joint = (key, mesh, edges)
+        _, mesh, edges = self._step_joint
         colour = step_joint_colour(project, story.joint)
         strength = self.frame.joint_opacity
         self._draw_over("step-joint", mesh, colour, opacity=0.3 * strength)
-        edges = mesh.extract_feature_edges(boundary_edges=True, feature_edges=False, manifold_edges=False)
         self._draw_over("step-joint-edge", edges, colour, self._line_width(3), strength)
 
     def reason_lines(self) -> list[str]:
@@ -390,6 +431,7 @@ class BlockView3D(FramedView, QWidget):
         if any(name in capabilities for name in ("llvmpipe", "softpipe", "Software Rasterizer")):
             self.plotter.ren_win.SetMultiSamples(0)
             self.plotter.enable_anti_aliasing("fxaa")
+            self._smoothed = True
 
     def _show_blocks(self, mesh: pv.PolyData) -> None:
         """Swap the blocks' arrays into the one actor; re-add it only when the colour scheme changes."""
@@ -577,4 +619,5 @@ class BlockView3D(FramedView, QWidget):
 
     def close_view(self) -> None:
         """Release VTK's window (pyvistaqt needs an explicit close)."""
+        self._smooth.stop()
         self.plotter.close()

@@ -58,13 +58,14 @@ class SurfaceArrays:
         """Every cell's boundary as a closed polyline: the blocks' edges, to outline them."""
         if not len(self.block):
             return pv.PolyData()
-        starts = np.concatenate([[0], np.cumsum(self.sizes)[:-1]])
+        starts = np.cumsum(self.sizes) - self.sizes
         counts = self.sizes - 1
-        lines = []
-        for start, count in zip(starts.tolist(), counts.tolist(), strict=True):
-            loop = self.polygons[start + 1 : start + 1 + count]
-            lines.append(np.concatenate([[count + 1], loop, loop[:1]]))
-        return pv.PolyData(self.points, lines=np.concatenate(lines))
+        heads = np.cumsum(self.sizes + 1) - (self.sizes + 1)  # each line: count + 1, loop, first corner
+        lines = np.empty(int((self.sizes + 1).sum()), dtype=np.int64)
+        lines[heads] = counts + 1
+        lines[_ranges(heads + 1, counts)] = self.polygons[_ranges(starts + 1, counts)]
+        lines[heads + self.sizes] = self.polygons[starts + 1]
+        return pv.PolyData(self.points, lines=lines)
 
     def loops(self, cells: np.ndarray) -> list[np.ndarray]:
         """The corner points of the given cells, each an ``(n, 3)`` array in order."""
@@ -107,48 +108,142 @@ def _pieces(geometry: BlockGeometry, kinds: np.ndarray) -> _Pieces:
 
 
 class BlockSurfaces:
-    """The surfaces of a run's blocks, built per block on first use (from ``BlockShapes``)."""
+    """The surfaces of a run's blocks packed in one set of arrays, each block's built on first use
+    (from ``BlockShapes``) and appended: a step's mesh is a selection of cells by numpy, not a
+    loop over its blocks."""
 
     def __init__(self, shapes: BlockShapes) -> None:
         self.shapes = shapes
-        self._pieces: dict[int, _Pieces | None] = {}
+        self._slot = np.full(len(shapes.result.blocks), _UNKNOWN, dtype=np.int64)  # id -> packed row
+        self._packed = _Packed.of([], [])
 
-    def _of(self, block_id: int) -> _Pieces | None:
-        if block_id not in self._pieces:
+    def _add(self, block_ids: np.ndarray) -> None:
+        """Build and pack the surfaces of the blocks never asked for before."""
+        new: list[tuple[int, _Pieces]] = []
+        for block_id in block_ids[self._slot[block_ids] == _UNKNOWN].tolist():
             geometry = self.shapes.geometry(block_id)
-            block = self.shapes.result.blocks[block_id]
-            self._pieces[block_id] = None if geometry is None else _pieces(geometry, block.faces.kinds)
-        return self._pieces[block_id]
+            if geometry is None:
+                self._slot[block_id] = _NO_SHAPE
+                continue
+            self._slot[block_id] = len(self._packed.ids) + len(new)
+            new.append((block_id, _pieces(geometry, self.shapes.result.blocks[block_id].faces.kinds)))
+        if new:
+            self._packed = self._packed.plus(new)
 
     def centroid(self, block_id: int) -> np.ndarray | None:
-        pieces = self._of(block_id)
-        return None if pieces is None else pieces.centroid
+        self._add(np.array([block_id], dtype=np.int64))
+        row = self._slot[block_id]
+        return None if row < 0 else self._packed.centroids[row]
 
     def arrays(
         self,
-        block_ids: Sequence[int],
+        block_ids: Sequence[int] | np.ndarray,
         explode: float = 0.0,
         centre: np.ndarray | None = None,
         shell_only: bool = False,
         moved: Mapping[int, np.ndarray] | None = None,
     ) -> SurfaceArrays:
-        """The blocks' surfaces together; ``explode`` moves each block away from ``centre`` by that
-        fraction of its centroid's distance from it (an exploded view); ``moved`` shifts blocks
-        by id (the step player's animation). ``shell_only`` keeps only the faces on the domain's
-        boundary: all that can be seen of blocks that fill the domain."""
-        found = [(block_id, pieces) for block_id in block_ids if (pieces := self._of(block_id)) is not None]
+        """The blocks' surfaces together, in the order given; ``explode`` moves each block away
+        from ``centre`` by that fraction of its centroid's distance from it (an exploded view);
+        ``moved`` shifts blocks by id (the step player's animation). ``shell_only`` keeps only
+        the faces on the domain's boundary: all that can be seen of blocks that fill the domain.
+        The points are all the packed blocks' (the cells use those of the blocks asked for)."""
+        ids = np.asarray(block_ids, dtype=np.int64).reshape(-1)
+        self._add(ids)
+        rows = self._slot[ids]
+        rows = rows[rows >= 0]
+        packed = self._packed
         shifts = None
         if explode and centre is not None:
-            shifts = explode * (
-                np.vstack([p.centroid for _, p in found]) - _points_3d(np.asarray(centre)[None, :])[0]
-            )
+            shifts = explode * (packed.centroids - _points_3d(np.asarray(centre, dtype=float)[None, :])[0])
         if moved:
-            extra = np.array(
-                [_points_3d(moved[b][None, :])[0] if b in moved else np.zeros(3) for b, _ in found]
-            )
-            shifts = extra if shifts is None else shifts + extra
-        arrays = _joined([pieces for _, pieces in found], [block_id for block_id, _ in found], shifts)
-        return arrays.only(arrays.kind == FaceKind.DOMAIN) if shell_only else arrays
+            shifts = np.zeros((len(packed.ids), 3)) if shifts is None else shifts
+            for block_id, offset in moved.items():
+                row = self._slot[block_id] if 0 <= block_id < len(self._slot) else _UNKNOWN
+                if row >= 0:
+                    shifts[row] += _points_3d(np.asarray(offset, dtype=float)[None, :])[0]
+        points = packed.points
+        if shifts is not None:
+            points = points + np.repeat(shifts, packed.point_counts, axis=0)
+        cells = _ranges(packed.cell_starts[rows], packed.cell_counts[rows])
+        if shell_only:
+            cells = cells[packed.kind[cells] == FaceKind.DOMAIN]
+        stream = packed.polygons[_ranges(packed.stream_starts[cells], packed.sizes[cells])]
+        return SurfaceArrays(
+            points, stream, packed.block[cells], packed.face[cells], packed.kind[cells], packed.sizes[cells]
+        )
+
+
+_UNKNOWN = -1  # a block whose surface was never asked for
+_NO_SHAPE = -2  # a block without geometry (``BlockShapes.failed``)
+
+
+def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """``starts[0] .. starts[0] + counts[0] - 1``, then the next range, and so on, as one array."""
+    total = int(counts.sum())
+    if not total:
+        return np.empty(0, dtype=np.int64)
+    ends = np.cumsum(counts)
+    return np.repeat(starts - (ends - counts), counts) + np.arange(total)
+
+
+@dataclass(frozen=True)
+class _Packed:
+    """Blocks' pieces packed together (``_joined``'s arrays), and for each block (a row, in the
+    order they were packed) where its points and cells are; cell ``c`` starts at
+    ``stream_starts[c]`` in ``polygons``."""
+
+    ids: np.ndarray
+    points: np.ndarray
+    polygons: np.ndarray
+    block: np.ndarray
+    face: np.ndarray
+    kind: np.ndarray
+    sizes: np.ndarray
+    stream_starts: np.ndarray
+    point_counts: np.ndarray
+    cell_starts: np.ndarray
+    cell_counts: np.ndarray
+    centroids: np.ndarray
+
+    @classmethod
+    def of(cls, ids: Sequence[int], pieces: Sequence[_Pieces]) -> _Packed:
+        joined = _joined(pieces, ids, None)
+        cell_counts = np.array([len(p.faces) for p in pieces], dtype=np.int64)
+        return cls(
+            np.asarray(ids, dtype=np.int64),
+            joined.points,
+            joined.polygons,
+            joined.block,
+            joined.face,
+            joined.kind,
+            joined.sizes,
+            np.cumsum(joined.sizes) - joined.sizes,
+            np.array([len(p.points) for p in pieces], dtype=np.int64),
+            np.cumsum(cell_counts) - cell_counts,
+            cell_counts,
+            np.array([p.centroid for p in pieces], dtype=float).reshape(-1, 3),
+        )
+
+    def plus(self, more: Sequence[tuple[int, _Pieces]]) -> _Packed:
+        """These blocks' pieces appended after the packed ones (their indices moved on)."""
+        extra = _Packed.of([b for b, _ in more], [p for _, p in more])
+        polygons = extra.polygons + len(self.points)
+        polygons[extra.stream_starts] = extra.sizes - 1  # the corner counts are not indices
+        return _Packed(
+            np.concatenate([self.ids, extra.ids]),
+            np.concatenate([self.points, extra.points]),
+            np.concatenate([self.polygons, polygons]),
+            np.concatenate([self.block, extra.block]),
+            np.concatenate([self.face, extra.face]),
+            np.concatenate([self.kind, extra.kind]),
+            np.concatenate([self.sizes, extra.sizes]),
+            np.concatenate([self.stream_starts, extra.stream_starts + len(self.polygons)]),
+            np.concatenate([self.point_counts, extra.point_counts]),
+            np.concatenate([self.cell_starts, extra.cell_starts + len(self.block)]),
+            np.concatenate([self.cell_counts, extra.cell_counts]),
+            np.concatenate([self.centroids, extra.centroids]),
+        )
 
 
 def geometry_arrays(shapes: Sequence[tuple[BlockGeometry, np.ndarray]]) -> SurfaceArrays:

@@ -52,9 +52,11 @@ class Moment:
         classes: dict[int, str] | None = None,
     ) -> Moment:
         """``classes`` (block id to stability class) colours the ``stability`` scheme."""
-        blocks = [b for b in result.alive_after(step) if shapes.geometry(b.id) is not None]
-        ids = np.array([b.id for b in blocks], dtype=np.int64)
-        volumes = np.array([shapes.geometry(b.id).volume for b in blocks], dtype=float)
+        store = result.blocks.store
+        ids = store.alive_after(step).astype(np.int64)
+        volumes = shapes.volumes(ids)
+        shaped = ~np.isnan(volumes)
+        ids, volumes = ids[shaped], volumes[shaped]
         log_range = volume_range(volumes)
         if scheme == "volume":
             colours = volume_colours(volumes, log_range)
@@ -62,12 +64,13 @@ class Moment:
             colours = stability_colours(ids, classes if step == result.last_step else None)
         elif scheme == "cluster":
             joined = step >= _cluster_step(result)  # a block is in its cluster from the cluster step on
-            colours = cluster_colours([b.cluster if joined else None for b in blocks])
+            clusters = store.cluster[ids].tolist()
+            colours = cluster_colours([c if joined and c >= 0 else None for c in clusters])
         else:
             colours = block_colours(ids)
         colours = colours.reshape(-1, 3).copy()
         if scheme != "stability":  # there a boundary block is simply locked
-            colours[np.array([b.boundary for b in blocks], dtype=bool)] = BOUNDARY_GREY
+            colours[store.boundary[ids].astype(bool)] = BOUNDARY_GREY
         return cls(step, ids, colours, volumes, log_range)
 
     def colour_of(self, block_id: int) -> np.ndarray | None:

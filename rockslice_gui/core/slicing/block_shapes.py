@@ -78,6 +78,7 @@ class BlockShapes:
     def __init__(self, result: SliceResult) -> None:
         self.result = result
         self._geometry: dict[int, BlockGeometry | None] = {}
+        self._volume = np.full(len(result.blocks), np.nan)  # by id: NaN until known, and without one
         self._solver: LPSolver | None = None
         self._halves: dict[tuple[int, int], tuple[BlockGeometry | None, BlockGeometry | None]] = {}
         self._redundant: dict[int, np.ndarray] = {}
@@ -85,8 +86,19 @@ class BlockShapes:
 
     def geometry(self, block_id: int) -> BlockGeometry | None:
         if block_id not in self._geometry:
-            self._geometry[block_id] = self._compute(self.result.blocks[block_id])
+            self._keep(block_id, self._compute(self.result.blocks[block_id]))
         return self._geometry[block_id]
+
+    def _keep(self, block_id: int, geometry: BlockGeometry | None) -> None:
+        self._geometry[block_id] = geometry
+        if geometry is not None:
+            self._volume[block_id] = geometry.volume
+
+    def volumes(self, block_ids: np.ndarray) -> np.ndarray:
+        """The volumes (areas in 2-D) of these blocks, computing their geometry first
+        (``prepare``); NaN for a block without one."""
+        self.prepare(block_ids)
+        return self._volume[np.asarray(block_ids, dtype=np.int64)]
 
     def known(self, block_id: int) -> bool:
         """Whether the geometry of ``block_id`` has been computed already."""
@@ -96,7 +108,9 @@ class BlockShapes:
         """Compute the geometry of these blocks now (in a worker thread, say), cancellable: the
         measured ones in compiled batches (``store_polytopes``), the others one by one."""
         store = self.result.blocks.store
-        wanted = np.asarray([b for b in block_ids if b not in self._geometry], dtype=np.int64)
+        ids = np.fromiter(block_ids, dtype=np.int64) if not isinstance(block_ids, np.ndarray) else block_ids
+        unknown = ids[np.isnan(self._volume[ids])]  # the blocks without one are known too, below
+        wanted = np.asarray([b for b in unknown.tolist() if b not in self._geometry], dtype=np.int64)
         measured = wanted[(store.status[wanted] != UNKNOWN) & (store.radius[wanted] > 0)]
         for first in range(0, len(measured), _BATCH):
             monitor.check()
@@ -106,7 +120,7 @@ class BlockShapes:
             except ValueError:  # a block Qhull refuses too: each on its own, below
                 continue
             for k, block_id in enumerate(ids.tolist()):
-                self._geometry[block_id] = batch.geometry(k)
+                self._keep(block_id, batch.geometry(k))
         for count, block_id in enumerate(wanted.tolist()):
             if count % CHECK_EVERY == 0:
                 monitor.check()
@@ -146,7 +160,7 @@ class BlockShapes:
         shapes = BlockShapes(result)
         for block_id, geometry in self._geometry.items():
             if block_id < len(result.blocks) and result.blocks[block_id].born <= kept:
-                shapes._geometry[block_id] = geometry
+                shapes._keep(block_id, geometry)
         shapes.failed = {b for b in self.failed if b in shapes._geometry}
         return shapes
 
