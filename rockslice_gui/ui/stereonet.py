@@ -179,12 +179,14 @@ class StereonetWidget(QWidget):
         self._polygons: dict[int, tuple[np.ndarray, tuple[float, float, float], QPolygonF]] = {}
         self._markland: list[MarklandNet] = []
         self._markland_lines: list[tuple[np.ndarray, bool]] = []
+        self._layers: tuple[tuple, list[QPixmap]] | None = None  # what a drag does not move (``_paint_3d``)
         self._rebuild()
 
     # --- the interface the window uses ------------------------------------------------------------
 
     def set_content(self, content: StereonetContent) -> None:
         """Show these sets and joints. A drag in progress goes on if its set is still there."""
+        self._layers = None
         dimension_kept = content.dimension == self._content.dimension
         self._content = content
         if self._drag is not None and (not dimension_kept or self._drag.index >= len(content.sets)):
@@ -200,6 +202,7 @@ class StereonetWidget(QWidget):
     def set_markland(self, nets: list[MarklandNet], lines: list[tuple[float, float, bool]] = ()) -> None:
         """Draw Markland's test for these slope faces and the lines of intersection ``(trend,
         plunge, passes the wedge test)`` (``markland_layer``); ``[]`` for none."""
+        self._layers = None
         self._markland = list(nets)
         self._markland_lines = [
             (np.array([x, y]), sliding)
@@ -213,6 +216,7 @@ class StereonetWidget(QWidget):
 
     def set_selected_set(self, index: int | None) -> None:
         """Emphasise this set (``None`` or -1: none). Emits nothing: this is the table's selection."""
+        self._layers = None
         self._selected = None if index is None or index < 0 else index
         self.update()
 
@@ -223,6 +227,7 @@ class StereonetWidget(QWidget):
         """``"equal-area"`` (Schmidt, the default) or ``"equal-angle"`` (Wulff)."""
         if projection not in PROJECTIONS:
             raise ValueError(f"projection must be one of {PROJECTIONS}, got {projection!r}")
+        self._layers = None
         self._projection = projection
         self._density = None
         self._rebuild()
@@ -232,6 +237,7 @@ class StereonetWidget(QWidget):
 
     def set_net_visible(self, visible: bool) -> None:
         """Show or hide the 10 deg net (3-D) or the 10 deg rays (2-D)."""
+        self._layers = None
         self._net_visible = bool(visible)
         self.update()
 
@@ -239,6 +245,7 @@ class StereonetWidget(QWidget):
         """Pole density contours: ``"none"``, ``"kamb"`` or ``"1%"`` (3-D only)."""
         if method != "none" and method not in DENSITY_METHODS:
             raise ValueError(f"contours must be 'none' or one of {DENSITY_METHODS}, got {method!r}")
+        self._layers = None
         self._contours = method
         self._density = None
         self.update()
@@ -531,25 +538,85 @@ class StereonetWidget(QWidget):
         painter.drawPolyline(cached[2])
 
     def _paint_3d(self, painter: QPainter) -> None:
+        """Density, net, Markland; cones under the traces; the primitive; poles; mean poles. While
+        the selected set's mean pole is dragged, all but that set's marks are pictures drawn once
+        (``_drag_layers``): a move repaints only what it moves, in the same order."""
+        dragged = self._drag.index if self._drag is not None and self._drag.index == self._selected else None
+        if dragged is None:
+            self._paint_under(painter)
+            self._paint_cones(painter, lambda shape: True)
+            self._paint_traces(painter, lambda shape: True)
+            self._paint_over(painter)
+            self._paint_means(painter)
+            return
+        below, between, above = self._drag_layers(dragged)
+        painter.drawPixmap(0, 0, below)
+        self._paint_cones(painter, lambda shape: shape.index == dragged)
+        painter.drawPixmap(0, 0, between)
+        self._paint_traces(painter, lambda shape: shape.index == dragged)
+        painter.drawPixmap(0, 0, above)
+        self._paint_means(painter, lambda shape: shape.index == dragged)
+
+    def _drag_layers(self, dragged: int) -> list[QPixmap]:
+        """What lies below the dragged set's cone, between its cone and its trace, and between its
+        trace and its mean pole, as transparent pictures of the widget (kept for the drag)."""
+        ratio = self.devicePixelRatioF()
+        key = (dragged, self.width(), self.height(), ratio)
+        if self._layers is not None and self._layers[0] == key:
+            return self._layers[1]
+
+        def others(shape: _SetShape) -> bool:
+            return shape.index != dragged
+
+        parts = (
+            lambda p: (self._paint_under(p), self._paint_cones(p, lambda shape: shape.index < dragged)),
+            lambda p: (
+                self._paint_cones(p, lambda shape: shape.index > dragged),
+                self._paint_traces(p, others),
+            ),
+            lambda p: (self._paint_over(p), self._paint_means(p, others)),
+        )
+        pictures = []
+        for part in parts:
+            picture = QPixmap(round(self.width() * ratio), round(self.height() * ratio))
+            picture.setDevicePixelRatio(ratio)
+            picture.fill(Qt.GlobalColor.transparent)
+            painter = QPainter(picture)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            painter.setRenderHint(QPainter.RenderHint.TextAntialiasing)
+            part(painter)
+            painter.end()
+            pictures.append(picture)
+        self._layers = (key, pictures)
+        return pictures
+
+    def _paint_under(self, painter: QPainter) -> None:
         density = self._density_layer()
         if density is not None:
             self._paint_density(painter, *density)
         if self._net_visible:
             painter.drawPixmap(0, 0, self._net_pixmap())
         paint_markland(painter, self._polyline, self._markland, self._markland_lines)
-        for shape in self._shapes:  # cones under the traces
-            painter.setPen(QPen(shape.colour, 2.0, Qt.PenStyle.DashLine))
-            for line in shape.cone:
-                self._polyline(painter, line)
+
+    def _paint_cones(self, painter: QPainter, keep) -> None:
+        for shape in self._shapes:
+            if keep(shape):
+                painter.setPen(QPen(shape.colour, 2.0, Qt.PenStyle.DashLine))
+                for line in shape.cone:
+                    self._polyline(painter, line)
+
+    def _paint_traces(self, painter: QPainter, keep) -> None:
         painter.setBrush(Qt.BrushStyle.NoBrush)
         for shape in self._by_emphasis():
-            width = 4.5 if shape.index == self._selected else 2.5
-            painter.setPen(QPen(shape.colour, width, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
-            for line in shape.trace:
-                self._polyline(painter, line)
+            if keep(shape):
+                width = 4.5 if shape.index == self._selected else 2.5
+                painter.setPen(QPen(shape.colour, width, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
+                for line in shape.trace:
+                    self._polyline(painter, line)
+
+    def _paint_over(self, painter: QPainter) -> None:
         self._paint_primitive(painter)  # under the poles: a horizontal joint's pole is at its centre
         self._paint_poles(painter)
-        self._paint_means(painter)
 
     def _net_pixmap(self) -> QPixmap:
         """The 10 deg net's lines as a transparent picture of the widget's size, drawn once for a
@@ -608,9 +675,11 @@ class StereonetWidget(QWidget):
                 r = POLE_RADIUS + (1.0 if emphasised[i] else 0.0)
                 painter.drawEllipse(QPointF(*pixels[i]), r, r)
 
-    def _paint_means(self, painter: QPainter) -> None:
+    def _paint_means(self, painter: QPainter, keep=lambda shape: True) -> None:
         _, normal, _ = self._fonts()
         for shape in self._by_emphasis():
+            if not keep(shape):
+                continue
             selected = shape.index == self._selected
             if shape.sample_mean is not None:
                 sx, sy = self._pixels(shape.sample_mean)[0]
