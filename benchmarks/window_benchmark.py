@@ -8,7 +8,9 @@ Prints a table of medians:
   the step, its colours, and one render (``BlockView3D.refresh``); the render alone; and the 2-D
   view painting Kim's section and the Vajont slope;
 * **stepping**: a step forward without animation on Table 3 and on Hudson (the view draws the
-  step's blocks and marks); **cancel**: how soon a long slice stops after Cancel;
+  step's blocks and marks: the rough picture, without FXAA on a software renderer), the
+  smoothed picture that follows at rest, and how many frames an animated step draws a second;
+  **cancel**: how soon a long slice stops after Cancel;
 * **pole drag on Hudson**: a set's mean pole dragged across the stereonet at 60 mouse moves a
   second for a few seconds, as a lecturer would; how many re-sliced pictures reach the screen
   per second, and how long the last one takes to arrive after the mouse stops;
@@ -22,6 +24,7 @@ Timings on these shared 2-core machines move by tens of percent between runs: re
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -50,12 +53,23 @@ def _window(sample: str) -> MainWindow:
 
 
 def _median_ms(action, repeats: int) -> float:
-    times = []
+    return _medians(action, repeats)[0]
+
+
+def _medians(action, repeats: int) -> tuple[float, float]:
+    """Median wall and CPU milliseconds of ``action`` (CPU: every thread of the process, llvmpipe's
+    too; other sessions on the machine disturb it least)."""
+    walls, cpus = [], []
     for _ in range(repeats):
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         action()
-        times.append(time.perf_counter() - started)
-    return 1000.0 * statistics.median(times)
+        walls.append(time.perf_counter() - started)
+        cpus.append(time.process_time() - cpu)
+    return 1000.0 * statistics.median(walls), 1000.0 * statistics.median(cpus)
+
+
+def _load() -> str:
+    return f"load {os.getloadavg()[0]:.1f}"
 
 
 def frames(repeats: int) -> list[tuple[str, str]]:
@@ -94,7 +108,8 @@ def frames(repeats: int) -> list[tuple[str, str]]:
 
 
 def stepping(repeats: int) -> list[tuple[str, str]]:
-    """A step forward without animation: the player moves, the view draws the step and its marks."""
+    """A step forward without animation: the player moves, the view draws the step and its marks
+    (the rough picture; the smoothed one follows once the steps stop); then one animated step."""
     rows = []
     for sample in ("table3-box", "hudson-limestone-3d"):
         window = _window(sample)
@@ -107,14 +122,48 @@ def stepping(repeats: int) -> list[tuple[str, str]]:
             player.forward()
             QCoreApplication.processEvents()
 
+        wall, cpu = _medians(forward, repeats)
         rows.append(
             (
                 f"step forward, {sample} ({steps:,} steps), no animation",
-                f"{_median_ms(forward, repeats):.1f} ms",
+                f"{wall:.1f} ms ({cpu:.1f} ms CPU, {_load()})",
             )
         )
+        if sample == "table3-box":
+            view = window.block_view
+
+            def smoothed(view=view) -> None:
+                view._smooth.start()
+                view.flush()
+                QCoreApplication.processEvents()
+
+            wall, cpu = _medians(smoothed, repeats)
+            rows.append((f"  its smoothed picture at rest, {sample}", f"{wall:.1f} ms ({cpu:.1f} ms CPU)"))
+            rows.append((f"animated step, {sample}: frames drawn", _animated(window)))
         window.close_discarding()
     return rows
+
+
+def _animated(window) -> str:
+    """One animated step forward at 1 step a second: frames drawn per second while it runs."""
+    player, view = window.player, window.block_view
+    player.set_animate(True)
+    player.set_speed(1.0)
+    drawn = [0]
+    draw = view._draw
+
+    def counted() -> None:
+        drawn[0] += 1
+        draw()
+
+    view._draw = counted
+    began = time.perf_counter()
+    player.forward()
+    while player.transition is not None:
+        QCoreApplication.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 5)
+    seconds = time.perf_counter() - began
+    view._draw = draw
+    return f"{drawn[0]} in {seconds:.2f} s ({drawn[0] / seconds:.1f} per second, {_load()})"
 
 
 def cancelling() -> list[tuple[str, str]]:
@@ -233,10 +282,10 @@ def pole_drag(seconds: float) -> list[tuple[str, str]]:
         moves[0] += 1
 
     mouse.timeout.connect(move)
-    began = time.perf_counter()
+    began, cpu = time.perf_counter(), time.process_time()
     mouse.start()
     loop.exec()
-    stopped = time.perf_counter()
+    stopped, cpu = time.perf_counter(), time.process_time() - cpu
     moves = moves[0]
     QTest.mouseRelease(net, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, pixel(1.0))
     wait_for_slicing(session)
@@ -251,7 +300,11 @@ def pole_drag(seconds: float) -> list[tuple[str, str]]:
         ),
         (
             "pole drag on Hudson: pictures re-sliced and shown",
-            f"{len(during) / (stopped - began):.1f} per second",
+            f"{len(during) / (stopped - began):.1f} per second ({_load()})",
+        ),
+        (
+            "pole drag on Hudson: CPU (all threads) a picture",
+            f"{1000 * cpu / max(1, len(during)):.0f} ms ({cpu / (stopped - began):.2f} cores busy)",
         ),
         (
             "pole drag on Hudson: last picture after the mouse stopped",
@@ -271,11 +324,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=15, help="frames timed for each median")
     parser.add_argument("--drag-seconds", type=float, default=5.0, help="how long the drag lasts")
-    parser.add_argument("--only", choices=("stalls",), help="only this part")
+    parser.add_argument("--only", choices=("stalls", "stepping", "drag"), help="only this part")
     args = parser.parse_args()
     application()
     if args.only == "stalls":
         rows = stalls()
+    elif args.only == "stepping":
+        rows = stepping(args.repeats)
+    elif args.only == "drag":
+        rows = pole_drag(args.drag_seconds)
     else:
         rows = (
             frames(args.repeats)

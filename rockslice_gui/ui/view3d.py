@@ -124,16 +124,22 @@ class BlockView3D(FramedView, QWidget):
     def shell_only(self) -> bool:
         """Whether only the blocks' faces on the domain's boundary can be seen: the blocks fill the
         domain (none exploded, clipped or excavated), so every inner face is hidden behind it.
-        Drawing only those is what keeps a 2,500-block frame fast on a software renderer."""
+        Drawing only those is what keeps a 2,500-block frame fast on a software renderer; where
+        the player's frame opens the rock (``opened_blocks``) the faces around are drawn too."""
         session, options = self.session, self.options
         if options.explode or options.clip_axis != "off" or session.result is None:
             return False
-        if self.frame is not None and (self.frame.animating or self.frame.hidden):
-            return False  # blocks apart, or a block's halves in its place: the inside shows
         store = session.result.blocks.store
         count = len(session.result.blocks)
         died = store.died[:count]
         return not np.any(store.removed[:count] & (died >= 0) & (died <= session.step))
+
+    def opened_blocks(self) -> list[int]:
+        """The blocks the frame moves apart, fades or hides: around them the inside shows."""
+        frame = self.frame
+        if frame is None:
+            return []
+        return [*frame.offsets, *frame.fading, *frame.hidden]
 
     def _draw(self) -> None:
         """Draw the player's frame (the blocks at the session's step, or the animation under way)
@@ -151,7 +157,9 @@ class BlockView3D(FramedView, QWidget):
         shown = self.moment.ids
         if frame.hidden or frame.fading:
             shown = shown[~np.isin(shown, [*frame.hidden, *frame.fading])]
-        arrays = self._surfaces.arrays(shown, options.explode, centre, self.shell_only(), frame.offsets)
+        arrays = self._surfaces.arrays(
+            shown, options.explode, centre, self.shell_only(), frame.offsets, self.opened_blocks()
+        )
         mesh = arrays.polydata()
         if len(arrays.block):
             where = np.searchsorted(self.moment.ids, arrays.block)
@@ -289,9 +297,7 @@ class BlockView3D(FramedView, QWidget):
         key = (story.joint.index, story.persistent)
         if self._step_joint is None or self._step_joint[0] != key:
             mesh = step_joint(story.joint, story.persistent, project.domain_lower, project.domain_upper)
-            edges = mesh.extract_feature_edges(
-                boundary_edges=True, feature_edges=False, manifold_edges=False
-            )
+            edges = mesh.extract_feature_edges(boundary_edges=True, feature_edges=False, manifold_edges=False)
             self._step_joint = (key, mesh, edges)
         _, mesh, edges = self._step_joint
         colour = step_joint_colour(project, story.joint)

@@ -142,11 +142,14 @@ class BlockSurfaces:
         centre: np.ndarray | None = None,
         shell_only: bool = False,
         moved: Mapping[int, np.ndarray] | None = None,
+        opened: Sequence[int] = (),
     ) -> SurfaceArrays:
         """The blocks' surfaces together, in the order given; ``explode`` moves each block away
         from ``centre`` by that fraction of its centroid's distance from it (an exploded view);
         ``moved`` shifts blocks by id (the step player's animation). ``shell_only`` keeps only
-        the faces on the domain's boundary: all that can be seen of blocks that fill the domain.
+        the faces on the domain's boundary: all that can be seen of blocks that fill the domain,
+        but for the ``opened`` blocks (moving apart, fading, hidden) and the blocks they touch,
+        whose faces all are kept: where the rock opens, only they can be seen.
         The points are all the packed blocks' (the cells use those of the blocks asked for)."""
         ids = np.asarray(block_ids, dtype=np.int64).reshape(-1)
         self._add(ids)
@@ -167,11 +170,34 @@ class BlockSurfaces:
             points = points + np.repeat(shifts, packed.point_counts, axis=0)
         cells = _ranges(packed.cell_starts[rows], packed.cell_counts[rows])
         if shell_only:
-            cells = cells[packed.kind[cells] == FaceKind.DOMAIN]
+            keep = packed.kind[cells] == FaceKind.DOMAIN
+            whole = self._touching(opened)
+            if len(whole):
+                keep |= np.isin(packed.block[cells], whole)
+            cells = cells[keep]
         stream = packed.polygons[_ranges(packed.stream_starts[cells], packed.sizes[cells])]
         return SurfaceArrays(
             points, stream, packed.block[cells], packed.face[cells], packed.kind[cells], packed.sizes[cells]
         )
+
+    def _touching(self, block_ids: Sequence[int]) -> np.ndarray:
+        """The ids of the packed blocks whose boxes meet the box of one of ``block_ids`` (and
+        those blocks): a superset of their neighbours, all that an opening there shows."""
+        ids = np.asarray(list(block_ids), dtype=np.int64)
+        ids = ids[(ids >= 0) & (ids < len(self._slot))]
+        if not len(ids):
+            return ids
+        self._add(ids)
+        packed = self._packed
+        rows = self._slot[ids]
+        rows = rows[rows >= 0]
+        slack = 1e-6 * float(np.linalg.norm(packed.upper.max(axis=0) - packed.lower.min(axis=0)))
+        near = np.zeros(len(packed.ids), dtype=bool)
+        for row in rows.tolist():
+            near |= np.all(packed.lower <= packed.upper[row] + slack, axis=1) & np.all(
+                packed.upper >= packed.lower[row] - slack, axis=1
+            )
+        return packed.ids[near]
 
 
 _UNKNOWN = -1  # a block whose surface was never asked for
@@ -205,6 +231,8 @@ class _Packed:
     cell_starts: np.ndarray
     cell_counts: np.ndarray
     centroids: np.ndarray
+    lower: np.ndarray  # each block's box
+    upper: np.ndarray
 
     @classmethod
     def of(cls, ids: Sequence[int], pieces: Sequence[_Pieces]) -> _Packed:
@@ -223,6 +251,8 @@ class _Packed:
             np.cumsum(cell_counts) - cell_counts,
             cell_counts,
             np.array([p.centroid for p in pieces], dtype=float).reshape(-1, 3),
+            np.array([p.points.min(axis=0) for p in pieces], dtype=float).reshape(-1, 3),
+            np.array([p.points.max(axis=0) for p in pieces], dtype=float).reshape(-1, 3),
         )
 
     def plus(self, more: Sequence[tuple[int, _Pieces]]) -> _Packed:
@@ -243,6 +273,8 @@ class _Packed:
             np.concatenate([self.cell_starts, extra.cell_starts + len(self.block)]),
             np.concatenate([self.cell_counts, extra.cell_counts]),
             np.concatenate([self.centroids, extra.centroids]),
+            np.concatenate([self.lower, extra.lower]),
+            np.concatenate([self.upper, extra.upper]),
         )
 
 
