@@ -71,6 +71,7 @@ class BlockView3D(FramedView, QWidget):
         self._camera_set = False
         self._joints_shown = False
         self._step_joint: tuple[tuple[int, bool], pv.PolyData, pv.PolyData] | None = None  # drawn last
+        self._reason_shown: tuple[str, int] | None = None  # the reason's text and points drawn
         self._clip_plane = vtkPlane()
         # The step's joint and its marks lie inside the rock: they are drawn over it, in a second
         # renderer on top that shares the camera (VTK's layers), so the class sees them.
@@ -318,8 +319,14 @@ class BlockView3D(FramedView, QWidget):
         return round(13 * max(1.0, 0.8 * self.options.line_scale))
 
     def _draw_reason(self) -> None:
-        self.plotter.remove_actor("reason", render=False)
+        """The refusal's reason across the top; left as it is while its text and size are the same
+        (a text actor costs a software renderer milliseconds to make, every animated frame)."""
         lines = self.reason_lines()
+        shown = ("\n".join(lines), self._reason_points())
+        if shown == self._reason_shown and "reason" in self.plotter.actors:
+            return
+        self._reason_shown = shown
+        self.plotter.remove_actor("reason", render=False)
         if lines:
             self.plotter.add_text(
                 "\n".join(lines),
