@@ -39,6 +39,7 @@ from rockslice_gui import cli
 from rockslice_gui.cli import ProgressLine, main
 from rockslice_gui.core.files import jsonfile
 from rockslice_gui.core.files.project import load_project, run_project
+from rockslice_gui.core.slicing import parallel
 from rockslice_gui.core.slicing.progress import Progress
 from rockslice_gui.core.slicing.steplog import JointStep, Refusal
 from rockslice_gui.core.validation.errors import InputError
@@ -257,6 +258,19 @@ def _warning(folder: Path, capsys, monkeypatch) -> str:
     return "\n".join(f"rockslice: warning: {warning}" for warning in step.warnings)
 
 
+def _workers_auto(load: float) -> Call:
+    """What ``--workers auto`` adds to the summary line of a 1,500-joint project on 2 cores at
+    ``load`` (the load average decides; a real run of that size would take minutes)."""
+
+    def make(folder: Path, capsys, monkeypatch) -> str:
+        monkeypatch.setattr(parallel.os, "cpu_count", lambda: 2)
+        monkeypatch.setattr(parallel.os, "getloadavg", lambda: (load, load, load))
+        processes, reason = parallel.choose_workers(None, 1500)
+        return parallel.workers_note(None, reason, processes) or ""
+
+    return Call(make)
+
+
 def _full_disk(folder: Path, capsys, monkeypatch) -> str:
     def disk_full(*args, **kwargs):
         raise OSError(errno.ENOSPC, "No space left on device")
@@ -317,6 +331,8 @@ QUOTES: dict[str, Any] = {
     "rockslice: warning: joint 12: block 40: Eq. 7/16 ended 'unknown'; the block was left uncut": Call(
         _warning
     ),
+    "2 processes (--workers auto)": _workers_auto(0.0),
+    "one process (--workers auto): 1 of 2 cores idle": _workers_auto(1.0),
     # the progress line
     "joint 412 of 1,036, 2,310 blocks, …": _progress(412, 1036, 2310, 5120, 5.0),
     "joint 412 of 1,036, 2,310 blocks, 5,120 LP solves, 81 joints/s": _progress(
