@@ -118,14 +118,15 @@ def reachable_in_tree(
 
 
 def _load() -> None:
-    """Load the cached machine code at import (see ``kernel._load``)."""
+    """Load the cached machine code at import (see ``kernel._load``), for the argument types the
+    slicer passes (``BlockStore.died`` is int32; the normal contiguous): numba keeps one machine
+    code per signature, and one loaded at the first slice would count in that slice's time.
+    ``reachable`` is compiled into ``reachable_in_tree``, so it is not loaded apart."""
     box = np.zeros((1, 2))
-    reachable(box, box + 1.0, np.zeros(1, dtype=np.int64), np.ones(2) / np.sqrt(2), 0.5, 1e-9, True,
-              np.zeros(2), 1.0, np.zeros(2), np.ones(2))  # fmt: skip
     zero = np.zeros(1, dtype=np.int64)
+    died = np.full(1, -1, dtype=np.int32)
     normal = np.ones(2) / np.sqrt(2)
-    reachable_in_tree(zero, zero - 1, zero - 1, box, box + 1.0, normal, 0.5, 1e-9, 1e-6, True, np.zeros(2),
+    reachable_in_tree(zero, died, zero - 1, box, box + 1.0, normal, 0.5, 1e-9, 1e-6, True, np.zeros(2),
                       1.0, np.zeros(2), np.ones(2))  # fmt: skip
-
 
 _load()

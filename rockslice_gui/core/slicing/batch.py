@@ -294,7 +294,7 @@ class BatchSolver:
             at = np.flatnonzero(near)
             local = np.full(len(at), -np.inf)
             filters.slack_floors(lp_rows.normals, offsets, lp_rows.starts[at], lp_rows.starts[at + 1],
-                                 joint.normal, batch.plane_offsets[0], self._scaled(points[at]), 1.0,
+                                 np.ascontiguousarray(joint.normal), batch.plane_offsets[0], self._scaled(points[at]), 1.0,
                                  local)  # fmt: skip
             floors[at] = local
             proven = near & (floors > -cut)
