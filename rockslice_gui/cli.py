@@ -268,9 +268,7 @@ def _write(path: str, write: Any, *arguments: Any) -> None:
 
 
 def _run_slice(args: argparse.Namespace) -> int:
-    from .core.files.blocksfile import write_blocks_file
     from .core.files.project import load_project, run_project, with_settings
-    from .core.slicing.block_shapes import final_polytopes
     from .core.slicing.dask_scheduler import SchedulerUnreachable
     from .core.slicing.parallel import choose_workers
     from .core.slicing.progress import UNWATCHED, SliceMonitor
@@ -295,7 +293,12 @@ def _run_slice(args: argparse.Namespace) -> int:
         if progress is not None:
             progress.close()
     unshaped: list[str] = []
-    batch = final_polytopes(result, unshaped) if out or vtk else None
+    batch = None
+    if out or vtk:  # the compiled geometry and the writers: only for a command that writes
+        from .core.files.blocksfile import write_blocks_file
+        from .core.slicing.block_shapes import final_polytopes
+
+        batch = final_polytopes(result, unshaped)
     if out:
         _write(out, write_blocks_file, result, project, batch)
     if vtk:

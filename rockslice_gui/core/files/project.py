@@ -24,7 +24,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from ..geometry.block import Faces, box_faces
 from ..geometry.joint import FaceKind, Joint
@@ -317,6 +316,8 @@ def _hull(field: Field, dimension: int) -> Faces:
         minimum=dimension + 1, maximum=MAX_ZONE_VERTICES, what=f"points ({dimension}-D)"
     )
     points = np.array([corner.vector(dimension, what=f"the project is {dimension}-D") for corner in corners])
+    from scipy.spatial import ConvexHull, QhullError  # SciPy's spatial: only for a zone given by vertices
+
     try:
         hull = ConvexHull(points)
     except QhullError:

@@ -26,7 +26,6 @@ import numpy as np
 
 from ..geometry.vertices import BlockGeometry
 from ..lp.removability import RemovabilityLP
-from ..slicing.block_shapes import final_polytopes
 from ..slicing.result import SliceResult
 from .contacts import Contact, FaceCover, find_contacts
 from .modes import Mode, Plane, failure_mode
@@ -221,6 +220,8 @@ def analyse_pieces(
 
 def _final_geometry(result: SliceResult) -> Callable[[int], BlockGeometry | None]:
     """The final blocks' geometry by id, all computed in one compiled batch (``final_polytopes``)."""
+    from ..slicing.block_shapes import final_polytopes  # loads the compiled geometry: only when analysing
+
     ids, batch = final_polytopes(result)
     position = {int(block): k for k, block in enumerate(ids)}
     return lambda block_id: batch.geometry(position[block_id]) if block_id in position else None

@@ -31,7 +31,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import nnls
 
 __all__ = ["ANGLE_TOLERANCE", "Mode", "Plane", "failure_mode"]
 
@@ -78,6 +77,8 @@ def _mode(
     sliding = np.flatnonzero(np.abs(along) <= ANGLE_TOLERANCE)
     across = gravity - driving * direction
     if len(sliding):
+        from scipy.optimize import nnls  # SciPy's optimize: only when analysing (not for a project's constant)
+
         forces, residual = nnls(normals[sliding].T, across)
     else:
         forces, residual = np.zeros(0), float(np.linalg.norm(across))
