@@ -427,20 +427,26 @@ class Slicer:
                 store.redundant_faces[positions] = redundant
 
     def finish(self, excavations: Sequence[Faces], measuring_lps: int) -> None:
-        """Excavation, clustering and the redundancy record, once the final blocks are measured."""
-        final = [self.store.view(b) for b in self.alive]
+        """Excavation, clustering and the redundancy record, once the final blocks are measured
+        (the record from the store's columns: no Python per block)."""
+        store, final = self.store, self.alive
         if excavations:
-            self.steps.append(excavate(final, excavations, len(self.steps) + 1, self.tol))
-            final = [b for b in final if not b.removed]
-        codes, _ = self.store.codes_of(np.array([b.id for b in final], dtype=np.int64))
-        if np.any(self.store.table[2][codes] == FaceKind.CONSTRUCTION):
-            self.steps.append(cluster_construction_faces(final, len(self.steps) + 1, self.lp.reference))
+            views = [store.view(b) for b in final]
+            self.steps.append(excavate(views, excavations, len(self.steps) + 1, self.tol))
+            final = final[~store.removed[final]]
+        codes, counts = store.codes_of(final)
+        if np.any(store.table[2][codes] == FaceKind.CONSTRUCTION):
+            views = [store.view(b) for b in final]
+            self.steps.append(cluster_construction_faces(views, len(self.steps) + 1, self.lp.reference))
         if self.settings.redundancy == "end":
+            redundant = store.redundant_faces[flat_ranges(store.face_start[final], counts)]
+            totals = np.concatenate([[0], np.cumsum(redundant, dtype=np.int64)])
+            ends = np.cumsum(counts)
             self.steps.append(
                 RedundancyStep(
                     step=len(self.steps) + 1,
-                    blocks=tuple(b.id for b in final),
-                    redundant=tuple(int(b.redundant.sum()) for b in final),
+                    blocks=tuple(final.tolist()),
+                    redundant=tuple((totals[ends] - totals[ends - counts]).tolist()),
                     lp_solves=measuring_lps,
                 )
             )
