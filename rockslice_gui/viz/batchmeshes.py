@@ -104,12 +104,15 @@ def polytope_faces(
     mesh.cell_data["block"] = ids[loop_block[keep]].astype(np.int32)
     mesh.cell_data["joint"] = joint_ids
     mesh.cell_data["kind"] = face_kinds
+    # the labels of the few kinds and joints present, then spread to the faces by index
     labels = {int(kind): kind.label for kind in FaceKind}
-    mesh.cell_data["kind_name"] = np.array([labels[k] for k in face_kinds.tolist()], dtype=str)
+    kinds_present, kind_of_face = np.unique(face_kinds, return_inverse=True)
+    mesh.cell_data["kind_name"] = np.array([labels[k] for k in kinds_present.tolist()], dtype=str)[kind_of_face]
     by_index = {joint.index: joint.joint_set for joint in result.joints}
-    sets = [by_index[index] for index in joint_ids.tolist()]
+    joints_present, joint_of_face = np.unique(joint_ids, return_inverse=True)
+    sets = [by_index[index] for index in joints_present.tolist()]
     names = set_names or {}
-    mesh.cell_data["set"] = np.asarray([-1 if s is None else s for s in sets], dtype=np.int32)
+    mesh.cell_data["set"] = np.asarray([-1 if s is None else s for s in sets], dtype=np.int32)[joint_of_face]
     labels_of_sets = ["" if s is None else str(names.get(s, s)) for s in sets]
-    mesh.cell_data["set_name"] = np.array(labels_of_sets, dtype=str)
+    mesh.cell_data["set_name"] = np.array(labels_of_sets, dtype=str)[joint_of_face]
     return mesh
