@@ -107,7 +107,8 @@ def polytope_faces(
     # the labels of the few kinds and joints present, then spread to the faces by index
     labels = {int(kind): kind.label for kind in FaceKind}
     kinds_present, kind_of_face = np.unique(face_kinds, return_inverse=True)
-    mesh.cell_data["kind_name"] = np.array([labels[k] for k in kinds_present.tolist()], dtype=str)[kind_of_face]
+    kind_names = np.array([labels[k] for k in kinds_present.tolist()], dtype=str)
+    mesh.cell_data["kind_name"] = kind_names[kind_of_face]
     by_index = {joint.index: joint.joint_set for joint in result.joints}
     joints_present, joint_of_face = np.unique(joint_ids, return_inverse=True)
     sets = [by_index[index] for index in joints_present.tolist()]

@@ -46,7 +46,7 @@ def _drop_repeats(polygon: np.ndarray) -> np.ndarray:
     if len(polygon) < 2:
         return polygon
     scale = float(np.max(np.abs(polygon))) or 1.0
-    step = np.linalg.norm(polygon - np.roll(polygon, 1, axis=0), axis=1)
+    step = np.linalg.norm(polygon - polygon[np.arange(-1, len(polygon) - 1)], axis=1)  # from the one before
     return polygon[step > 1e-12 * scale]
 
 
@@ -56,6 +56,8 @@ def clip_polygon(polygon: np.ndarray, normals: np.ndarray, offsets: np.ndarray) 
     For each half-space ``a . x <= c`` the edges ``p -> q`` are walked: an inside ``q`` is kept,
     and where an edge crosses the boundary the point ``p + (q - p) s_p / (s_p - s_q)``,
     ``s = a . x - c``, is added. The corners keep their order; an empty array if nothing is left.
+    The walk is on Python floats (a polygon has a handful of corners: numpy per corner costs more
+    than the arithmetic), the same IEEE operations as on the arrays.
     """
     polygon = np.asarray(polygon, dtype=float)
     for normal, offset in zip(normals, offsets, strict=True):
@@ -65,12 +67,14 @@ def clip_polygon(polygon: np.ndarray, normals: np.ndarray, offsets: np.ndarray) 
         inside = side <= 0.0
         if inside.all():
             continue
+        corners, sides, inner = polygon.tolist(), side.tolist(), inside.tolist()
         kept = []
-        for i in range(len(polygon)):
-            p, q = polygon[i - 1], polygon[i]
-            if inside[i] != inside[i - 1]:
-                kept.append(p + (q - p) * (side[i - 1] / (side[i - 1] - side[i])))
-            if inside[i]:
+        for i in range(len(corners)):
+            p, q = corners[i - 1], corners[i]
+            if inner[i] != inner[i - 1]:  # then the sides differ in sign: no division by zero
+                t = sides[i - 1] / (sides[i - 1] - sides[i])
+                kept.append([a + (b - a) * t for a, b in zip(p, q, strict=True)])
+            if inner[i]:
                 kept.append(q)
         polygon = _drop_repeats(np.array(kept).reshape(-1, polygon.shape[1]))
     return polygon

@@ -129,4 +129,5 @@ def _load() -> None:
     reachable_in_tree(zero, died, zero - 1, box, box + 1.0, normal, 0.5, 1e-9, 1e-6, True, np.zeros(2),
                       1.0, np.zeros(2), np.ones(2))  # fmt: skip
 
+
 _load()

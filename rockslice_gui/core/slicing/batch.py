@@ -293,9 +293,9 @@ class BatchSolver:
             floors = np.full(count, -np.inf)
             at = np.flatnonzero(near)
             local = np.full(len(at), -np.inf)
-            filters.slack_floors(lp_rows.normals, offsets, lp_rows.starts[at], lp_rows.starts[at + 1],
-                                 np.ascontiguousarray(joint.normal), batch.plane_offsets[0], self._scaled(points[at]), 1.0,
-                                 local)  # fmt: skip
+            plane = np.ascontiguousarray(joint.normal)  # the signature loaded at import
+            filters.slack_floors(lp_rows.normals, offsets, lp_rows.starts[at], lp_rows.starts[at + 1], plane,
+                                 batch.plane_offsets[0], self._scaled(points[at]), 1.0, local)  # fmt: skip
             floors[at] = local
             proven = near & (floors > -cut)
             certified[proven], cuts[proven] = True, False

@@ -288,11 +288,11 @@ class Slicer:
             extent = joint.extent
             centre, radius = joint.centre, extent.radius
             low, high = extent.corners.min(axis=0), extent.corners.max(axis=0)
+        normal = np.ascontiguousarray(joint.normal)  # the signature culling loads at import
         return culling.reachable_in_tree(
-            self.roots, store.died, store.first_child, store.lower, store.upper,
-            np.ascontiguousarray(joint.normal), joint.offset, self.tol.cut, PRUNE_MARGIN * self.tol.length,
-            use_extent, centre, radius, low, high,
-        )  # fmt: skip (a contiguous normal: the one signature culling loads at import)
+            self.roots, store.died, store.first_child, store.lower, store.upper, normal, joint.offset,
+            self.tol.cut, PRUNE_MARGIN * self.tol.length, use_extent, centre, radius, low, high,
+        )  # fmt: skip
 
     def _children(
         self,

@@ -77,7 +77,7 @@ def _mode(
     sliding = np.flatnonzero(np.abs(along) <= ANGLE_TOLERANCE)
     across = gravity - driving * direction
     if len(sliding):
-        from scipy.optimize import nnls  # SciPy's optimize: only when analysing (not for a project's constant)
+        from scipy.optimize import nnls  # SciPy's optimize: only when a mode is analysed
 
         forces, residual = nnls(normals[sliding].T, across)
     else:
