@@ -40,7 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .block import Faces
+from .block import Faces, flat_ranges
 from .polytope_kernel import OK, polytope_batch
 from .tolerance import centred_offsets
 from .vertices import BlockGeometry, block_geometry
@@ -166,51 +166,51 @@ def _faces(normals: np.ndarray, offsets: np.ndarray, start: int, count: int) -> 
 
 
 def _spliced(batch: Polytopes, references: dict[int, BlockGeometry]) -> Polytopes:
-    """``batch`` with the blocks ``references`` names replaced by Qhull's geometry."""
+    """``batch`` with the blocks ``references`` names replaced by Qhull's geometry: the other
+    blocks' rows gathered into place by index arithmetic, Qhull's few written one by one."""
     dim = batch.dimension
-    vertices, polygon, faces, lens, flat = [], [], [], [], []
+    referred = np.zeros(len(batch), dtype=bool)
+    referred[list(references)] = True
+    kept = np.flatnonzero(~referred)
     vertex_count, loop_count = batch.vertex_count.copy(), batch.loop_count.copy()
     volume, centroid = batch.volume.copy(), batch.centroid.copy()
-    for k in range(len(batch)):
-        if k in references:
-            geometry = references[k]
-            vertices.append(np.asarray(geometry.vertices))
-            polygon.append(
-                np.asarray(geometry.polygon, dtype=np.int64).reshape(-1)
-                if dim == 2
-                else np.zeros(len(geometry.vertices), np.int64)
-            )
-            faces.append(np.asarray([face for face, _ in geometry.face_loops], dtype=np.int64))
-            lens.append(np.asarray([len(loop) for _, loop in geometry.face_loops], dtype=np.int64))
-            flat.append(np.asarray([i for _, loop in geometry.face_loops for i in loop], dtype=np.int64))
-            vertex_count[k], loop_count[k] = len(geometry.vertices), len(geometry.face_loops)
-            volume[k], centroid[k] = geometry.volume, geometry.centroid
-            continue
-        v0, nv = batch.vertex_start[k], batch.vertex_count[k]
-        l0, nl = batch.loop_start[k], batch.loop_count[k]
-        vertices.append(batch.vertices[v0 : v0 + nv])
-        polygon.append(batch.polygon[v0 : v0 + nv])
-        faces.append(batch.loop_face[l0 : l0 + nl])
-        lens.append(batch.loop_len[l0 : l0 + nl])
-        lo = batch.loop_lo[l0] if nl else 0
-        flat.append(batch.loop_vertices[lo : lo + int(batch.loop_len[l0 : l0 + nl].sum())])
-    loop_len = np.concatenate(lens)
-    return Polytopes(
-        dim,
-        (np.cumsum(vertex_count) - vertex_count).astype(np.int64),
-        vertex_count,
-        np.vstack(vertices).reshape(-1, dim),
-        (np.cumsum(loop_count) - loop_count).astype(np.int64),
-        loop_count,
-        np.concatenate(faces),
-        (np.cumsum(loop_len) - loop_len).astype(np.int64),
-        loop_len,
-        np.concatenate(flat),
-        np.concatenate(polygon),
-        volume,
-        centroid,
-        len(references),
-    )
+    for k, geometry in references.items():
+        vertex_count[k], loop_count[k] = len(geometry.vertices), len(geometry.face_loops)
+        volume[k], centroid[k] = geometry.volume, geometry.centroid
+    vertex_start, loop_start = _exclusive(vertex_count), _exclusive(loop_count)
+    # the kept blocks' vertices and loops, from their rows in the batch to their rows here
+    vertices = np.empty((int(vertex_count.sum()), dim))
+    polygon = np.empty(len(vertices), dtype=batch.polygon.dtype)
+    to = flat_ranges(vertex_start[kept], vertex_count[kept])
+    at = flat_ranges(batch.vertex_start[kept], batch.vertex_count[kept])
+    vertices[to], polygon[to] = batch.vertices[at], batch.polygon[at]
+    loop_face = np.empty(int(loop_count.sum()), dtype=batch.loop_face.dtype)
+    loop_len = np.empty(len(loop_face), dtype=batch.loop_len.dtype)
+    rows = flat_ranges(loop_start[kept], loop_count[kept])
+    batch_rows = flat_ranges(batch.loop_start[kept], batch.loop_count[kept])
+    loop_face[rows], loop_len[rows] = batch.loop_face[batch_rows], batch.loop_len[batch_rows]
+    for k, geometry in references.items():
+        v0, l0, loops = vertex_start[k], loop_start[k], geometry.face_loops
+        vertices[v0 : v0 + vertex_count[k]] = geometry.vertices
+        polygon[v0 : v0 + vertex_count[k]] = np.asarray(geometry.polygon).reshape(-1) if dim == 2 else 0
+        loop_face[l0 : l0 + len(loops)] = [face for face, _ in loops]
+        loop_len[l0 : l0 + len(loops)] = [len(loop) for _, loop in loops]
+    loop_lo = _exclusive(loop_len)
+    loop_vertices = np.empty(int(loop_len.sum()), dtype=batch.loop_vertices.dtype)
+    lens = batch.loop_len[batch_rows]
+    entries = flat_ranges(batch.loop_lo[batch_rows], lens)
+    loop_vertices[flat_ranges(loop_lo[rows], lens)] = batch.loop_vertices[entries]
+    for k, geometry in references.items():
+        lo = loop_lo[loop_start[k]] if loop_count[k] else 0
+        flat = [i for _, loop in geometry.face_loops for i in loop]
+        loop_vertices[lo : lo + len(flat)] = flat
+    return Polytopes(dim, vertex_start, vertex_count, vertices, loop_start, loop_count, loop_face, loop_lo,
+                     loop_len, loop_vertices, polygon, volume, centroid, len(references))  # fmt: skip
+
+
+def _exclusive(counts: np.ndarray) -> np.ndarray:
+    """Where each of consecutive runs of ``counts`` starts."""
+    return (np.cumsum(counts) - counts).astype(np.int64)
 
 
 def _read_only(batch: Polytopes) -> Polytopes:
