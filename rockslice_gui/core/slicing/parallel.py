@@ -13,11 +13,14 @@ and comes back as one, with its step records in its own ids. ``Executor`` is any
 ``Client``'s executor (``--scheduler``, ``dask_scheduler``).
 
 The one thing a group cannot know is how many blocks the others have made, so processes of
-one pool share a counter of blocks alive and all stop once it reaches ``settings.max_blocks``
-(on a cluster, where no memory is shared, a group stops at the limit on its own). The merge
-then keeps every step that all groups finished before the one at which a sequential run would
-reach the limit, and slices sequentially from there: only a sequential run knows exactly where
-to stop.
+one pool share a tally (``_Tally``): after each step a group records the cuts it has made so
+far, and stops once its own count and what the others have recorded for that step (or their
+latest, if they are behind) reach ``settings.max_blocks``. A count that is behind is only ever
+too low, so no group stops before the step at which a sequential run reaches the limit, and a
+group that is ahead goes on only while the others catch up (on a cluster, where no memory is
+shared, a group stops at the limit on its own). The merge then keeps every step before the one
+at which a sequential run reaches the limit, and slices that one step sequentially: only a
+sequential run knows exactly where within it to stop.
 """
 
 from __future__ import annotations
@@ -26,11 +29,12 @@ import multiprocessing
 import os
 import sys
 import threading
+import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
-from multiprocessing.sharedctypes import Synchronized
+from multiprocessing.sharedctypes import SynchronizedArray
 
 import numpy as np
 
@@ -41,7 +45,14 @@ from .steplog import Cuts, JointStep, LPSolves, Refusal
 from .store import UNKNOWN, BlockStore
 from .subdivision import Slicer, slice_sequentially
 
-__all__ = ["BLOCKS_PER_WORKER", "PARALLEL_FROM_JOINTS", "choose_workers", "process_pool", "slice_in_parallel"]
+__all__ = [
+    "BLOCKS_PER_WORKER",
+    "PARALLEL_FROM_JOINTS",
+    "choose_workers",
+    "process_pool",
+    "slice_in_parallel",
+    "workers_note",
+]
 
 _GUI_TOOLKITS = ("PySide6", "PyQt6", "PyQt5")
 
@@ -58,10 +69,16 @@ def _processes() -> multiprocessing.context.BaseContext:
     return multiprocessing.get_context("spawn")
 
 
-BLOCKS_PER_WORKER = 16
-"""Slice sequentially until there are this many blocks per worker, then share them out."""
+BLOCKS_PER_WORKER = 1024
+"""Slice sequentially until there are this many blocks per worker, then share them out: enough
+for each group's share of every region to even out their work (``_balanced``); at 2,048 blocks
+Table 3 persistent has done under 1 % of its work to 100,000."""
 MEASURE_SHARES = 4
 """Groups per worker for measuring the final blocks of a run that reached ``max_blocks``."""
+SHARE_BY = 0.5
+"""The part of the run's steps after which the blocks are no longer shared out."""
+LEAD = 3
+"""How many steps a group may run ahead of the slowest (``_Tally.wait_for_others``)."""
 
 
 PARALLEL_FROM_JOINTS = 1000
@@ -73,20 +90,36 @@ one; Table 3 persistent to 100,000 blocks, 147 of its 1036 joints, 18.5 s agains
 def choose_workers(requested: int | None, joints: int) -> tuple[int, str | None]:
     """How many processes to slice ``joints`` joints in: ``requested`` (``None`` for auto), or one
     where more would not pay — too few joints (``PARALLEL_FROM_JOINTS``), or fewer idle cores than
-    workers (the load average says how many are busy). Returns the count and, when a request was
-    not followed, why (for the summary line). The blocks are the same whatever is chosen."""
+    workers (the load average says how many are busy). Returns the count and, when one process
+    is chosen for a reason, why (for ``workers_note``). The blocks are the same whatever is chosen."""
     cores = os.cpu_count() or 1
     idle = max(1, int(cores - os.getloadavg()[0] + 0.5)) if hasattr(os, "getloadavg") else cores
-    wanted = min(cores, idle) if requested is None else requested
+    wanted = cores if requested is None else requested
     if wanted <= 1:
         return 1, None
     if joints < PARALLEL_FROM_JOINTS:
-        reason = f"{joints} joints are too few for parallel slicing to pay (from {PARALLEL_FROM_JOINTS})"
-    elif idle < wanted:
-        reason = f"{idle} of {cores} cores idle"
-    else:
-        return wanted, None
-    return 1, None if requested is None else f"one process, not {requested}: {reason}"
+        return 1, f"{joints} joints are too few for parallel slicing to pay (from {PARALLEL_FROM_JOINTS})"
+    if idle < wanted:
+        if requested is None and idle > 1:
+            return idle, None
+        return 1, f"{idle} of {cores} cores idle"
+    return wanted, None
+
+
+def workers_note(requested: int | None, reason: str | None, processes: int) -> str | None:
+    """What the summary line adds about ``--workers`` (``requested``, ``None`` for auto), given
+    ``choose_workers``' reason and the ``processes`` the run used: nothing for auto on a project
+    too small to share out, else the choice and why."""
+    late = f"the run had {BLOCKS_PER_WORKER:,} blocks a worker only past {SHARE_BY:.0%} of its steps"
+    if requested is None:
+        if reason is not None and reason.endswith(f"(from {PARALLEL_FROM_JOINTS})"):
+            return None
+        if processes > 1:
+            return f"{processes} processes (--workers auto)"
+        return f"one process (--workers auto): {reason or late}"
+    if processes < requested:
+        return f"one process, not {requested}: {reason or late}"
+    return None
 
 
 @dataclass(frozen=True)
@@ -98,6 +131,56 @@ class _Group:
     first_step: int
     total: int
     final: bool
+    index: int = 0
+    alive_before: int = 0
+    """Blocks alive in all groups together when they were shared out."""
+
+
+@dataclass(frozen=True)
+class _Tally:
+    """The cuts each group of a pool has made, step by step, in memory the processes share:
+    ``made[g * steps + k]`` is group g's count after its first k + 1 steps, ``done[g]`` how many
+    steps it has finished."""
+
+    made: SynchronizedArray
+    done: SynchronizedArray
+    ended: SynchronizedArray
+    steps: int
+
+    @classmethod
+    def new(cls, context: multiprocessing.context.BaseContext, groups: int, steps: int) -> _Tally:
+        return cls(
+            context.Array("q", groups * steps), context.Array("q", groups), context.Array("b", groups), steps
+        )
+
+    def end(self, group: _Group) -> None:
+        """``group`` slices no further: nobody waits for it (``wait_for_others``)."""
+        with self.done.get_lock():
+            self.ended[group.index] = True
+
+    def wait_for_others(self, group: _Group, done: int) -> None:
+        """Hold ``group``, ``done`` steps in, while another group still slicing is more than
+        ``LEAD`` steps behind: steps past the limit are sliced for nothing, and on a busy machine
+        they take the time of the groups that are behind."""
+        while True:
+            with self.done.get_lock():
+                behind = [self.done[g] for g in range(len(self.done)) if not self.ended[g]]
+            if min(behind, default=done) >= done - LEAD:
+                return
+            time.sleep(0.002)
+
+    def reaches(self, group: _Group, done: int, made: int) -> bool:
+        """Record that ``group`` has made ``made`` cuts in its first ``done`` steps; whether all
+        groups together had then reached ``max_blocks`` (at least: a group behind counts what it
+        has made so far)."""
+        with self.done.get_lock():
+            self.made[group.index * self.steps + done - 1] = made
+            self.done[group.index] = done
+            total = group.alive_before
+            for other in range(len(self.done)):
+                upto = min(done, self.done[other])
+                total += self.made[other * self.steps + upto - 1] if upto else 0
+        return total >= group.settings.max_blocks
 
 
 @dataclass(frozen=True)
@@ -169,13 +252,13 @@ class _GroupResult:
     measure_lps: int
 
 
-_alive_count: Synchronized | None = None
-"""In a worker of a process pool: the number of blocks alive in all groups together."""
+_tally: _Tally | None = None
+"""In a worker of a process pool: the cuts made by all its groups (``_Tally``)."""
 
 
-def _share_count(counter: Synchronized) -> None:
-    global _alive_count
-    _alive_count = counter
+def _share_tally(tally: _Tally) -> None:
+    global _tally
+    _tally = tally
 
 
 def _warm() -> None:
@@ -183,25 +266,31 @@ def _warm() -> None:
     compiled kernels) while the first joints are sliced sequentially."""
 
 
-def _count_reaches(added: int, alive: int, limit: int) -> bool:
-    """Add this group's new blocks to the shared count; whether the whole has reached ``limit``
-    (``alive``, the group's own count, where no count is shared)."""
-    if _alive_count is None:
-        return alive >= limit
-    with _alive_count.get_lock():
-        _alive_count.value += added
-        return _alive_count.value >= limit
+def _slice_steps(slicer: Slicer, group: _Group) -> bool:
+    """Introduce the group's joints until the whole reaches ``max_blocks`` (``_Tally``); whether
+    it did."""
+    made = 0
+    for offset, joint in enumerate(group.joints):
+        slicer.introduce(joint, group.first_step + offset, group.total)
+        made += len(slicer.steps[-1].cuts)
+        if _tally is None:
+            if slicer.alive_count >= group.settings.max_blocks:
+                return True
+        elif _tally.reaches(group, offset + 1, made):
+            return True
+        else:
+            _tally.wait_for_others(group, offset + 1)
+    return False
 
 
 def _slice_group(group: _Group) -> _GroupResult:
     """Run in a worker: slice one group of lineages by the rest of the sequence."""
     slicer = Slicer(group.settings, group.tolerances, group.store, [])
-    limited = False
-    for offset, joint in enumerate(group.joints):
-        slicer.introduce(joint, group.first_step + offset, group.total)
-        if _count_reaches(len(slicer.steps[-1].cuts), slicer.alive_count, group.settings.max_blocks):
-            limited = True  # the merge keeps the steps before the limit; the rest is sequential
-            break
+    try:
+        limited = _slice_steps(slicer, group)
+    finally:
+        if _tally is not None:
+            _tally.end(group)
     before = slicer.lp.solves
     if group.final and not limited:
         slicer.measure_final()
@@ -217,10 +306,10 @@ def _measure_group(group: _Group) -> _GroupResult:
 
 
 @contextmanager
-def process_pool(workers: int, context: multiprocessing.context.BaseContext, counter: Synchronized):
-    """``workers`` processes (``_processes``) sharing ``counter``, started at once (``_warm``)."""
+def process_pool(workers: int, context: multiprocessing.context.BaseContext, tally: _Tally):
+    """``workers`` processes (``_processes``) sharing ``tally``, started at once (``_warm``)."""
     with ProcessPoolExecutor(
-        workers, mp_context=context, initializer=_share_count, initargs=(counter,)
+        workers, mp_context=context, initializer=_share_tally, initargs=(tally,)
     ) as pool:
         for _ in range(workers):
             pool.submit(_warm)
@@ -235,80 +324,88 @@ def slice_in_parallel(
     workers: int,
     final: bool,
     executor: Executor | None = None,
-) -> int:
+) -> tuple[int, int]:
     """Introduce steps ``first_step..last_step`` in ``workers`` groups, on ``executor`` or else on
-    a pool of spawned processes; measure the final blocks if ``final``. Returns the LPs spent
-    measuring the final blocks."""
+    a pool of forked or spawned processes (``_processes``); measure the final blocks if ``final``.
+    Returns the LPs spent measuring the final blocks and the number of processes that sliced.
+
+    The first steps are sliced here until there are ``BLOCKS_PER_WORKER`` blocks a worker; only
+    if by then no more than ``SHARE_BY`` of the steps are done are the blocks shared out (and the
+    processes started), since the rest of the run would not pay for them otherwise.
+    """
+    step = first_step
+    while step <= last_step and slicer.alive_count < workers * BLOCKS_PER_WORKER and not slicer.stopped:
+        slicer.introduce(joints[step - 1], step, len(joints))
+        step += 1
+    late = step - first_step > SHARE_BY * (last_step - first_step + 1)
+    if step > last_step or slicer.stopped or late:
+        if not slicer.stopped:
+            slice_sequentially(slicer, joints, step, last_step)
+        before = slicer.lp.solves
+        if final:
+            slicer.measure_final()
+        return slicer.lp.solves - before, 1
     if executor is None:
         context = _processes()
-        counter = context.Value("q", 0)
-        with process_pool(workers, context, counter) as pool:
-            return _slice_on(slicer, joints, first_step, last_step, workers, final, pool.map, counter)
-    return _slice_on(slicer, joints, first_step, last_step, workers, final, executor.map, None)
+        tally = _Tally.new(context, workers, last_step - step + 1)
+        with process_pool(workers, context, tally) as pool:
+            return _slice_on(slicer, joints, step, last_step, workers, final, pool.map), workers
+    return _slice_on(slicer, joints, step, last_step, workers, final, executor.map), workers
 
 
 def _slice_on(
     slicer: Slicer,
     joints: Sequence[Joint],
-    first_step: int,
+    step: int,
     last_step: int,
     workers: int,
     final: bool,
     run: Callable[[Callable, Iterable], Iterable],
-    counter: Synchronized | None,
 ) -> int:
-    step = first_step
-    while step <= last_step and slicer.alive_count < workers * BLOCKS_PER_WORKER and not slicer.stopped:
-        slicer.introduce(joints[step - 1], step, len(joints))
-        step += 1
-    if step <= last_step and not slicer.stopped:
-        shares = _balanced(slicer.store, slicer.alive, workers)
-        if counter is not None:
-            counter.value = slicer.alive_count
-        groups = [
-            _Group(
-                slicer.settings,
-                slicer.tol,
-                slicer.store.subset(ids),
-                joints[step - 1 : last_step],
-                step,
-                len(joints),
-                final,
-            )
-            for ids in shares
-        ]
-        outputs = list(run(_slice_group, groups))
-        wanted = last_step - step + 1
-        kept = _merge(slicer, shares, outputs, slicer.alive_count, wanted)
-        if kept == wanted:
-            return sum(output.measure_lps for output in outputs)
-        slice_sequentially(slicer, joints, step + kept, last_step)
-        if final:
-            return _measure_on(slicer, workers, run)
-    before = slicer.lp.solves
-    if final:
-        slicer.measure_final()
-    return slicer.lp.solves - before
+    """Slice steps ``step..last_step`` in ``workers`` groups with ``run`` (an executor's ``map``),
+    merge them, finish sequentially what the groups could not and measure the final blocks."""
+    shares = _balanced(slicer.store, slicer.alive, workers)
+    ahead = joints[step - 1 : last_step]
+    groups = [
+        _Group(slicer.settings, slicer.tol, slicer.store.subset(ids), ahead, step, len(joints), final, index,
+               slicer.alive_count)
+        for index, ids in enumerate(shares)
+    ]  # fmt: skip
+    outputs = list(run(_slice_group, groups))
+    wanted = last_step - step + 1
+    kept = _merge(slicer, shares, outputs, slicer.alive_count, wanted)
+    if kept == wanted:
+        return sum(output.measure_lps for output in outputs)
+    slice_sequentially(slicer, joints, step + kept, last_step)
+    return _measure_on(slicer, workers, run) if final else 0
 
 
 def _balanced(store: BlockStore, alive: np.ndarray, workers: int) -> list[np.ndarray]:
-    """Share the blocks out in slabs of about the same volume of rock.
+    """Deal the blocks out so that each group has about the same volume of rock, from all over
+    the domain.
 
     In a rock mass of even joint density a block's descendants are about proportional to its
-    volume, which its bounding box (Eq. 17) measures well enough. The blocks are ordered along
-    the axis their centres spread furthest on and cut into ``workers`` runs of equal volume, so
-    that a small joint mostly reaches one group's blocks and the others skip the step. Without
-    measured extents the blocks are dealt in turn. Each group keeps id order.
+    volume, which its bounding box (Eq. 17) measures well enough; but what makes some lineages
+    far costlier than others (denser patches, layers of slivers that need exact certification)
+    is local. So the blocks are taken in order along the axis their centres spread furthest on,
+    each to the group with the least volume so far: every region is shared by all the groups
+    and their work evens out (Table 3 persistent, 2,048 blocks dealt so: 3.5 and 3.8 s of CPU
+    for the two groups; cut into two slabs of equal volume: 2.9 and 5.2 s). Without measured
+    extents the blocks are dealt in turn. Each group keeps id order.
     """
     if np.any(store.status[alive] == UNKNOWN):
         return [alive[w::workers] for w in range(workers)]
     lower, upper = store.lower[alive], store.upper[alive]
     centres = (lower + upper) / 2.0
     axis = int(np.argmax(centres.max(axis=0) - centres.min(axis=0)))
-    order = np.argsort(centres[:, axis], kind="stable")
-    volumes = np.cumsum(np.prod(upper - lower, axis=1)[order])
-    cuts = np.searchsorted(volumes, volumes[-1] * np.arange(1, workers) / workers)
-    return [np.sort(alive[part]) for part in np.split(order, cuts)]
+    volumes = np.prod(upper - lower, axis=1)
+    shares: list[list[int]] = [[] for _ in range(workers)]
+    totals = np.zeros(workers)
+    for k in np.argsort(centres[:, axis], kind="stable"):
+        least = int(np.argmin(totals))
+        shares[least].append(int(alive[k]))
+        totals[least] += volumes[k]
+    return [np.sort(np.array(share, dtype=np.int64)) for share in shares]
 
 
 def _measure_on(slicer: Slicer, workers: int, run: Callable[[Callable, Iterable], Iterable]) -> int:
