@@ -73,9 +73,8 @@ def test_the_stereonet_drawn_in_layers_while_dragging_is_the_whole_picture(open_
     for k in range(1, 6):
         qtbot.mouseMove(net, pixel(k / 5))
     assert net._drag is not None and net._drag.moved
-    net.repaint()
-    assert net._layers is not None  # the drag is painted from its pictures
-    layered = picture().astype(int)
+    layered = picture().astype(int)  # grab() paints even where the window is not exposed
+    assert net._layers is not None, (net._selected, net._drag.index)  # painted from its pictures
     drag, net._drag = net._drag, None  # the same state, painted in full
     whole = picture().astype(int)
     net._drag = drag
