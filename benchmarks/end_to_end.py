@@ -82,6 +82,14 @@ def _row(name: str, argv: list[str], repeats: int, written: Path | None = None) 
     return name, f"{seconds:6.2f} s wall (slicing {sliced}), {peak:,.0f} MB peak{size}", seconds
 
 
+def _workers_rows(name: str, project: Path, repeats: int) -> list[tuple[str, str, float]]:
+    """``project`` sliced with one worker and with two, writing nothing."""
+    return [
+        _row(f"{name}, --workers {w}", ["slice", str(project), "--quiet", "--workers", w], repeats)
+        for w in ("1", "2")
+    ]
+
+
 def cli_rows(folder: Path, repeats: int, large: bool) -> list[tuple[str, str, float]]:
     hudson = SAMPLES / "hudson-limestone-3d.rockslice.json"
     box = SAMPLES / "table3-box.rockslice.json"
@@ -110,14 +118,7 @@ def cli_rows(folder: Path, repeats: int, large: bool) -> list[tuple[str, str, fl
         )
         if out is not vtk_out:
             rows.append(_row(f"  stats of its {out.suffix}", ["stats", str(out)], repeats))
-    for workers in ("1", "2"):
-        rows.append(
-            _row(
-                f"persistent 18,606, --workers {workers}",
-                ["slice", str(middle), "--quiet", "--workers", workers],
-                repeats,
-            )
-        )
+    rows += _workers_rows("persistent 18,606", middle, repeats)
     if large:
         table3 = _persistent(folder, None, "table3-persistent")
         for out in (json_out, npz_out):
@@ -130,14 +131,7 @@ def cli_rows(folder: Path, repeats: int, large: bool) -> list[tuple[str, str, fl
                 )
             )
             rows.append(_row(f"  stats of its {out.suffix}", ["stats", str(out)], repeats))
-        for workers in ("1", "2"):
-            rows.append(
-                _row(
-                    f"table3 to 100,000, --workers {workers}",
-                    ["slice", str(table3), "--quiet", "--workers", workers],
-                    repeats,
-                )
-            )
+        rows += _workers_rows("table3 to 100,000", table3, repeats)
     return rows
 
 

@@ -145,6 +145,26 @@ def wait_for_result(qtbot, window, timeout: int = 60000) -> None:
     qtbot.wait(10)
 
 
+def drag_pole(
+    qtbot, net, start: tuple[float, float], end: tuple[float, float], moves: int, pause: int
+) -> None:
+    """Press on the stereonet ``net`` at the pole (dip, dip direction) ``start``, move to ``end``
+    in ``moves`` equal steps of the angles, ``pause`` ms after each (events run), and release."""
+    from PySide6.QtCore import Qt
+
+    from rockslice_gui.core.rockmass.stereonet import pole_xy
+
+    def pixel(k: int):
+        dip, direction = (a + (b - a) * k / moves for a, b in zip(start, end, strict=True))
+        return net.net_to_widget(*pole_xy(dip, direction, net.projection())).toPoint()
+
+    qtbot.mousePress(net, Qt.MouseButton.LeftButton, pos=pixel(0))
+    for k in range(1, moves + 1):
+        qtbot.mouseMove(net, pixel(k))
+        qtbot.wait(pause)
+    qtbot.mouseRelease(net, Qt.MouseButton.LeftButton, pos=pixel(moves))
+
+
 def crossings(result: SliceResult) -> list[tuple[int, int, int]]:
     """Where a joint of a later set crosses a joint of an earlier set: ``(later, earlier, block)``.
 

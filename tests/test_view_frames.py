@@ -13,7 +13,7 @@ from rockslice_gui.core.geometry.joint import FaceKind
 from rockslice_gui.core.rockmass.stereonet import pole_xy
 from rockslice_gui.core.slicing.block_shapes import BlockShapes
 
-from helpers import wait_for_result
+from helpers import drag_pole, wait_for_result
 
 
 def _drawn(qtbot, window) -> None:
@@ -87,15 +87,7 @@ def test_the_stereonet_drawn_in_layers_while_dragging_is_the_whole_picture(open_
 def test_after_a_drag_the_views_show_the_last_moves_blocks(open_window, qtbot):
     window = open_window("hudson-limestone-3d")
     session, net, view = window.session, window.stereonet.net, window.block_view
-
-    def pixel(dip: float, direction: float) -> QPoint:
-        return net.net_to_widget(*pole_xy(dip, direction, net.projection())).toPoint()
-
-    qtbot.mousePress(net, Qt.MouseButton.LeftButton, pos=pixel(82, 50))
-    for k in range(1, 41):
-        qtbot.mouseMove(net, pixel(82 - 0.5 * k, 50 + 0.6 * k))
-        qtbot.wait(3)
-    qtbot.mouseRelease(net, Qt.MouseButton.LeftButton, pos=pixel(62, 74))
+    drag_pole(qtbot, net, (82, 50), (62, 74), moves=40, pause=3)
     wait_for_result(qtbot, window)
     _drawn(qtbot, window)
     final = session.project.joint_sets[2].orientation

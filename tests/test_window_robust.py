@@ -25,7 +25,7 @@ from rockslice_gui.core.rockmass.stereonet import pole_xy
 from rockslice_gui.core.slicing.steplog import JointStep, Refusal
 from rockslice_gui.userdirs import data_folder
 
-from helpers import SAMPLES, open_an_edited_copy, wait_for_result
+from helpers import SAMPLES, drag_pole, open_an_edited_copy, wait_for_result
 
 
 def _python(script: str, timeout: float = 120) -> subprocess.Popen:
@@ -185,15 +185,7 @@ def test_stepping_500_times_a_second_leaves_everything_in_step(open_window, qtbo
 def test_a_continuous_pole_drag_ends_with_views_tables_and_blocks_in_step(open_window, qtbot):
     window = open_window("hudson-limestone-3d")
     session, net = window.session, window.stereonet.net
-
-    def pixel(dip: float, direction: float) -> QPoint:
-        return net.net_to_widget(*pole_xy(dip, direction, net.projection())).toPoint()
-
-    qtbot.mousePress(net, Qt.MouseButton.LeftButton, pos=pixel(82, 50))
-    for k in range(1, 121):
-        qtbot.mouseMove(net, pixel(82 - 0.25 * k, 50 + 0.3 * k))
-        qtbot.wait(2)
-    qtbot.mouseRelease(net, Qt.MouseButton.LeftButton, pos=pixel(52, 86))
+    drag_pole(qtbot, net, (82, 50), (52, 86), moves=120, pause=2)
     wait_for_result(qtbot, window)
     final = session.project.joint_sets[2].orientation
     assert final["dip"] < 60
