@@ -165,19 +165,25 @@ class BlockSurfaces:
                 row = self._slot[block_id] if 0 <= block_id < len(self._slot) else _UNKNOWN
                 if row >= 0:
                     shifts[row] += _points_3d(np.asarray(offset, dtype=float)[None, :])[0]
-        points = packed.points
+        surfaces = packed.surfaces
+        points = surfaces.points
         if shifts is not None:
             points = points + np.repeat(shifts, packed.point_counts, axis=0)
         cells = _ranges(packed.cell_starts[rows], packed.cell_counts[rows])
         if shell_only:
-            keep = packed.kind[cells] == FaceKind.DOMAIN
+            keep = surfaces.kind[cells] == FaceKind.DOMAIN
             whole = self._touching(opened)
             if len(whole):
-                keep |= np.isin(packed.block[cells], whole)
+                keep |= np.isin(surfaces.block[cells], whole)
             cells = cells[keep]
-        stream = packed.polygons[_ranges(packed.stream_starts[cells], packed.sizes[cells])]
+        stream = surfaces.polygons[_ranges(packed.stream_starts[cells], surfaces.sizes[cells])]
         return SurfaceArrays(
-            points, stream, packed.block[cells], packed.face[cells], packed.kind[cells], packed.sizes[cells]
+            points,
+            stream,
+            surfaces.block[cells],
+            surfaces.face[cells],
+            surfaces.kind[cells],
+            surfaces.sizes[cells],
         )
 
     def _touching(self, block_ids: Sequence[int]) -> np.ndarray:
@@ -215,17 +221,12 @@ def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class _Packed:
-    """Blocks' pieces packed together (``_joined``'s arrays), and for each block (a row, in the
-    order they were packed) where its points and cells are; cell ``c`` starts at
-    ``stream_starts[c]`` in ``polygons``."""
+    """Blocks' pieces packed together (``surfaces``: ``_joined``'s arrays), and for each block (a
+    row, in the order they were packed) where its points and cells are; cell ``c`` starts at
+    ``stream_starts[c]`` in ``surfaces.polygons``."""
 
     ids: np.ndarray
-    points: np.ndarray
-    polygons: np.ndarray
-    block: np.ndarray
-    face: np.ndarray
-    kind: np.ndarray
-    sizes: np.ndarray
+    surfaces: SurfaceArrays
     stream_starts: np.ndarray
     point_counts: np.ndarray
     cell_starts: np.ndarray
@@ -240,12 +241,7 @@ class _Packed:
         cell_counts = np.array([len(p.faces) for p in pieces], dtype=np.int64)
         return cls(
             np.asarray(ids, dtype=np.int64),
-            joined.points,
-            joined.polygons,
-            joined.block,
-            joined.face,
-            joined.kind,
-            joined.sizes,
+            joined,
             np.cumsum(joined.sizes) - joined.sizes,
             np.array([len(p.points) for p in pieces], dtype=np.int64),
             np.cumsum(cell_counts) - cell_counts,
@@ -258,19 +254,23 @@ class _Packed:
     def plus(self, more: Sequence[tuple[int, _Pieces]]) -> _Packed:
         """These blocks' pieces appended after the packed ones (their indices moved on)."""
         extra = _Packed.of([b for b, _ in more], [p for _, p in more])
-        polygons = extra.polygons + len(self.points)
-        polygons[extra.stream_starts] = extra.sizes - 1  # the corner counts are not indices
+        mine, theirs = self.surfaces, extra.surfaces
+        polygons = theirs.polygons + len(mine.points)
+        polygons[extra.stream_starts] = theirs.sizes - 1  # the corner counts are not indices
+        surfaces = SurfaceArrays(
+            np.concatenate([mine.points, theirs.points]),
+            np.concatenate([mine.polygons, polygons]),
+            np.concatenate([mine.block, theirs.block]),
+            np.concatenate([mine.face, theirs.face]),
+            np.concatenate([mine.kind, theirs.kind]),
+            np.concatenate([mine.sizes, theirs.sizes]),
+        )
         return _Packed(
             np.concatenate([self.ids, extra.ids]),
-            np.concatenate([self.points, extra.points]),
-            np.concatenate([self.polygons, polygons]),
-            np.concatenate([self.block, extra.block]),
-            np.concatenate([self.face, extra.face]),
-            np.concatenate([self.kind, extra.kind]),
-            np.concatenate([self.sizes, extra.sizes]),
-            np.concatenate([self.stream_starts, extra.stream_starts + len(self.polygons)]),
+            surfaces,
+            np.concatenate([self.stream_starts, extra.stream_starts + len(mine.polygons)]),
             np.concatenate([self.point_counts, extra.point_counts]),
-            np.concatenate([self.cell_starts, extra.cell_starts + len(self.block)]),
+            np.concatenate([self.cell_starts, extra.cell_starts + len(mine.block)]),
             np.concatenate([self.cell_counts, extra.cell_counts]),
             np.concatenate([self.centroids, extra.centroids]),
             np.concatenate([self.lower, extra.lower]),
