@@ -11,8 +11,8 @@ from PySide6.QtTest import QTest
 
 from rockslice_gui.app.exports import Animation
 from rockslice_gui.core.editing import edits
-from rockslice_gui.ui.exporter import view_frame
-from rockslice_gui.ui.slicestatus import SlicingBanner
+from rockslice_gui.ui.readouts.slicestatus import SlicingBanner
+from rockslice_gui.ui.views.exporter import view_frame
 from rockslice_gui.viz.colours import MARKS
 
 from helpers import wait_for_result

@@ -15,7 +15,7 @@ from test_window import _view_image
 
 from rockslice_gui.app.exports import Animation, AnimationDialog
 from rockslice_gui.core.editing.replay import StepStory
-from rockslice_gui.ui.exporter import animation_frames, caption_strip, view_frame
+from rockslice_gui.ui.views.exporter import animation_frames, caption_strip, view_frame
 
 
 def _difference(a: np.ndarray, b: np.ndarray) -> float:

@@ -20,7 +20,7 @@ from rockslice_gui.core.rockmass.markland import (
 )
 from rockslice_gui.core.rockmass.stereonet import axes_xy, pole_xy
 from rockslice_gui.core.stability.analysis import analyse_result
-from rockslice_gui.ui.markland_layer import MARKLAND_COLOURS
+from rockslice_gui.ui.stereonet.markland_layer import MARKLAND_COLOURS
 
 from helpers import SAMPLES
 

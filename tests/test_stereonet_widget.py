@@ -21,7 +21,7 @@ from rockslice_gui.core.rockmass.stereonet import (
     small_circle,
     stereonet_content,
 )
-from rockslice_gui.ui.stereonet import StereonetWidget
+from rockslice_gui.ui.stereonet.net import StereonetWidget
 
 RED, BLUE, GREEN = "#d62728", "#1f77b4", "#2ca02c"
 

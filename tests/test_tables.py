@@ -8,7 +8,7 @@ from PySide6.QtCore import Qt
 from shiboken6 import isValid
 from test_window import open_cell_editor
 
-from rockslice_gui.ui.joint_table import CHUNK, JointTableModel
+from rockslice_gui.ui.editors.joint_table import CHUNK, JointTableModel
 
 from helpers import wait_for_result
 

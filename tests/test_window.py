@@ -14,7 +14,7 @@ from PySide6.QtWidgets import QAbstractSpinBox, QMessageBox
 from rockslice_gui.core.editing import edits
 from rockslice_gui.core.files.project import load_project, parse_project, run_project
 from rockslice_gui.core.validation.limits import MAX_POLYGON_SIDES
-from rockslice_gui.ui.editors import ExtentEditor, ShapeEditor
+from rockslice_gui.ui.editors.fields import ExtentEditor, ShapeEditor
 
 from helpers import SAMPLES, edited, wait_for_result
 

@@ -27,12 +27,12 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QSizePolicy, QVBoxLayout, QWi
 from ..core.editing.document import ProjectDocument
 from ..core.editing.replay import StepStory, joint_names
 from ..core.slicing.settings import MODES
-from ..ui.modebar import MODE_TITLES
-from ..ui.player import StepPlayer
-from ..ui.stepbar import StepBar
-from ..ui.view2d import SectionView
-from ..ui.view_options import ViewOptions
-from ..ui.viewbar import ViewBar
+from ..ui.editors.modebar import MODE_TITLES
+from ..ui.player.player import StepPlayer
+from ..ui.player.stepbar import StepBar
+from ..ui.views.view2d import SectionView
+from ..ui.views.view_options import ViewOptions
+from ..ui.views.viewbar import ViewBar
 from .runner import Outcome
 from .session import Session
 
@@ -72,7 +72,7 @@ class ModeColumn(QWidget):
         self.player = StepPlayer(self.session, self)
         self.failure = ""
         if self.session.project.dimension == 3:
-            from ..ui.view3d import BlockView3D  # VTK starts only for a 3-D project
+            from ..ui.views.view3d import BlockView3D  # VTK starts only for a 3-D project
 
             self.view = BlockView3D(self.session, options, self.player)
         else:

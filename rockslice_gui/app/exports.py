@@ -31,7 +31,7 @@ from PySide6.QtWidgets import (
 )
 
 from ..core.editing.replay import StepStory, joint_names
-from ..ui.player import StepPlayer
+from ..ui.player.player import StepPlayer
 from .files import FileActions
 
 __all__ = ["Animation", "AnimationDialog", "ViewExports"]
@@ -186,7 +186,7 @@ class ViewExports(QObject):
         caption = self._caption()
 
         def write() -> None:
-            from ..ui.exporter import caption_strip, view_picture, write_picture  # imageio loads here
+            from ..ui.views.exporter import caption_strip, view_picture, write_picture  # imageio loads here
 
             picture = view_picture(view, scale)
             if caption is not None:
@@ -216,7 +216,7 @@ class ViewExports(QObject):
             f"steps{animation.first}-{animation.last}",
         )
         if path is not None:
-            from ..ui.exporter import ANIMATION_SUFFIXES  # imageio loads with it
+            from ..ui.views.exporter import ANIMATION_SUFFIXES  # imageio loads with it
 
             if path.suffix.lower() not in ANIMATION_SUFFIXES:
                 path = path.with_suffix(".gif")
@@ -247,7 +247,7 @@ class ViewExports(QObject):
             return not progress.wasCanceled()
 
         def record() -> bool:
-            from ..ui.exporter import animation_frames, record_animation  # imageio loads here
+            from ..ui.views.exporter import animation_frames, record_animation  # imageio loads here
 
             frames = animation_frames(animation.first, animation.last, animation.per_step)
             size = (animation.width, animation.height)

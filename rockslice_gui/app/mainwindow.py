@@ -27,18 +27,18 @@ from PySide6.QtWidgets import (
 )
 
 from ..bundled import explain, glossary, resource
-from ..ui.block_info import BlockInfo
-from ..ui.inspector import LPInspector
-from ..ui.modebar import ModeBar
-from ..ui.panels import JointSetsPanel, JointsPanel
-from ..ui.player import StepPlayer
-from ..ui.presentation_hint import PresentationHint
-from ..ui.slicestatus import SliceStatus, SlicingBanner
-from ..ui.stepbar import StepBar
-from ..ui.stereonet_panel import StereonetPanel
-from ..ui.view2d import SectionView
-from ..ui.view_options import ViewOptions
-from ..ui.viewbar import ViewBar
+from ..ui.editors.modebar import ModeBar
+from ..ui.editors.panels import JointSetsPanel, JointsPanel
+from ..ui.player.player import StepPlayer
+from ..ui.player.stepbar import StepBar
+from ..ui.readouts.block_info import BlockInfo
+from ..ui.readouts.inspector import LPInspector
+from ..ui.readouts.slicestatus import SliceStatus, SlicingBanner
+from ..ui.stereonet.panel import StereonetPanel
+from ..ui.views.presentation_hint import PresentationHint
+from ..ui.views.view2d import SectionView
+from ..ui.views.view_options import ViewOptions
+from ..ui.views.viewbar import ViewBar
 from .compare import ModeComparison
 from .exports import ViewExports
 from .files import FileActions
@@ -47,7 +47,7 @@ from .release import Release
 from .session import Session
 
 if TYPE_CHECKING:
-    from ..ui.view3d import BlockView3D
+    from ..ui.views.view3d import BlockView3D
 
 __all__ = ["MainWindow"]
 
@@ -290,7 +290,7 @@ class MainWindow(QMainWindow):
         """The 3-D view, built now if it was not yet (pyvista and VTK load here, ~1.5 s) and made
         to show the session's project and outcome; it replaces the placeholder."""
         if self.block_view is None:
-            from ..ui.view3d import BlockView3D  # VTK starts only when a 3-D project is shown
+            from ..ui.views.view3d import BlockView3D  # VTK starts only when a 3-D project is shown
 
             self.block_view = BlockView3D(self.session, self.options, self.player)
             self.views.addWidget(self.block_view)

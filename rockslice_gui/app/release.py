@@ -12,7 +12,7 @@ from __future__ import annotations
 from PySide6.QtCore import QObject, QVariantAnimation
 from PySide6.QtGui import QAction
 
-from ..ui.view_options import ViewOptions
+from ..ui.views.view_options import ViewOptions
 from .session import Session
 
 __all__ = ["DURATION", "Release"]

@@ -1,6 +1,6 @@
 """Stereonet math: poles, great and small circles, Fisher cones and the 2-D rose (density: ``density``).
 
-Pure numpy/scipy, so the widget (``rockslice_gui.ui.stereonet``) only draws what this computes.
+Pure numpy/scipy, so the widget (``rockslice_gui.ui.stereonet.net``) only draws what this computes.
 
 **Frames.** A plane's *pole* is its unit normal of Eq. 1-3, ``n = (-sin d cos a, -sin d sin a,
 cos d)`` in the 3-D frame (x North, y East, z **down**; ``orientation.normal_from_dip``), which

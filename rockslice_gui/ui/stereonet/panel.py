@@ -14,11 +14,11 @@ import math
 
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
 
-from ..core.editing import edits
-from ..core.geometry.joint import FaceKind
-from ..core.rockmass.markland import intersections, markland_net, slope_faces, wedge_sliding
-from ..core.rockmass.stereonet import stereonet_content
-from .stereonet import StereonetWidget
+from ...core.editing import edits
+from ...core.geometry.joint import FaceKind
+from ...core.rockmass.markland import intersections, markland_net, slope_faces, wedge_sliding
+from ...core.rockmass.stereonet import stereonet_content
+from .net import StereonetWidget
 
 __all__ = ["StereonetPanel"]
 

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from PySide6.QtCore import QTimer
 
-from ..viz.frame import Arrow, Frame, direction_arrow, release_offsets
-from ..viz.selection import BlockMarks
+from ...viz.frame import Arrow, Frame, direction_arrow, release_offsets
+from ...viz.selection import BlockMarks
 
 __all__ = ["FramedView"]
 

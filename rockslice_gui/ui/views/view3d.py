@@ -20,14 +20,14 @@ from pyvistaqt import QtInteractor
 from vtkmodules.vtkCommonDataModel import vtkPlane
 from vtkmodules.vtkRenderingCore import vtkCellPicker, vtkRenderer
 
-from ..core.geometry.joint import FaceKind
-from ..viz.blockmesh import BlockSurfaces, geometry_arrays
-from ..viz.colours import ARROW, MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, step_joint_colour
-from ..viz.dashes import dashed_polydata
-from ..viz.frame import bounding_sphere
-from ..viz.meshes import drawn_joints, joint_polydata
-from ..viz.overlays import sphere_circles, step_joint
-from ..viz.selection import face_circle
+from ...core.geometry.joint import FaceKind
+from ...viz.blockmesh import BlockSurfaces, geometry_arrays
+from ...viz.colours import ARROW, MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, step_joint_colour
+from ...viz.dashes import dashed_polydata
+from ...viz.frame import bounding_sphere
+from ...viz.meshes import drawn_joints, joint_polydata
+from ...viz.overlays import sphere_circles, step_joint
+from ...viz.selection import face_circle
 from .framed import FramedView
 from .view_options import ViewOptions
 

@@ -17,14 +17,14 @@ from typing import Any
 from PySide6.QtCore import QModelIndex, QPersistentModelIndex, Qt, QTimer
 from PySide6.QtGui import QColor
 
-from ..bundled import explain
-from ..core.editing import edits
-from ..core.editing.commands import ABSENT, Command
-from ..core.editing.document import ProjectDocument
-from ..core.editing.replay import joint_names
-from ..core.files.project import Project
-from ..core.geometry.joint import Joint
-from .editors import kind_choice, kind_fields
+from ...bundled import explain
+from ...core.editing import edits
+from ...core.editing.commands import ABSENT, Command
+from ...core.editing.document import ProjectDocument
+from ...core.editing.replay import joint_names
+from ...core.files.project import Project
+from ...core.geometry.joint import Joint
+from .fields import kind_choice, kind_fields
 from .table_model import ProjectTableModel
 
 __all__ = ["CHUNK", "JointTableModel", "extent_text"]

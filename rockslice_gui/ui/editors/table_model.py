@@ -17,8 +17,8 @@ from typing import Any
 
 from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt, Signal
 
-from ..bundled import explain
-from ..core.editing.commands import Command
+from ...bundled import explain
+from ...core.editing.commands import Command
 
 __all__ = ["ProjectTableModel", "loader_reason"]
 

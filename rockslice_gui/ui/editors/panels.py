@@ -21,8 +21,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..core.editing import edits
-from .editors import FieldDelegate
+from ...core.editing import edits
+from .fields import FieldDelegate
 from .joint_table import JointTableModel
 from .jointset_table import JointSetTableModel
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from PySide6.QtCore import QEasingCurve, QObject, QTimer, QVariantAnimation, Signal
 
-from ..core.editing.replay import next_step
-from ..viz.frame import Transition
+from ...core.editing.replay import next_step
+from ...viz.frame import Transition
 
 __all__ = ["SPEEDS", "StepPlayer"]
 

@@ -13,13 +13,13 @@ from typing import TYPE_CHECKING
 
 from PySide6.QtWidgets import QFormLayout, QLabel, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
 
-from ..bundled import explain
-from ..core.editing.replay import joint_names
-from ..core.geometry.joint import FaceKind
-from ..core.stability.report import factor_of_safety_text
+from ...bundled import explain
+from ...core.editing.replay import joint_names
+from ...core.geometry.joint import FaceKind
+from ...core.stability.report import factor_of_safety_text
 
 if TYPE_CHECKING:
-    from ..core.lp.highs import LPSolver
+    from ...core.lp.highs import LPSolver
 
 __all__ = ["BlockInfo"]
 
@@ -86,7 +86,7 @@ class BlockInfo(QWidget):
         measures = block.measures
         if measures is None:
             if self._solver is None or self._solver.tolerances is not result.tolerances:
-                from ..core.lp.highs import LPSolver  # its kernels load on the first pick
+                from ...core.lp.highs import LPSolver  # its kernels load on the first pick
 
                 self._solver = LPSolver(result.tolerances)
             measures = self._solver.measures(block.faces)  # Eq. 18 and Eq. 17 on demand

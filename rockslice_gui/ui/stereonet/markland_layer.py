@@ -18,7 +18,7 @@ import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QColor, QPainter, QPen
 
-from ..core.rockmass.markland import MarklandNet
+from ...core.rockmass.markland import MarklandNet
 
 __all__ = ["MARKLAND_COLOURS", "markland_legend", "paint_markland"]
 

@@ -19,12 +19,12 @@ from PySide6.QtCore import QPointF, QRectF, QSizeF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QTransform
 from PySide6.QtWidgets import QWidget
 
-from ..core.editing.replay import REFUSAL_WORDS, culling_test, joint_names
-from ..core.geometry.joint import FaceKind
-from ..core.geometry.vertices import BlockGeometry
-from ..viz.colours import ARROW, MARKS, faded, hex_rgb, joint_colour, step_joint_colour, viridis
-from ..viz.frame import bounding_sphere
-from ..viz.selection import face_chord
+from ...core.editing.replay import REFUSAL_WORDS, culling_test, joint_names
+from ...core.geometry.joint import FaceKind
+from ...core.geometry.vertices import BlockGeometry
+from ...viz.colours import ARROW, MARKS, faded, hex_rgb, joint_colour, step_joint_colour, viridis
+from ...viz.frame import bounding_sphere
+from ...viz.selection import face_chord
 from .framed import FramedView
 from .view_options import ViewOptions
 
@@ -228,7 +228,7 @@ class SectionView(FramedView, QWidget):
         result = self.session.result
         if not self.options.show_joints:
             return
-        from ..viz.meshes import drawn_joints, joint_segments_2d  # pyvista loads with it
+        from ...viz.meshes import drawn_joints, joint_segments_2d  # pyvista loads with it
 
         project = self.session.project
         segments = joint_segments_2d(drawn_joints(result), project.domain_lower, project.domain_upper)
@@ -241,7 +241,7 @@ class SectionView(FramedView, QWidget):
         story = self.frame.story
         if story.kind != "joint" or not self.options.show_marks or self.frame.story.step == 0:
             return
-        from ..viz.meshes import drawn_joint, joint_segments_2d  # pyvista loads with it
+        from ...viz.meshes import drawn_joint, joint_segments_2d  # pyvista loads with it
 
         project = self.session.project
         colour = QColor(step_joint_colour(project, story.joint))
@@ -470,7 +470,7 @@ class SectionView(FramedView, QWidget):
             clear.append(QRectF(at.x() - 9, at.y() - 9, 18, 18))
         story = self.frame.story
         if story.kind == "joint" and self.options.show_marks:
-            from ..viz.meshes import drawn_joint, joint_segments_2d  # pyvista loads with it
+            from ...viz.meshes import drawn_joint, joint_segments_2d  # pyvista loads with it
 
             project = self.session.project
             joint = drawn_joint(story.joint, story.persistent)

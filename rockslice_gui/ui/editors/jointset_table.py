@@ -18,12 +18,12 @@ from typing import Any
 from PySide6.QtCore import QModelIndex, QPersistentModelIndex, Qt
 from PySide6.QtGui import QColor
 
-from ..bundled import explain
-from ..core.editing import edits
-from ..core.editing.commands import ABSENT, Command
-from ..core.editing.document import ProjectDocument
-from ..core.rockmass.jointsets import JointSet
-from .editors import kind_choice, kind_fields
+from ...bundled import explain
+from ...core.editing import edits
+from ...core.editing.commands import ABSENT, Command
+from ...core.editing.document import ProjectDocument
+from ...core.rockmass.jointsets import JointSet
+from .fields import kind_choice, kind_fields
 from .table_model import ProjectTableModel
 
 __all__ = ["JointSetColumn", "JointSetTableModel", "placement_text", "size_text"]

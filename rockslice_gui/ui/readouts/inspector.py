@@ -17,9 +17,9 @@ from PySide6.QtCore import QUrl
 from PySide6.QtGui import QCursor
 from PySide6.QtWidgets import QTextBrowser, QToolTip, QVBoxLayout, QWidget
 
-from ..bundled import explain
-from ..core.editing.replay import LPDecision, StepStory, joint_names, lp_decision
-from ..core.geometry.joint import FaceKind
+from ...bundled import explain
+from ...core.editing.replay import LPDecision, StepStory, joint_names, lp_decision
+from ...core.geometry.joint import FaceKind
 
 __all__ = ["LPInspector"]
 

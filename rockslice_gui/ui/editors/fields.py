@@ -32,11 +32,11 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..core.editing.commands import ABSENT
-from ..core.geometry.joint import FaceKind
-from ..core.rockmass.distributions import SIZE_DISTRIBUTIONS
-from ..core.rockmass.jointsets import PALETTE
-from ..core.validation.limits import MAX_POLYGON_SIDES
+from ...core.editing.commands import ABSENT
+from ...core.geometry.joint import FaceKind
+from ...core.rockmass.distributions import SIZE_DISTRIBUTIONS
+from ...core.rockmass.jointsets import PALETTE
+from ...core.validation.limits import MAX_POLYGON_SIDES
 
 __all__ = [
     "KIND_CHOICES",

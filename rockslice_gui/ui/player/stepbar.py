@@ -28,9 +28,9 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..bundled import explain
-from ..core.editing.replay import StepStory, joint_names
-from ..core.slicing.steplog import JointStep
+from ...bundled import explain
+from ...core.editing.replay import StepStory, joint_names
+from ...core.slicing.steplog import JointStep
 from .player import SPEEDS, StepPlayer
 
 __all__ = ["StepBar", "Timeline"]

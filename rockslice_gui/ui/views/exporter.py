@@ -42,8 +42,8 @@ from PySide6.QtCore import QCoreApplication, QRect, Qt
 from PySide6.QtGui import QColor, QFont, QImage, QPainter
 from PySide6.QtWidgets import QWidget
 
-from ..core.files.jsonfile import atomic_path
-from .player import StepPlayer
+from ...core.files.jsonfile import atomic_path
+from ..player.player import StepPlayer
 
 __all__ = [
     "ANIMATION_SUFFIXES",

@@ -21,8 +21,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..bundled import explain
-from ..core.slicing.progress import Progress
+from ...bundled import explain
+from ...core.slicing.progress import Progress
 
 __all__ = ["SliceStatus", "SlicingBanner"]
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QCheckBox, QComboBox, QLabel, QSlider, QToolBar, QToolButton, QWidget
 
-from ..bundled import explain
+from ...bundled import explain
 from .view_options import CLIP_AXES, ViewOptions
 
 __all__ = ["ViewBar"]

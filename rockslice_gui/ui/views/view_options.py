@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QObject, Signal
 
-from ..viz.colours import SCHEMES
+from ...viz.colours import SCHEMES
 
 __all__ = ["CLIP_AXES", "REDUNDANT_FACES", "ViewOptions"]
 

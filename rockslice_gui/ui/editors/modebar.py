@@ -10,11 +10,11 @@ from __future__ import annotations
 from PySide6.QtGui import QAction, QActionGroup, QIcon
 from PySide6.QtWidgets import QCheckBox, QComboBox, QLabel, QToolBar, QWidget
 
-from ..bundled import explain, resource
-from ..core.editing import edits
-from ..core.editing.commands import ABSENT
-from ..core.slicing.sequence import SEQUENCES
-from .editors import NumberEditor
+from ...bundled import explain, resource
+from ...core.editing import edits
+from ...core.editing.commands import ABSENT
+from ...core.slicing.sequence import SEQUENCES
+from .fields import NumberEditor
 
 __all__ = ["MODE_TITLES", "ModeBar"]
 
