@@ -23,6 +23,7 @@ from rockslice_gui.bundled import bundled_folder
 from rockslice_gui.core.editing import edits
 from rockslice_gui.core.editing.document import ProjectDocument
 from rockslice_gui.core.editing.replay import StepStory, next_step
+from rockslice_gui.ui.views.exporter import window_picture
 
 OUT = Path(__file__).resolve().parent / "screenshots"
 SIZE = (1600, 1000)
@@ -47,13 +48,11 @@ def _window(sample: str, mode: str | None = None, **settings: object) -> MainWin
 def _settle(window: MainWindow) -> None:
     for _ in range(5):
         QCoreApplication.processEvents()
-    if window.block_view is not None:
-        window.block_view.plotter.render()
 
 
 def _save(window: MainWindow, name: str) -> None:
     _settle(window)
-    window.grab().save(str(OUT / name))
+    window_picture(window).save(str(OUT / name))
     print(f"wrote {OUT / name}")
 
 
@@ -189,12 +188,12 @@ def modes_compared() -> None:
         time.sleep(0.02)
     for _ in range(5):
         QCoreApplication.processEvents()
-    comparison.grab().save(str(OUT / "compare-modes-kim-2d.png"))
+    window_picture(comparison).save(str(OUT / "compare-modes-kim-2d.png"))
     print(f"wrote {OUT / 'compare-modes-kim-2d.png'}")
     comparison.leader.player.go_to(10)
     for _ in range(5):
         QCoreApplication.processEvents()
-    comparison.grab().save(str(OUT / "compare-modes-kim-2d-step10.png"))
+    window_picture(comparison).save(str(OUT / "compare-modes-kim-2d-step10.png"))
     print(f"wrote {OUT / 'compare-modes-kim-2d-step10.png'}")
     window.close_discarding()
 
@@ -256,7 +255,7 @@ def stability_compared() -> None:
         time.sleep(0.02)
     for _ in range(20):
         QCoreApplication.processEvents()
-    comparison.grab().save(str(OUT / "stability-compare-kim-tunnel.png"))
+    window_picture(comparison).save(str(OUT / "stability-compare-kim-tunnel.png"))
     print(f"wrote {OUT / 'stability-compare-kim-tunnel.png'}")
     window.close_discarding()
 

@@ -67,7 +67,7 @@ def test_the_window_paints_its_tables_before_the_slice_and_the_3d_view_then_draw
         window.close_discarding()
 
 
-_HEAVY = ("numba", "scipy", "highspy", "pyvista", "pyvistaqt", "vtkmodules", "imageio", "matplotlib")
+_HEAVY = ("numba", "scipy", "highspy", "pyvista", "vtkmodules", "imageio", "matplotlib")
 
 
 def test_nothing_heavy_is_imported_before_the_first_paint_and_it_all_is_after_the_picture():

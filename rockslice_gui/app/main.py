@@ -171,13 +171,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _screenshot(app: QApplication, window: MainWindow, path: Path) -> int:
+    from ..ui.views.exporter import window_picture  # imageio with it: not before the window shows
+
     if window.session.project.dimension == 3:
         window.ensure_block_view()
-    app.processEvents()
-    if window.block_view is not None:
-        window.block_view.plotter.render()
-    app.processEvents()
-    image = window.grab().toImage()
+    for _ in range(2):  # the 3-D view built, then the window laid out around it
+        app.processEvents()
+    image = window_picture(window)
     if not image.save(str(path)):
         print(f"{PROGRAM}: {path}: cannot write the picture", file=sys.stderr)
         window.close_discarding()

@@ -9,6 +9,7 @@ and scripts both use this).
   ``last`` holds: ``per_step`` frames for each step, the animation into it (the player's
   ``Transition``) at ``1/per_step, 2/per_step, …, 1``; the last is the step at rest.
 * ``view_frame(view, size)``: the view as drawn now, laid out for a frame of ``size`` pixels.
+* ``window_picture(window)``: the whole window as the user sees it (``--screenshot``).
 * ``caption_strip(width, text)``: a white strip with the step's caption, for handouts: the text
   is made smaller (and wrapped onto two lines) until it fits, never clipped.
 * ``record_animation(player, view, frames, path, size, fps, caption=...)``: moves the ``player``
@@ -38,7 +39,7 @@ from pathlib import Path
 import imageio.v2 as imageio_v2
 import imageio.v3 as imageio
 import numpy as np
-from PySide6.QtCore import QCoreApplication, QRect, Qt
+from PySide6.QtCore import QCoreApplication, QPoint, QRect, Qt
 from PySide6.QtGui import QColor, QFont, QImage, QPainter
 from PySide6.QtWidgets import QWidget
 
@@ -55,6 +56,7 @@ __all__ = [
     "record_animation",
     "view_frame",
     "view_picture",
+    "window_picture",
     "write_picture",
 ]
 
@@ -107,6 +109,33 @@ def view_picture(view: QWidget, scale: int = 1) -> np.ndarray:
         return _painted(view, scale)
     plotter.render()
     return np.asarray(plotter.screenshot(None, return_img=True, scale=int(scale)))[..., :3].copy()
+
+
+OVER_VIEWS = "over_views"
+"""The Qt property that marks a widget shown over the block views (the slicing banner, the
+presentation hint): ``window_picture`` paints it again over the 3-D view's picture."""
+
+
+def window_picture(window: QWidget) -> QImage:
+    """The window as on screen, exposed or not. Qt paints the widgets but not the native window VTK
+    renders a 3-D view into (``native_plotter``): each shown 3-D view's own picture is drawn in
+    its place, and the widgets marked ``OVER_VIEWS`` are painted over it again."""
+    image = window.grab().toImage()
+    painter = QPainter(image)
+    for view in window.findChildren(QWidget):
+        plotter = getattr(view, "plotter", None)
+        if plotter is None or not view.isVisible():
+            continue
+        picture = np.ascontiguousarray(view_picture(view))
+        height, width = picture.shape[:2]
+        drawn = QImage(picture.data, width, height, 3 * width, QImage.Format.Format_RGB888)
+        widget = plotter.interactor
+        painter.drawImage(QRect(widget.mapTo(window, QPoint(0, 0)), widget.size()), drawn)
+    for widget in window.findChildren(QWidget):
+        if widget.property(OVER_VIEWS) and widget.isVisible():
+            widget.render(painter, widget.mapTo(window, QPoint(0, 0)))
+    painter.end()
+    return image
 
 
 def _draw_pending(view: QWidget) -> None:

@@ -23,9 +23,11 @@ class PresentationHint(QLabel):
         super().__init__("Esc or F11: leave presentation mode", window)
         self.setObjectName("presentation-hint")
         self.setStyleSheet(
-            "QLabel#presentation-hint { background: rgba(30, 30, 30, 200); color: white;"
-            " padding: 6px 12px; border-radius: 6px; font-size: 14pt; }"
+            # Opaque, as the slicing banner: over the 3-D view's native window it is native too.
+            "QLabel#presentation-hint { background: rgb(30, 30, 30); color: white;"
+            " padding: 6px 12px; font-size: 14pt; }"
         )
+        self.setProperty("over_views", True)  # exporter.window_picture paints it
         self.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents)
         self.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.hide()

@@ -1,4 +1,5 @@
-"""The 3-D view: the blocks alive after the session's step, drawn with VTK through pyvistaqt.
+"""The 3-D view: the blocks alive after the session's step, drawn with VTK in a native window
+(``native_plotter``).
 
 All blocks are one mesh (``viz.blockmesh``) with colours as cell data, redrawn by swapping its
 arrays, never by adding actors; edges drawn, the domain's outline, the joints as translucent
@@ -16,7 +17,6 @@ import numpy as np
 import pyvista as pv
 from PySide6.QtCore import QPoint, Qt, QTimer
 from PySide6.QtWidgets import QVBoxLayout, QWidget
-from pyvistaqt import QtInteractor
 from vtkmodules.vtkCommonDataModel import vtkPlane
 from vtkmodules.vtkRenderingCore import vtkCellPicker, vtkRenderer
 
@@ -29,6 +29,7 @@ from ...viz.meshes import drawn_joints, joint_polydata
 from ...viz.overlays import sphere_circles, step_joint
 from ...viz.selection import face_circle
 from .framed import FramedView
+from .native_plotter import NativePlotter
 from .view_options import ViewOptions
 
 __all__ = ["BlockView3D"]
@@ -58,7 +59,7 @@ class BlockView3D(FramedView, QWidget):
         self._init_frames()
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        self.plotter = QtInteractor(self, auto_update=False)
+        self.plotter = NativePlotter(self)
         layout.addWidget(self.plotter.interactor)
         self._software_checked = False
         self.plotter.set_background("white")
@@ -631,6 +632,6 @@ class BlockView3D(FramedView, QWidget):
         return int(self.blocks_mesh.cell_data["block"][cell])
 
     def close_view(self) -> None:
-        """Release VTK's window (pyvistaqt needs an explicit close)."""
+        """Release VTK's render window and its native window (they need an explicit close)."""
         self._smooth.stop()
         self.plotter.close()
