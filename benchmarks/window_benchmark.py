@@ -9,7 +9,8 @@ Prints a table of medians:
   view painting Kim's section and the Vajont slope;
 * **stepping**: a step forward without animation on Table 3 and on Hudson (the view draws the
   step's blocks and marks: the rough picture, without FXAA on a software renderer), the
-  smoothed picture that follows at rest, and how many frames an animated step draws a second;
+  smoothed picture that follows at rest, and how many frames an animated step draws a second
+  (and the CPU, all threads, a frame);
   **cancel**: how soon a long slice stops after Cancel;
 * **pole drag on Hudson**: a set's mean pole dragged across the stereonet at 60 mouse moves a
   second for a few seconds, as a lecturer would; how many re-sliced pictures reach the screen
@@ -157,13 +158,16 @@ def _animated(window) -> str:
         draw()
 
     view._draw = counted
-    began = time.perf_counter()
+    began, cpu = time.perf_counter(), time.process_time()
     player.forward()
     while player.transition is not None:
         QCoreApplication.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 5)
-    seconds = time.perf_counter() - began
+    seconds, cpu = time.perf_counter() - began, time.process_time() - cpu
     view._draw = draw
-    return f"{drawn[0]} in {seconds:.2f} s ({drawn[0] / seconds:.1f} per second, {_load()})"
+    return (
+        f"{drawn[0]} in {seconds:.2f} s ({drawn[0] / seconds:.1f} per second,"
+        f" {1000 * cpu / max(1, drawn[0]):.0f} ms CPU a frame, {_load()})"
+    )
 
 
 def cancelling() -> list[tuple[str, str]]:
@@ -308,7 +312,7 @@ def pole_drag(seconds: float) -> list[tuple[str, str]]:
         ),
         (
             "pole drag on Hudson: last picture after the mouse stopped",
-            f"{1000 * (arrived[-1] - stopped):.0f} ms",
+            f"{1000 * (arrived[-1] - stopped):.0f} ms ({_load()})",
         ),
         ("pole drag on Hudson: set 3 ends at", f"{final['dip']:g} / {final['dip_direction']:g}"),
         (
