@@ -51,6 +51,33 @@ def test_presentation_mode_is_left_with_f11_or_esc_and_shows_how(open_window, qt
         assert window.session.step == 10
 
 
+def test_in_presentation_mode_nothing_covers_a_refusal_s_reason(open_window, qtbot):
+    window = open_window("kim-2d")
+    session, view = window.session, window.section_view
+    session.edit(edits.set_setting(session.document, "mode", "min-size"))
+    wait_for_result(qtbot, window)
+    window.player.set_animate(False)
+    window.player.go_to(7)
+    _activate(qtbot, window)
+    qtbot.keyClick(view, Qt.Key.Key_F11)
+    qtbot.waitUntil(window.isFullScreen)
+    for block in session.result.alive_after(7):  # whichever block is picked, its label stays clear
+        session.select(block=block.id)
+        _image(view)  # painted: the labels placed
+        banner = view.reason_box(f"Refused: {view.frame.reason}")
+        assert not view.label_boxes["summary"].intersects(banner), block.id
+    QTest.mouseMove(view, QPoint(200, 200))
+    QTest.mouseMove(view, QPoint(220, 210))
+    qtbot.waitUntil(window.presentation_hint.isVisible, timeout=2000)
+    top_left = view.mapTo(window, QPoint(0, 0))
+    banner = view.reason_box(f"Refused: {view.frame.reason}").translated(top_left.x(), top_left.y())
+    assert not QRectF(window.presentation_hint.geometry()).intersects(banner)
+    assert QRectF(view.rect()).translated(top_left.x(), top_left.y()).contains(
+        QRectF(window.presentation_hint.geometry())
+    )
+    window.set_presentation(False)
+
+
 def _difference(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.mean(np.abs(a.astype(float) - b.astype(float))))
 

@@ -11,6 +11,7 @@ import pyvista as pv
 from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QImage
 from PySide6.QtWidgets import QMessageBox
+from test_classroom import _menu_action
 
 from rockslice_gui.bundled import samples
 from rockslice_gui.core.editing import edits
@@ -103,6 +104,22 @@ def test_the_samples_menu_opens_every_sample_as_a_copy(open_window, qtbot, monke
     assert window.files.save_project()  # a sample asks where to save, never overwrites itself
     assert target.exists() and window.session.document.path == target
     assert json.loads((SAMPLES / "kim-2d.rockslice.json").read_text()) == json.loads(target.read_text())
+    assert window.windowTitle().startswith("mine.rockslice.json")  # the title names the new file
+
+
+def test_a_sample_opened_next_starts_without_the_last_lessons_marks(open_window, qtbot):
+    window = open_window("classroom-2d")
+    _menu_action(window, "View", "Bounding spheres (Fig. 18)").trigger()
+    _menu_action(window, "View", "Redundant faces (Eq. 8), dashed", "Of every block").trigger()
+    window.view_bar.colour_by.setCurrentIndex(window.view_bar.colour_by.findData("volume"))
+    assert window.options.show_spheres and window.options.redundant_faces == "all"
+    kim = next(a for a in window.files.samples_menu.actions() if a.text().startswith("Non-persistent joints"))
+    kim.trigger()
+    wait_for_result(qtbot, window)
+    assert not window.options.show_spheres and window.options.redundant_faces == "selected"
+    assert not _menu_action(window, "View", "Bounding spheres (Fig. 18)").isChecked()
+    assert _menu_action(window, "View", "Redundant faces (Eq. 8), dashed", "Of the picked block").isChecked()
+    assert window.options.colour_by == "volume"  # the lecturer's colours stay
 
 
 def test_exports_write_files_that_read_back_with_the_blocks_shown(open_window, qtbot, tmp_path):
@@ -129,6 +146,10 @@ def test_a_run_stopped_by_max_blocks_says_why(open_window, qtbot):
     assert session.result.stopped and "max_blocks" in session.result.stopped
     assert window.statusBar().currentMessage() == f"Slicing stopped: {session.result.stopped}"
     assert window.status.labels["blocks"].text() == f"{len(session.result.final_blocks())} blocks"
+    session.edit(edits.set_setting(session.document, "max_blocks", 100000))
+    wait_for_result(qtbot, window)
+    assert not session.result.stopped
+    assert not window.statusBar().currentMessage().startswith("Slicing stopped")  # it no longer applies
 
 
 def _rockslice_gui(*arguments: str) -> subprocess.CompletedProcess:

@@ -53,6 +53,9 @@ __all__ = ["MainWindow"]
 
 APP_NAME = "rockslice"
 
+LESSON_VIEW_OPTIONS = {"redundant_faces": "selected", "show_spheres": False, "show_block_spheres": False}
+"""The View menu's options a new project starts with (``MainWindow._new_document``)."""
+
 
 def _ancestors(widget: QWidget | None):
     while widget is not None:
@@ -86,6 +89,7 @@ class MainWindow(QMainWindow):
         self.statusBar().addPermanentWidget(self.status)
         self.session.document_replaced.connect(self._new_document)
         self.session.modified_changed.connect(self.setWindowModified)
+        self.session.saved.connect(self._retitle)  # Save As names another file
         self.session.history_changed.connect(self._relabel_history)
         self.session.edit_refused.connect(self._refused)
         self.session.project_changed.connect(self._accepted)
@@ -202,6 +206,7 @@ class MainWindow(QMainWindow):
         slice_menu.addSeparator()
         slice_menu.addActions([self.reslice_action, self.cancel_action])
         view_menu = bar.addMenu("&View")
+        self.view_toggles: dict[str, QAction] = {}  # option name -> its check box in the menu
         for text, option, tip in (
             (
                 "Step &marks",
@@ -219,17 +224,22 @@ class MainWindow(QMainWindow):
             toggle.setChecked(getattr(self.options, option))
             toggle.setStatusTip(tip)
             toggle.toggled.connect(lambda on, name=option: self.options.set(**{name: on}))
+            self.view_toggles[option] = toggle
         toggle = view_menu.addAction("Inscribed and bounding &spheres of the picked block (Fig. 17)")
         toggle.setCheckable(True)
         toggle.toggled.connect(lambda on: self.options.set(show_block_spheres=on))
+        self.view_toggles["show_block_spheres"] = toggle
         redundant = view_menu.addMenu("&Redundant faces (Eq. 8), dashed")
         choices = QActionGroup(self)
+        self.redundant_choices: dict[str, QAction] = {}
         for value, text in (("selected", "Of the picked block"), ("all", "Of every block"), ("off", "None")):
             choice = redundant.addAction(text)
             choice.setCheckable(True)
             choice.setChecked(self.options.redundant_faces == value)
             choice.triggered.connect(lambda _=False, v=value: self.options.set(redundant_faces=v))
             choices.addAction(choice)
+            self.redundant_choices[value] = choice
+        self.options.changed.connect(self._show_view_options)
         view_menu.addSeparator()
         self.presentation_action = view_menu.addAction("&Presentation mode")
         self.presentation_action.setCheckable(True)
@@ -239,7 +249,7 @@ class MainWindow(QMainWindow):
         )
         self.presentation_action.toggled.connect(self.set_presentation)
         self.addActions([self.presentation_action, self.cancel_action])  # they work without the menu bar
-        self.presentation_hint = PresentationHint(self)
+        self.presentation_hint = PresentationHint(self, self.views)
         self.release = Release(self.session, self.options, self)
         view_menu.addAction(self.release.action)
         self.compare_action = view_menu.addAction("&Compare modes…", self.compare_modes)
@@ -261,13 +271,23 @@ class MainWindow(QMainWindow):
         help_menu.addAction("&About rockslice", self.show_about)
 
     # ---- following the session ---------------------------------------------------------------
+    def _show_view_options(self) -> None:
+        """The View menu's check marks say what the views draw, whoever changed it."""
+        for option, toggle in self.view_toggles.items():
+            if toggle.isChecked() != getattr(self.options, option):
+                toggle.setChecked(getattr(self.options, option))
+        self.redundant_choices[self.options.redundant_faces].setChecked(True)
+
     def _new_document(self) -> None:
+        # what a lesson switched on for one project's blocks (every block's redundant faces, the
+        # spheres) would clutter the next one's; the colours and joints stay as the lecturer chose
+        self.options.set(**LESSON_VIEW_OPTIONS)
         dimension = self.session.project.dimension
         if dimension == 3 and self.painted:
             self.ensure_block_view()
         self.views.setCurrentWidget(self._view_for(dimension))
         self.view_bar.show_for(dimension)
-        self.setWindowTitle(f"{self.session.document.source}[*] — {APP_NAME}")
+        self._retitle()
         self.setWindowModified(self.session.document.modified)
 
     def _view_for(self, dimension: int) -> QWidget:
@@ -301,6 +321,9 @@ class MainWindow(QMainWindow):
                 self.views.setCurrentWidget(self.block_view)
             self.block_view_ready.emit()
         return self.block_view
+
+    def _retitle(self) -> None:
+        self.setWindowTitle(f"{self.session.document.source}[*] — {APP_NAME}")
 
     def _relabel_history(self) -> None:
         stack = self.session.stack

@@ -73,6 +73,7 @@ class Session(QObject):
     project_changed = Signal()  # the project was edited (or undone, redone)
     history_changed = Signal()  # undo/redo availability or labels
     modified_changed = Signal(bool)
+    saved = Signal()  # the project was written (Save As may have given it another name)
     edit_refused = Signal(str)  # the loader's one-line message
     slicing_started = Signal()
     slicing_progress = Signal(object)  # core.slicing.progress.Progress
@@ -201,6 +202,7 @@ class Session(QObject):
     def save(self, path: str | os.PathLike[str] | None = None) -> None:
         """Save atomically (raises ``OSError`` and keeps the old file if writing fails)."""
         self.document.save(path)
+        self.saved.emit()
 
     @property
     def needs_path_to_save(self) -> bool:

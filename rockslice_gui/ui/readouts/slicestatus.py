@@ -66,6 +66,7 @@ class SliceStatus(QWidget):
         self.cancel.clicked.connect(session.cancel)
         row.addWidget(self.progress)
         row.addWidget(self.cancel)
+        self._standing = ""  # a message about a run that stays until a later run ends well
         self._running(False)
         session.slicing_started.connect(lambda: self._running(True))
         session.slicing_progress.connect(self._progress)
@@ -111,23 +112,32 @@ class SliceStatus(QWidget):
         self.warnings.style().unpolish(self.warnings)
         self.warnings.style().polish(self.warnings)
         if result.stopped:
-            self.status_bar.showMessage(f"Slicing stopped: {result.stopped}")
-        elif session.outcome is not None and session.outcome.run.kept:
+            self._stand(f"Slicing stopped: {result.stopped}")
+            return
+        if self._standing and self.status_bar.currentMessage() == self._standing:
+            self.status_bar.clearMessage()  # the stop, cancel or failure it told of is over
+        self._standing = ""
+        if session.outcome is not None and session.outcome.run.kept:
             kept = session.outcome.run.kept
             self.status_bar.showMessage(
                 f"Re-sliced from step {kept + 1} of {len(result.joints)} ({project.title})", 4000
             )
 
+    def _stand(self, message: str) -> None:
+        """Show ``message`` until another message replaces it or a later run ends well."""
+        self._standing = message
+        self.status_bar.showMessage(message)
+
     def _cancelled(self) -> None:
         self._running(False)
-        self.status_bar.showMessage(
+        self._stand(
             "Slicing cancelled: the view shows the previous result. "
             "Re-slice (F5) to slice the project as it is now, or undo (Ctrl+Z) the last change."
         )
 
     def _failed(self, message: str) -> None:
         self._running(False)
-        self.status_bar.showMessage(f"Slicing failed: {message}")
+        self._stand(f"Slicing failed: {message}")
 
     def show_warnings(self) -> None:
         """The step log's warnings, one per line (LPs that did not end optimal, a stop)."""

@@ -2,7 +2,8 @@
 
 Presentation mode hides the menu bar, so a lecturer who forgot the key needs to be told how out
 (F11 or Esc). While ``active``, any mouse move over the application shows this small label in
-the top right corner of its window for ``SHOWN_MS``; it never takes a click or the focus.
+the bottom right corner of the view (``over``) for ``SHOWN_MS`` — not at the top, where the
+view writes a refused cut's reason; it never takes a click or the focus.
 """
 
 from __future__ import annotations
@@ -17,10 +18,11 @@ SHOWN_MS = 2500
 
 
 class PresentationHint(QLabel):
-    """A label over ``window`` that appears on mouse moves while ``set_active(True)``."""
+    """A label over ``window``'s widget ``over`` that appears on mouse moves while ``set_active(True)``."""
 
-    def __init__(self, window: QWidget) -> None:
+    def __init__(self, window: QWidget, over: QWidget) -> None:
         super().__init__("Esc or F11: leave presentation mode", window)
+        self.over = over
         self.setObjectName("presentation-hint")
         self.setStyleSheet(
             "QLabel#presentation-hint { background: rgba(30, 30, 30, 200); color: white;"
@@ -53,9 +55,9 @@ class PresentationHint(QLabel):
         return False
 
     def _show_now(self) -> None:
-        window = self.parentWidget()
         self.adjustSize()
-        self.move(window.width() - self.width() - 16, 16)
+        corner = self.over.mapTo(self.parentWidget(), self.over.rect().bottomRight())
+        self.move(corner.x() - self.width() - 16, corner.y() - self.height() - 16)
         self.raise_()
         self.show()
         self._timer.start()

@@ -419,13 +419,15 @@ class SectionView(FramedView, QWidget):
     def _paint_labels(self, painter: QPainter, transform: QTransform) -> None:
         """The picked block's face count ("7 faces, 3 redundant") and its redundant faces' joints,
         a refused cut's reason beside its block, the step's refusal across the top: each label
-        placed where it covers neither the witness point, the step's joint nor the picked block
-        (``label_boxes``)."""
+        placed where it covers neither the witness point, the step's joint, the picked block nor
+        the refusal's banner (``label_boxes``)."""
         frame = self.frame
         painter.setFont(self._font())
         metrics = QFontMetricsF(painter.font())
         self.label_boxes: dict[str, QRectF] = {}
         keep_clear = self._keep_clear(transform)
+        if frame.reason:
+            keep_clear.append(self.reason_box(f"Refused: {frame.reason}"))
         marks = self.picked_marks
         if marks is not None:
             box = self._place(metrics, marks.summary, self._shape(marks.block), transform, keep_clear)
