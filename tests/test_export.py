@@ -119,6 +119,17 @@ def test_a_gif_keeps_the_timing_of_frames_alike_by_showing_one_for_longer(open_w
     assert sum(durations) == animation.frame_count * 100
 
 
+def test_a_gif_at_12_frames_a_second_lasts_as_long_as_the_dialog_says(open_window, tmp_path):
+    window = open_window("kim-2d")
+    path = tmp_path / "twelve.gif"
+    window.view_exports.captions.setChecked(False)
+    animation = Animation(2, 5, per_step=4, fps=12, width=160, height=100)  # 16 frames, 1.33 s
+    assert window.view_exports.write_animation(path, animation)
+    frames = imageio.imread(path, index=None)
+    durations = [imageio.immeta(path, index=i)["duration"] for i in range(len(frames))]
+    assert abs(sum(durations) - 1000 * animation.seconds) <= 5  # not 16 × 80 ms = 1.28 s
+
+
 def test_an_mp4_of_a_3d_project_is_a_video_with_every_frame(open_window, tmp_path):
     window = open_window("classroom-3d")
     path = tmp_path / "classroom.mp4"

@@ -51,6 +51,7 @@ __all__ = [
     "animation_frames",
     "caption_strip",
     "even_size",
+    "gif_delay",
     "image_array",
     "record_animation",
     "view_frame",
@@ -180,10 +181,12 @@ def _frame_writer(path: Path, suffix: str, fps: float) -> Iterator[Callable[[np.
     (in a thread while the event loop runs: Pillow encodes the whole GIF only then)."""
     if suffix == ".gif":
         handle = imageio.imopen(path, "w", extension=".gif", plugin="pillow")
+        delays: list[int] = []  # Pillow reads the list when the file is finished: one delay a frame
 
         def append(frame: np.ndarray) -> None:
+            delays.append(gif_delay(len(delays), fps))
             # quantized at once to a palette of 256 colours: a frame is then kept in one byte a pixel
-            handle.write(frame, duration=1000.0 / fps, loop=0, bits=8)
+            handle.write(frame, duration=delays, loop=0, bits=8)
 
     else:
         # H.264 in yuv420p plays everywhere (browsers, PowerPoint); it needs even sizes, which the
@@ -209,6 +212,16 @@ def _frame_writer(path: Path, suffix: str, fps: float) -> Iterator[Callable[[np.
             _in_background(handle.close)
         else:
             handle.close()
+
+
+def gif_delay(frame: int, fps: float) -> int:
+    """How long frame ``frame`` (from 0) of a GIF at ``fps`` frames a second shows, in ms.
+
+    A GIF counts delays in hundredths of a second, so 12 frames a second cannot all last 83⅓ ms
+    (Pillow would write 80 for each: 4.0 s of frames would play in 3.84 s). Each frame lasts until
+    the hundredth nearest its end instead (80, 90, 80, 80, 90, 80, …), so the frames keep their time.
+    """
+    return 10 * (round(100 * (frame + 1) / fps) - round(100 * frame / fps))
 
 
 def _in_background(work: Callable[[], None]) -> None:
