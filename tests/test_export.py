@@ -14,8 +14,18 @@ from PySide6.QtWidgets import QDialog, QFileDialog, QInputDialog, QPushButton
 from test_window import _view_image
 
 from rockslice_gui.app.exports import Animation, AnimationDialog
+from rockslice_gui.core.editing import edits
 from rockslice_gui.core.editing.replay import StepStory
-from rockslice_gui.ui.views.exporter import animation_frames, caption_strip, view_frame
+from rockslice_gui.ui.views.exporter import (
+    animation_frames,
+    caption_height,
+    caption_pixels,
+    caption_strip,
+    frame_scale,
+    view_frame,
+)
+
+from helpers import wait_for_result
 
 
 def _difference(a: np.ndarray, b: np.ndarray) -> float:
@@ -130,6 +140,21 @@ def test_a_gif_at_12_frames_a_second_lasts_as_long_as_the_dialog_says(open_windo
     assert abs(sum(durations) - 1000 * animation.seconds) <= 5  # not 16 × 80 ms = 1.28 s
 
 
+def test_a_frame_twice_the_view_s_width_is_the_view_enlarged_labels_and_all(open_window, qtbot):
+    window = open_window("kim-2d")
+    session, view = window.session, window.section_view
+    session.edit(edits.set_setting(session.document, "mode", "min-size"))
+    wait_for_result(qtbot, window)
+    window.player.set_animate(False)
+    window.player.go_to(7)  # a refused cut: its banner across the top, the scale bar, the axes
+    _settled(qtbot, view)
+    screen = _view_image(window).astype(float)
+    height, width = screen.shape[:2]
+    halved = _downscaled(view_frame(view, (2 * width, 2 * height)), 2)  # back to the view's pixels
+    assert _difference(halved, screen) < 4.0  # the same picture, text as large against the blocks
+    assert caption_pixels(view, frame_scale(view, 2 * width)) == round(1.25 * view.label_pixels() * 2)
+
+
 def test_an_mp4_of_a_3d_project_is_a_video_with_every_frame(open_window, tmp_path):
     window = open_window("classroom-3d")
     path = tmp_path / "classroom.mp4"
@@ -230,7 +255,7 @@ def test_the_file_menu_asks_the_size_and_the_path_and_writes_them(open_window, t
     assert asked == [f"classroom-2d-step{step}.png"]
     view = window.section_view
     picture = imageio.imread(tmp_path / asked[0])  # the view, and under it the step's caption
-    strip = caption_strip(3 * view.width(), window.step_bar.caption.text())
+    strip = caption_strip(3 * view.width(), window.step_bar.caption.text(), caption_pixels(view, 3))
     assert picture.shape == (3 * view.height() + len(strip), 3 * view.width(), 3)
     assert np.array_equal(picture[3 * view.height() :], strip)
     monkeypatch.setattr(AnimationDialog, "exec", lambda dialog: QDialog.DialogCode.Accepted)
@@ -238,8 +263,8 @@ def test_the_file_menu_asks_the_size_and_the_path_and_writes_them(open_window, t
     assert asked[1] == f"classroom-2d-steps0-{step}.gif"
     frames = imageio.imread(tmp_path / asked[1], index=None)
     assert frames.shape[1:] == (800, 1280, 3)  # the dialog's defaults: all the steps, 6 frames each
-    last = frames[-1][800 - len(caption_strip(1280, "")) :]  # the last step's caption under its picture
-    assert _difference(last, caption_strip(1280, window.step_bar.caption.text(), len(last))) < 3.0
+    pixels = caption_pixels(view, frame_scale(view, 1280))
+    last = frames[-1][800 - caption_height(pixels) :]  # the last step's caption under its picture
+    assert _difference(last, caption_strip(1280, window.step_bar.caption.text(), pixels)) < 3.0
     total = sum(imageio.immeta(tmp_path / asked[1], index=i)["duration"] for i in range(len(frames)))
-    # a GIF counts time in hundredths of a second: each stored frame may lose up to 10 ms
-    assert 0 <= 1000 * Animation(0, step).seconds - total <= 10 * len(frames)
+    assert abs(1000 * Animation(0, step).seconds - total) <= 5  # each frame ends at its nearest 1/100 s

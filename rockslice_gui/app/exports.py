@@ -186,13 +186,18 @@ class ViewExports(QObject):
         caption = self._caption()
 
         def write() -> None:
-            from ..ui.views.exporter import caption_strip, view_picture, write_picture  # imageio loads here
+            from ..ui.views.exporter import (  # imageio loads here
+                caption_pixels,
+                caption_strip,
+                view_picture,
+                write_picture,
+            )
 
             picture = view_picture(view, scale)
             if caption is not None:
-                picture = np.concatenate(
-                    [picture, caption_strip(picture.shape[1], caption(self.session.step))]
-                )
+                text = caption(self.session.step)
+                strip = caption_strip(picture.shape[1], text, caption_pixels(view, scale))
+                picture = np.concatenate([picture, strip])
             write_picture(path, picture)
 
         return self.files.write(path, write)

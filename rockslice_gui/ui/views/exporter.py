@@ -8,9 +8,12 @@ and scripts both use this).
 * ``animation_frames(first, last, per_step)``: which frames an animation of steps ``first`` to
   ``last`` holds: ``per_step`` frames for each step, the animation into it (the player's
   ``Transition``) at ``1/per_step, 2/per_step, …, 1``; the last is the step at rest.
-* ``view_frame(view, size)``: the view as drawn now, laid out for a frame of ``size`` pixels.
-* ``caption_strip(width, text)``: a white strip with the step's caption, for handouts: the text
-  is made smaller (and wrapped onto two lines) until it fits, never clipped.
+* ``view_frame(view, size)``: the view as drawn now, for a frame of ``size`` pixels: as the view
+  is on screen, enlarged to the frame's width (``frame_scale``), so its labels, banner and scale
+  bar grow with the picture instead of staying screen-sized in a larger frame.
+* ``caption_strip(width, text, pixels)``: a white strip with the step's caption, for handouts, in
+  text a quarter larger than the view's own labels at the picture's scale (``caption_pixels``):
+  made smaller (and wrapped onto two lines) until it fits, never clipped.
 * ``record_animation(player, view, frames, path, size, fps, caption=...)``: moves the ``player``
   to each frame (``StepPlayer.hold``, so the in-between frames are the ones the player
   animates), has the view draw it at once (a view draws at its next beat, ``FramedView``: a
@@ -29,6 +32,7 @@ is kept but it may hold fewer frames than were drawn (MP4 keeps them all).
 
 from __future__ import annotations
 
+import math
 import threading
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -49,8 +53,11 @@ __all__ = [
     "ANIMATION_SUFFIXES",
     "FrameAt",
     "animation_frames",
+    "caption_height",
+    "caption_pixels",
     "caption_strip",
     "even_size",
+    "frame_scale",
     "gif_delay",
     "image_array",
     "record_animation",
@@ -89,9 +96,12 @@ def image_array(image: QImage) -> np.ndarray:
     return rows[:, : image.width() * 3].reshape(image.height(), image.width(), 3).copy()
 
 
-def _painted(widget: QWidget, scale: float) -> np.ndarray:
-    """A QPainter widget painted at ``scale`` device pixels per widget pixel."""
-    image = QImage(round(widget.width() * scale), round(widget.height() * scale), QImage.Format.Format_RGB32)
+def _painted(widget: QWidget, scale: float, size: tuple[int, int] | None = None) -> np.ndarray:
+    """A QPainter widget painted at ``scale`` device pixels per widget pixel (into ``size`` pixels,
+    default the widget's size times ``scale``)."""
+    if size is None:
+        size = (round(widget.width() * scale), round(widget.height() * scale))
+    image = QImage(int(size[0]), int(size[1]), QImage.Format.Format_RGB32)
     image.setDevicePixelRatio(scale)
     image.fill(QColor("white"))
     widget.render(image)
@@ -117,11 +127,28 @@ def _draw_pending(view: QWidget) -> None:
         flush()
 
 
-def caption_strip(width: int, text: str, height: int | None = None) -> np.ndarray:
-    """A white ``width`` × ``height`` strip (default: a fourteenth of the width, at least 26
-    pixels) with ``text`` centred in dark grey; the font shrinks, and the text wraps onto a
-    second line, until it fits."""
-    height = max(26, round(width / 14)) if height is None else int(height)
+def frame_scale(view: QWidget, width: int) -> float:
+    """How much larger than on screen the view is drawn in a frame ``width`` pixels wide (never
+    smaller: a frame narrower than the view shows it at its own text size)."""
+    return max(1.0, width / max(1, view.width()))
+
+
+def caption_pixels(view: QWidget, scale: float) -> int:
+    """The caption's text height in pixels under a picture of ``view`` drawn ``scale`` times its
+    size: a quarter larger than the view's labels (``label_pixels``), so the two read together."""
+    return max(10, round(1.25 * view.label_pixels() * scale))
+
+
+def caption_height(pixels: int) -> int:
+    """A caption strip's height for text of ``pixels``: two lines and a margin."""
+    return round(2.7 * pixels) + 4
+
+
+def caption_strip(width: int, text: str, pixels: int, height: int | None = None) -> np.ndarray:
+    """A white ``width`` × ``height`` strip (default ``caption_height(pixels)``) with ``text``
+    centred in dark grey, ``pixels`` high; the font shrinks, and the text wraps onto a second
+    line, until it fits."""
+    height = caption_height(pixels) if height is None else int(height)
     image = QImage(int(width), height, QImage.Format.Format_RGB32)
     image.fill(QColor("white"))
     painter = QPainter(image)
@@ -130,8 +157,8 @@ def caption_strip(width: int, text: str, height: int | None = None) -> np.ndarra
     area = QRect(8, 2, int(width) - 16, height - 4)
     flags = int(Qt.AlignmentFlag.AlignCenter | Qt.TextFlag.TextWordWrap)
     font = QFont(painter.font())
-    for pixels in range(max(8, round(height * 0.5)), 6, -1):
-        font.setPixelSize(pixels)
+    for size in range(max(8, int(pixels)), 6, -1):
+        font.setPixelSize(size)
         painter.setFont(font)
         needed = painter.boundingRect(area, flags, text)
         if needed.width() <= area.width() and needed.height() <= area.height():
@@ -150,24 +177,39 @@ def write_picture(path: str | Path, picture: np.ndarray) -> None:
 
 def view_frame(view: QWidget, size: tuple[int, int]) -> np.ndarray:
     """The 2-D or 3-D block view as drawn now, at ``size`` (width, height) pixels: what it shows (its
-    zoom or camera, the marks) laid out for a frame of that size, as if the view had that size.
+    zoom or camera, the marks) laid out for a frame of that shape, ``frame_scale`` times larger
+    than on screen, labels included.
 
-    The 3-D view renders once at that size through VTK (``screenshot(window_size=...)``) and
-    returns to its own. The 2-D view is given the frame's size for the moment it paints and its
-    own back at once, before the screen is redrawn.
+    The 3-D view renders once at the frame's shape through VTK, magnified by the next whole number
+    (``screenshot(window_size=..., scale=...)``), scaled down to the frame and returns to its own.
+    The 2-D view is given the frame's shape for the moment it paints, at ``frame_scale`` device
+    pixels a pixel, and its own size back at once, before the screen is redrawn.
     """
     width, height = int(size[0]), int(size[1])
+    scale = frame_scale(view, width)
+    shape = (max(1, round(width / scale)), max(1, math.ceil(height / scale)))
     _draw_pending(view)
     plotter = getattr(view, "plotter", None)
     if plotter is not None:
-        image = plotter.screenshot(None, return_img=True, window_size=(width, height))
-        return np.asarray(image)[..., :3].copy()
+        image = plotter.screenshot(None, return_img=True, window_size=shape, scale=math.ceil(scale))
+        return _resampled(np.asarray(image)[..., :3], width, height)
     shown = view.size()
-    view.resize(width, height)
+    view.resize(*shape)
     try:
-        return _painted(view, 1.0)
+        return _painted(view, scale, (width, height))
     finally:
         view.resize(shown)
+
+
+def _resampled(picture: np.ndarray, width: int, height: int) -> np.ndarray:
+    """An RGB array smoothly scaled to ``width`` and cropped to ``height`` (its shape kept)."""
+    rows, columns = picture.shape[:2]
+    if (columns, rows) == (width, height):
+        return picture.copy()
+    source = np.ascontiguousarray(picture, dtype=np.uint8)
+    image = QImage(source.data, columns, rows, 3 * columns, QImage.Format.Format_RGB888)
+    fitted = image.scaledToWidth(width, Qt.TransformationMode.SmoothTransformation)
+    return image_array(fitted)[:height]
 
 
 # ---- animations ---------------------------------------------------------------------------------
@@ -279,13 +321,14 @@ def record_animation(
             atomic_path(path, suffix=f".tmp{suffix}") as temporary,
             _frame_writer(temporary, suffix, fps) as append,
         ):
-            strip_height = max(26, round(size[0] / 14))
+            pixels = caption_pixels(view, frame_scale(view, size[0]))
+            strip_height = caption_height(pixels)
             for done, frame in enumerate(frames, start=1):
                 player.hold(frame.step, frame.progress)
                 if caption is None:
                     append(view_frame(view, size))
                 else:
-                    strip = caption_strip(size[0], caption(frame.step), strip_height)
+                    strip = caption_strip(size[0], caption(frame.step), pixels, strip_height)
                     above = view_frame(view, (size[0], size[1] - strip_height))
                     append(np.concatenate([above, strip]))
                 if progress is not None and not progress(done, len(frames)):

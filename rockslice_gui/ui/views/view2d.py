@@ -16,7 +16,17 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, QSizeF, Qt, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QTransform
+from PySide6.QtGui import (
+    QBrush,
+    QColor,
+    QFont,
+    QFontInfo,
+    QFontMetricsF,
+    QPainter,
+    QPen,
+    QPolygonF,
+    QTransform,
+)
 from PySide6.QtWidgets import QWidget
 
 from ...core.editing.replay import REFUSAL_WORDS, culling_test, joint_names
@@ -410,6 +420,10 @@ class SectionView(FramedView, QWidget):
         painter.setBrush(Qt.BrushStyle.NoBrush)
         painter.setPen(self._pen(_SELECTED, 4.0))
         painter.drawPolygon(self._shape(block))
+
+    def label_pixels(self) -> int:
+        """The height in pixels of the view's labels (the face count, the banner, the scale bar)."""
+        return QFontInfo(self._font()).pixelSize()
 
     def _font(self, scale: float = 1.0) -> QFont:
         font = QFont(self.font())

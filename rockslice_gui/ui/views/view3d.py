@@ -315,6 +315,10 @@ class BlockView3D(FramedView, QWidget):
         columns = max(20, int(self.width() / (0.62 * self._reason_points() * 1.33)))
         return textwrap.wrap(f"Refused: {reason}", columns)
 
+    def label_pixels(self) -> int:
+        """The height in pixels of the view's labels (VTK's font points are pixels: 72 dpi)."""
+        return self._reason_points()
+
     def _reason_points(self) -> int:
         return round(13 * max(1.0, 0.8 * self.options.line_scale))
 
