@@ -11,6 +11,7 @@ exits 2 with its one-line message; a picture that cannot be written exits 1.
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 from collections.abc import Sequence
@@ -78,6 +79,10 @@ def application(argv: Sequence[str] | None = None) -> QApplication:
     """The QApplication (made once), with the program's name, style and stylesheet."""
     app = QApplication.instance()
     if app is None:
+        if sys.platform.startswith("linux") and os.environ.get("DISPLAY"):
+            # The 3-D view is a native window VTK draws into through X11 (GLX): on a Wayland
+            # desktop the window runs through XWayland, as VTK's render window needs.
+            os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
         app = QApplication(list(argv or [PROGRAM]))
     app.setApplicationName(APP_NAME)
     app.setOrganizationName(APP_NAME)
