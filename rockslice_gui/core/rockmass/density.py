@@ -1,7 +1,7 @@
 """Pole density on the stereonet: Kamb and 1 % counting circles and their contour lines.
 
 Poles are axes (``stereonet``): a counting circle near the primitive counts poles on both sides
-of the net. Pure numpy/scipy, drawn by ``rockslice_gui.ui.stereonet.net``.
+of the net. Pure numpy/scipy, drawn by ``rockslice_gui.ui.stereonet.contours``.
 """
 
 from __future__ import annotations
