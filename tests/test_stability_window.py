@@ -5,7 +5,7 @@ a lecturer would, checked on the model and on the picture."""
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QPoint, Qt
 from test_compare import _compare
 from test_window import _image
 
@@ -122,3 +122,45 @@ def test_compare_modes_gives_each_modes_key_blocks_of_kims_tunnel(open_window, q
     assert labels["persistent"].text().startswith("5 key blocks (FS < 1), 0.612 m²")
     assert labels["non-persistent"].text().startswith("3 key blocks (FS < 1), 0.316 m²")
     assert labels["min-size"].text().startswith("2 key blocks (FS < 1), 0.282 m²")
+
+
+def _display_point(view, world) -> QPoint:
+    """Where the 3-D view draws the world point, in the render widget's pixels."""
+    renderer = view.plotter.renderer
+    renderer.SetWorldPoint(*world, 1.0)
+    renderer.WorldToDisplay()
+    x, y, _ = renderer.GetDisplayPoint()
+    widget = view.plotter.interactor
+    ratio = widget.devicePixelRatioF()
+    return QPoint(round(x / ratio), round(widget.height() - y / ratio))
+
+
+def _reddish(image: np.ndarray) -> np.ndarray:
+    """Pixels of the key blocks' red as lit in 3-D: its hue, darker or lighter."""
+    r, g, b = (image[..., k].astype(int) for k in range(3))
+    return (r > 90) & (r > 3 * g) & (r > 3 * b)
+
+
+def test_the_tunnel_lessons_look_n_shows_the_roofs_key_block_from_the_opening(open_window, qtbot):
+    """README's tunnel lesson: Look N, pick the red block in the roof. The standard section looks
+    along the roof's plane from outside the rock and hides the tetrahedron; into a tunnel, Look N
+    stands in the opening and looks up at the roof."""
+    window = open_window("tunnel-roof-3d")
+    session, view = window.session, window.block_view
+    window.player.set_animate(False)
+    _colour_by_stability(qtbot, window)
+    key = next(b for b, body in session.stability().bodies.items() if body.stability_class == "key-block")
+    roof = (10.0, 10.0, 10.0)  # the middle of the tetrahedron's base, in the roof (the sample's description)
+    qtbot.mouseClick(window.view_bar.views["north"], Qt.MouseButton.LeftButton)
+    view.flush()
+    view.plotter.render()
+    image = np.asarray(view.plotter.screenshot(None, return_img=True))
+    assert _reddish(image).mean() > 0.1  # the red block fills a good part of the picture
+    point = _display_point(view, roof)
+    assert view.plotter.interactor.rect().contains(point)
+    qtbot.mouseClick(view.plotter.interactor, Qt.MouseButton.LeftButton, pos=point)
+    assert session.selection.block is not None
+    assert session.stability().body_of(session.selection.block) is session.stability().bodies[key]
+    assert window.block_info.values["stability"].text() == "key block, falling"
+    qtbot.mouseClick(window.view_bar.views["plan"], Qt.MouseButton.LeftButton)  # the other views: outside
+    assert view.plotter.camera.view_angle == 30.0

@@ -22,6 +22,7 @@ from vtkmodules.vtkRenderingCore import vtkCellPicker, vtkRenderer
 
 from ...core.geometry.joint import FaceKind
 from ...viz.blockmesh import BlockSurfaces, geometry_arrays
+from ...viz.cameras import STANDARD_VIEW_ANGLE, tunnel_eye
 from ...viz.colours import ARROW, MARKS, STEP_JOINT, faded, hex_rgb, joint_colour, step_joint_colour
 from ...viz.dashes import dashed_polydata
 from ...viz.frame import bounding_sphere
@@ -581,6 +582,7 @@ class BlockView3D(FramedView, QWidget):
         camera.focal_point = tuple(centre)
         camera.position = tuple(centre - distance * direction / np.linalg.norm(direction))
         camera.up = tuple(up)
+        camera.view_angle = STANDARD_VIEW_ANGLE  # Look N into a tunnel widens it
         self.plotter.reset_camera(render=False)
         if render:
             self.plotter.render()
@@ -590,8 +592,20 @@ class BlockView3D(FramedView, QWidget):
         self._look(np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]), render)
 
     def view_north(self, render: bool = True) -> None:
-        """A section looking North, East to the right, the surface up."""
-        self._look(np.array([1.0, 0.0, 0.0]), _DOWN, render)
+        """A section looking North, East to the right, the surface up; into a tunnel running North
+        (``viz.cameras.tunnel_eye``), from its portal up at its roof: the blocks in the roof are
+        inside the rock, seen (and picked) only from the opening."""
+        project = self.session.project
+        eye = tunnel_eye(project.domain_lower, project.domain_upper, project.excavations)
+        if eye is None:
+            self._look(np.array([1.0, 0.0, 0.0]), _DOWN, render)
+            return
+        camera = self.plotter.camera
+        camera.position, camera.focal_point = tuple(eye.position), tuple(eye.focal_point)
+        camera.up, camera.view_angle = tuple(_DOWN), eye.view_angle
+        self.plotter.renderer.ResetCameraClippingRange()
+        if render:
+            self.plotter.render()
 
     def view_east(self, render: bool = True) -> None:
         """A section looking East, North to the left, the surface up."""
