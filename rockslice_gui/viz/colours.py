@@ -25,7 +25,10 @@ __all__ = [
     "MARKS",
     "SCHEMES",
     "STABILITY_COLOURS",
+    "STABILITY_KEY",
     "STEP_JOINT",
+    "STONE",
+    "UNJUDGED_KEY",
     "block_colours",
     "cluster_colours",
     "faded",
@@ -40,7 +43,7 @@ __all__ = [
 
 SCHEMES = ("block", "cluster", "volume", "stability")
 BOUNDARY_GREY = np.array([170, 170, 170], dtype=np.uint8)
-_STONE = np.array([222, 214, 198], dtype=np.uint8)
+STONE = np.array([222, 214, 198], dtype=np.uint8)
 STABILITY_COLOURS = {
     "key-block": np.array([214, 39, 40], dtype=np.uint8),
     "potential-key-block": np.array([255, 140, 30], dtype=np.uint8),
@@ -48,6 +51,18 @@ STABILITY_COLOURS = {
     "non-removable": np.array([150, 150, 150], dtype=np.uint8),
 }
 """Colour by stability: red, orange, yellow, grey (the issue's and the README's legend)."""
+STABILITY_KEY = (
+    ("key-block", "key block: falls or slides, FS < 1"),
+    ("potential-key-block", "potential key block: can move, friction holds it"),
+    ("safe-removable", "safe-removable: free only upwards, gravity holds it"),
+    ("non-removable", "locked: its neighbours hold it in"),
+)
+"""The key's words for each class (Goodman & Shi's, core.stability), plain enough for a student:
+a key block is free to move and nothing holds it; a potential key block is free to move but its
+faces' friction holds it (FS >= 1); a safe-removable block could only be lifted out; a locked
+(non-removable) block cannot move without pushing into a neighbour."""
+UNJUDGED_KEY = "an earlier step's block: not judged"
+"""The key's words for ``STONE``: the analysis judges only the last step's blocks."""
 ARROW = "#1f3b73"
 """The picked block's direction (its mode's): a dark blue arrow over every colour above."""
 
@@ -135,7 +150,7 @@ def block_colours(ids: Sequence[int] | np.ndarray) -> np.ndarray:
 
 def cluster_colours(clusters: Sequence[int | None]) -> np.ndarray:
     """The colour of each block's cluster; stone for a block in none."""
-    rows = [_STONE if c is None else _CLUSTER_PALETTE[c % len(_CLUSTER_PALETTE)] for c in clusters]
+    rows = [STONE if c is None else _CLUSTER_PALETTE[c % len(_CLUSTER_PALETTE)] for c in clusters]
     return np.array(rows, dtype=np.uint8).reshape(-1, 3)
 
 
@@ -169,7 +184,7 @@ def volume_colours(volumes: np.ndarray, log_range: tuple[float, float] | None = 
 def stability_colours(ids: np.ndarray, classes: dict[int, str] | None) -> np.ndarray:
     """Each block's class colour (``STABILITY_COLOURS``); stone for a block with no class."""
     classes = classes or {}
-    colours = np.tile(_STONE, (len(ids), 1))
+    colours = np.tile(STONE, (len(ids), 1))
     for row, block in enumerate(ids):
         if int(block) in classes:
             colours[row] = STABILITY_COLOURS[classes[int(block)]]

@@ -26,6 +26,7 @@ from ...viz.colours import ARROW, MARKS, faded, hex_rgb, joint_colour, step_join
 from ...viz.frame import bounding_sphere
 from ...viz.selection import face_chord
 from .framed import FramedView
+from .key import key_size, paint_key
 from .view_options import ViewOptions
 
 __all__ = ["SectionView"]
@@ -166,6 +167,8 @@ class SectionView(FramedView, QWidget):
             self._paint_labels(painter, transform)
             if self.options.colour_by == "volume" and len(self.frame.moment.ids):
                 self._paint_legend(painter)
+            if self.options.colour_by == "stability":
+                self._paint_key(painter)
         if self.session.result is None:
             painter.setPen(QColor("#555555"))
             painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, "Slicing…")
@@ -551,6 +554,18 @@ class SectionView(FramedView, QWidget):
         painter.drawText(QPointF(left - 30, top - 8), "log10 area (m²)")
         painter.drawText(QPointF(left + width + 4, top + 10), f"{high:.1f}")
         painter.drawText(QPointF(left + width + 4, top + height), f"{low:.1f}")
+
+    def _paint_key(self, painter: QPainter) -> None:
+        """The stability colours' key (``key``), bottom right, clear of the scale bar."""
+        font = self._font()
+        judged = self.session.step == self.session.result.last_step
+        size = key_size(font, judged)
+        paint_key(
+            painter,
+            QPointF(self.width() - size.width() - 10, self.height() - size.height() - 10),
+            font,
+            judged,
+        )
 
     # ---- mouse ---------------------------------------------------------------------------------
     def wheelEvent(self, event) -> None:

@@ -15,10 +15,12 @@ import textwrap
 import numpy as np
 import pyvista as pv
 from PySide6.QtCore import QPoint, Qt, QTimer
+from PySide6.QtGui import QFont, QImage
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 from pyvistaqt import QtInteractor
-from vtkmodules.vtkCommonDataModel import vtkPlane
-from vtkmodules.vtkRenderingCore import vtkCellPicker, vtkRenderer
+from vtkmodules.util.numpy_support import numpy_to_vtk
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPlane
+from vtkmodules.vtkRenderingCore import vtkActor2D, vtkCellPicker, vtkImageMapper, vtkRenderer
 
 from ...core.geometry.joint import FaceKind
 from ...viz.blockmesh import BlockSurfaces, geometry_arrays
@@ -30,6 +32,7 @@ from ...viz.meshes import drawn_joints, joint_polydata
 from ...viz.overlays import sphere_circles, step_joint
 from ...viz.selection import face_circle
 from .framed import FramedView
+from .key import key_image
 from .view_options import ViewOptions
 
 __all__ = ["BlockView3D"]
@@ -90,6 +93,8 @@ class BlockView3D(FramedView, QWidget):
         self._smooth.setInterval(_SMOOTH_AFTER_MS)
         self._smooth.timeout.connect(self.plotter.render)
         self._overlay_actors: dict[str, pv.Actor] = {}
+        self._key: tuple[bool, vtkActor2D] | None = None  # the stability key shown (judged, actor)
+        self.plotter.renderer.AddObserver("StartEvent", self._place_key)
         self.plotter.interactor.installEventFilter(self)
         session.outcome_changed.connect(self._new_outcome)
         session.step_changed.connect(lambda _: self.refresh())
@@ -182,6 +187,7 @@ class BlockView3D(FramedView, QWidget):
         self._draw_reason()
         self._apply_clip()
         self._draw_selection(render=False)
+        self._draw_key()
         if not self._camera_set:
             self.view_iso(render=False)
             self._camera_set = True
@@ -493,6 +499,29 @@ class BlockView3D(FramedView, QWidget):
                 mesh, scalars="rgb", rgb=True, show_scalar_bar=False, **common
             )
 
+    def _draw_key(self) -> None:
+        """The stability colours' key (``key``) at the bottom right while Colour by is stability."""
+        judged = self.session.result is not None and self.session.step == self.session.result.last_step
+        wanted = self.options.colour_by == "stability"
+        renderer = self.plotter.renderer
+        if self._key is not None and (not wanted or self._key[0] != judged):
+            renderer.RemoveViewProp(self._key[1])
+            self._key = None
+        if wanted and self._key is None:
+            font = QFont(self.font())
+            font.setPointSizeF(max(9.0, font.pointSizeF()))
+            actor = _picture_actor(key_image(font, judged))
+            renderer.AddViewProp(actor)
+            self._key = (judged, actor)
+
+    def _place_key(self, renderer: vtkRenderer, _event: str) -> None:
+        """Before each render: the key 10 pixels in from the bottom right, in the window's pixels
+        of this render (an export at twice the size renders a window twice as large)."""
+        if self._key is not None:
+            actor = self._key[1]
+            width = actor.GetMapper().GetInput().GetDimensions()[0]
+            actor.SetPosition(max(0, renderer.GetSize()[0] - width - 10), 10)
+
     def _draw_joints(self) -> None:
         self.plotter.remove_actor("joints", render=False)
         result = self.session.result
@@ -648,3 +677,20 @@ class BlockView3D(FramedView, QWidget):
         """Release VTK's window (pyvistaqt needs an explicit close)."""
         self._smooth.stop()
         self.plotter.close()
+
+
+def _picture_actor(image: QImage) -> vtkActor2D:
+    """A QImage drawn pixel for pixel in the render window (``SetPosition``: its bottom left)."""
+    image = image.convertToFormat(QImage.Format.Format_RGBA8888)
+    rows = np.frombuffer(bytes(image.constBits()), dtype=np.uint8).reshape(image.height(), -1)
+    rgba = rows[:, : image.width() * 4].reshape(image.height(), image.width(), 4)[::-1]  # VTK: bottom up
+    data = vtkImageData()
+    data.SetDimensions(image.width(), image.height(), 1)
+    data.GetPointData().SetScalars(numpy_to_vtk(rgba.reshape(-1, 4).copy(), deep=True))
+    mapper = vtkImageMapper()
+    mapper.SetInputData(data)
+    mapper.SetColorWindow(255.0)
+    mapper.SetColorLevel(127.5)
+    actor = vtkActor2D()
+    actor.SetMapper(mapper)
+    return actor
