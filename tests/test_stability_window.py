@@ -164,3 +164,15 @@ def test_the_tunnel_lessons_look_n_shows_the_roofs_key_block_from_the_opening(op
     assert window.block_info.values["stability"].text() == "key block, falling"
     qtbot.mouseClick(window.view_bar.views["plan"], Qt.MouseButton.LeftButton)  # the other views: outside
     assert view.plotter.camera.view_angle == 30.0
+
+
+def test_the_block_panel_says_in_plain_words_how_to_see_a_blocks_stability(open_window, qtbot):
+    window = open_window("planar-slide-2d")
+    view, values = window.section_view, window.block_info.values
+    window.player.set_animate(False)
+    _click(qtbot, view, SLAB)
+    assert values["stability"].text() == "choose Colour by ▸ stability to see whether it can fall"
+    window.player.go_to(1)  # an earlier step: its blocks are not the ones the analysis judges
+    _click(qtbot, view, (5.0, 5.0))
+    assert window.session.selection.block is not None
+    assert values["stability"].text() == "judged on the last step only: go to it, then Colour by ▸ stability"

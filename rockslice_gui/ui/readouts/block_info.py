@@ -123,7 +123,9 @@ class BlockInfo(QWidget):
         rows = ("stability", "direction", "factor of safety")
         if not final or not session.stability_known:
             hint = (
-                "of the final blocks: colour by stability" if not final else "colour by stability to see it"
+                "judged on the last step only: go to it, then Colour by ▸ stability"
+                if not final
+                else "choose Colour by ▸ stability to see whether it can fall"
             )
             self.values["stability"].setText(hint)
             for term in rows[1:]:

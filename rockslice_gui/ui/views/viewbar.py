@@ -35,7 +35,8 @@ class ViewBar(QToolBar):
             self.colour_by.addItem(title, scheme)
         self.colour_by.setToolTip(
             "Each block its own colour, blocks of a cluster alike (Fig. 24), volume, or stability: key"
-            " blocks red, potential key blocks orange, safe-removable yellow, locked grey (last step)"
+            " blocks red, potential key blocks orange, safe-removable yellow, locked grey (the last step's"
+            " blocks: an earlier step's are not judged)"
         )
         self.colour_by.currentIndexChanged.connect(
             lambda _: options.set(colour_by=self.colour_by.currentData())
