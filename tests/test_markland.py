@@ -20,7 +20,7 @@ from rockslice_gui.core.rockmass.markland import (
 )
 from rockslice_gui.core.rockmass.stereonet import axes_xy, pole_xy
 from rockslice_gui.core.stability.analysis import analyse_result
-from rockslice_gui.ui.stereonet.markland_layer import MARKLAND_COLOURS
+from rockslice_gui.ui.stereonet.markland_layer import MARKLAND_COLOURS, MARKLAND_KEY, markland_pen
 
 from helpers import SAMPLES
 
@@ -98,3 +98,24 @@ def test_the_stereonet_draws_markland_and_the_wedge_line_red(open_window, qtbot)
     brown = np.array(MARKLAND_COLOURS["daylight"].getRgb()[:3])
     patch = image[int(apex.y()) - 3 : int(apex.y()) + 4, int(apex.x()) - 3 : int(apex.x()) + 4]
     assert np.any(np.all(np.abs(patch.astype(int) - brown) <= 30, axis=2))
+
+
+def test_a_key_under_the_net_explains_markland_s_marks_while_they_are_drawn(open_window, qtbot):
+    window = open_window("wedge-slope-3d", size=(1024, 768))
+    panel = window.stereonet
+    assert window.height() == 768  # the key takes the net's room, not the window's
+    assert panel.markland_scroll.isVisible()
+    words = dict(MARKLAND_KEY)
+    assert set(words) == {"face", "daylight", "lateral", "friction", "line_friction", "slip", "wedge", "line"}
+    assert "may slide" in words["daylight"] and "held" in words["friction"] and "topple" in words["slip"]
+    key = panel.markland_key
+    key.resize(key.sizeHint())
+    image = _image(key)
+    line = key.rows_height(1) - 4
+    for row, (mark, _) in enumerate(MARKLAND_KEY):  # each row's sample is drawn in its mark's colour
+        colour = np.array(markland_pen(mark).color().getRgb()[:3])
+        sample = image[2 + row * line : 2 + (row + 1) * line, :34]
+        assert np.any(np.all(np.abs(sample.astype(int) - colour) <= 40, axis=2)), mark
+    window.files.open_path(SAMPLES / "classroom-3d.rockslice.json")  # no slope face: no test, no key
+    qtbot.waitUntil(lambda: not panel.net.markland())
+    assert not panel.markland_scroll.isVisible()

@@ -20,7 +20,14 @@ from PySide6.QtGui import QColor, QPainter, QPen
 
 from ...core.rockmass.markland import MarklandNet
 
-__all__ = ["MARKLAND_COLOURS", "markland_legend", "paint_markland"]
+__all__ = [
+    "MARKLAND_COLOURS",
+    "MARKLAND_KEY",
+    "cross_arms",
+    "markland_legend",
+    "markland_pen",
+    "paint_markland",
+]
 
 MARKLAND_COLOURS = {
     "face": QColor("#111111"),
@@ -32,6 +39,42 @@ MARKLAND_COLOURS = {
 }
 
 
+def markland_pen(mark: str) -> QPen:
+    """The pen of one of Markland's marks: ``face``, ``daylight``, ``lateral``, ``friction``
+    (the cone of the poles), ``line_friction`` (the circle of the lines), ``slip``, ``wedge`` or
+    ``line`` (the crosses)."""
+    colour, width, style = _PENS[mark]
+    return QPen(MARKLAND_COLOURS[colour], width, style)
+
+
+_PENS = {
+    "face": ("face", 2.0, Qt.PenStyle.SolidLine),
+    "daylight": ("daylight", 2.0, Qt.PenStyle.SolidLine),
+    "lateral": ("daylight", 1.0, Qt.PenStyle.SolidLine),
+    "friction": ("friction", 1.5, Qt.PenStyle.DashLine),
+    "line_friction": ("friction", 1.5, Qt.PenStyle.DotLine),
+    "slip": ("slip", 1.5, Qt.PenStyle.DashDotLine),
+    "wedge": ("wedge", 2.5, Qt.PenStyle.SolidLine),
+    "line": ("line", 2.5, Qt.PenStyle.SolidLine),
+}
+
+MARKLAND_KEY = (
+    ("face", "the slope face"),
+    ("daylight", "daylight envelope: a pole inside may slide"),
+    ("lateral", "±20° of the face's dip direction"),
+    ("friction", "friction cone: a pole inside is held"),
+    ("line_friction", "friction circle of wedges' lines"),
+    ("slip", "toppling: a pole beyond may topple"),
+    ("wedge", "a wedge can slide on this line"),
+    ("line", "a line no wedge slides on"),
+)
+"""The key's words for each mark (the module docstring says the test in full): a plane slides
+if its pole is inside the daylight envelope, between the ±20° lines and outside the friction
+cone; a wedge slides on a red cross (its line of intersection between the face's great circle
+and the friction circle, on the face's side); a plane dipping into the face topples if its pole
+is beyond the slip limit."""
+
+
 def paint_markland(
     painter: QPainter,
     polyline: Callable[[QPainter, np.ndarray], None],
@@ -41,28 +84,33 @@ def paint_markland(
     """Draw each net's curves with ``polyline`` (the widget's: net coordinates to pixels), and the
     lines of intersection ``(net xy, passes the wedge test)`` as crosses: red if a wedge on them
     could slide out of a face, grey if not."""
-    size = 0.03
     for xy, sliding in lines:
-        painter.setPen(QPen(MARKLAND_COLOURS["wedge" if sliding else "line"], 2.5))
-        for dx, dy in ((size, size), (size, -size)):
-            polyline(painter, np.array([[xy[0] - dx, xy[1] - dy], [xy[0] + dx, xy[1] + dy]]))
+        painter.setPen(markland_pen("wedge" if sliding else "line"))
+        for start, end in cross_arms(xy, 0.03):
+            polyline(painter, np.array([start, end]))
     for net in nets:
-        painter.setPen(QPen(MARKLAND_COLOURS["face"], 2.0))
+        painter.setPen(markland_pen("face"))
         polyline(painter, net.face_trace)
-        painter.setPen(QPen(MARKLAND_COLOURS["daylight"], 2.0))
+        painter.setPen(markland_pen("daylight"))
         polyline(painter, net.daylight)
-        painter.setPen(QPen(MARKLAND_COLOURS["daylight"], 1.0))
+        painter.setPen(markland_pen("lateral"))
         for line in net.lateral:
             polyline(painter, line)
-        painter.setPen(QPen(MARKLAND_COLOURS["friction"], 1.5, Qt.PenStyle.DashLine))
+        painter.setPen(markland_pen("friction"))
         for line in net.friction_cone:
             polyline(painter, line)
-        painter.setPen(QPen(MARKLAND_COLOURS["friction"], 1.5, Qt.PenStyle.DotLine))
+        painter.setPen(markland_pen("line_friction"))
         for line in net.line_friction:
             polyline(painter, line)
         if net.slip_limit is not None:
-            painter.setPen(QPen(MARKLAND_COLOURS["slip"], 1.5, Qt.PenStyle.DashDotLine))
+            painter.setPen(markland_pen("slip"))
             polyline(painter, net.slip_limit)
+
+
+def cross_arms(centre: Sequence[float], size: float) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """The two arms of a cross (×) at ``centre``, each reaching ``size`` along both axes."""
+    x, y = float(centre[0]), float(centre[1])
+    return [((x - dx, y - dy), (x + dx, y + dy)) for dx, dy in ((size, size), (size, -size))]
 
 
 def markland_legend(nets: Sequence[MarklandNet]) -> list[str]:

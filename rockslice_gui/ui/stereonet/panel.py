@@ -12,18 +12,33 @@ from __future__ import annotations
 
 import math
 
-from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QFrame,
+    QHBoxLayout,
+    QLabel,
+    QScrollArea,
+    QVBoxLayout,
+    QWidget,
+)
 
 from ...core.editing import edits
 from ...core.geometry.joint import FaceKind
 from ...core.rockmass.markland import intersections, markland_net, slope_faces, wedge_sliding
 from ...core.rockmass.stereonet import stereonet_content
+from .markland_key import MarklandKey
 from .net import StereonetWidget
 
 __all__ = ["StereonetPanel"]
 
 _MOST_PLANES = 12
 """Markland's crosses: the lines of intersection of at most this many joint orientations (66 lines)."""
+
+
+_NET_ALONE, _NET_BESIDE_KEY = 220, 170
+"""The net's least height (px) alone and above Markland's key: the key's rows come out of the net's
+room, so the window's least size stays what it was (1024 × 768 fits)."""
 
 
 class StereonetPanel(QWidget):
@@ -58,7 +73,15 @@ class StereonetPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
         layout.addLayout(options)
-        layout.addWidget(self.net, 1)
+        layout.addWidget(self.net, 3)
+        self.markland_key = MarklandKey()
+        self.markland_scroll = QScrollArea()  # on a small screen the net keeps its room: the key scrolls
+        self.markland_scroll.setFrameShape(QFrame.Shape.NoFrame)
+        self.markland_scroll.setWidget(self.markland_key)
+        self.markland_scroll.setWidgetResizable(True)
+        self.markland_scroll.setMinimumHeight(self.markland_key.rows_height(3))
+        self.markland_scroll.setVisible(False)
+        layout.addWidget(self.markland_scroll, 1)
         layout.addWidget(self.hint)
         self.net.set_clicked.connect(self._clicked)
         self.net.joint_clicked.connect(lambda joint: session.select(joint=joint))
@@ -81,6 +104,8 @@ class StereonetPanel(QWidget):
             widget.setVisible(project.dimension == 3)
         self.net.set_content(stereonet_content(project))
         nets = self._markland(project)
+        self.markland_scroll.setVisible(bool(nets))
+        self.net.setMinimumHeight(_NET_BESIDE_KEY if nets else _NET_ALONE)  # the key's three rows fit
         lines = self._intersections(project) if nets else []
         self.net.set_markland(
             nets,
