@@ -27,6 +27,8 @@ __all__ = [
     "rename_joint_set",
     "set_joint_field",
     "set_joint_fields",
+    "set_joint_orientation",
+    "set_named_set_orientation",
     "set_orientation",
     "set_set_field",
     "set_set_fields",
@@ -183,6 +185,32 @@ def set_joint_fields(document: ProjectDocument, index: int, values: dict[str, An
     first = next(iter(values))
     label = f"change {_SET_FIELD_WORDS.get(first, first)} of {_joint_label(index)}"
     return Batch([SetValue(("joints", index, key), value, label) for key, value in values.items()], label)
+
+
+def set_joint_orientation(
+    document: ProjectDocument, index: int, angles: dict[str, float], merge_key: Hashable | None = None
+) -> Command:
+    """Turn explicit joint ``index`` (``{"dip", "dip_direction"}`` or ``{"angle"}``) in one edit; a
+    stereonet drag of its pole passes one ``merge_key`` for every mouse move (one undo step)."""
+    label = f"{'drag pole' if merge_key is not None else 'change orientation'} of {_joint_label(index)}"
+    commands = [SetValue(("joints", index, key), value, label) for key, value in angles.items()]
+    return Batch(commands, label, merge_key)
+
+
+def set_named_set_orientation(
+    document: ProjectDocument, name: str, angles: dict[str, float], merge_key: Hashable | None = None
+) -> Command:
+    """Turn every explicit joint whose ``set`` is ``name`` to these angles as one edit (one undo
+    step): a set of explicit joints (``named_sets``) edited as a set is."""
+    entries = document.tree.get("joints", [])
+    joints = [i for i, entry in enumerate(entries) if "set" in entry and str(entry["set"]) == name]
+    if not joints:
+        raise ValueError(f"no explicit joint is in set {name!r}")
+    label = f"{'drag pole' if merge_key is not None else 'change orientation'} of set {name}"
+    commands = [
+        SetValue(("joints", index, key), value, label) for index in joints for key, value in angles.items()
+    ]
+    return Batch(commands, label, merge_key)
 
 
 def add_joint(document: ProjectDocument, entry: dict[str, Any] | None = None) -> Command:

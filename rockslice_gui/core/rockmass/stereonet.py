@@ -52,6 +52,7 @@ __all__ = [
     "rose_angle",
     "rose_counts",
     "rose_xy",
+    "set_colour",
     "small_circle",
     "stereonet_content",
     "von_mises_half_width",
@@ -379,6 +380,14 @@ class ProjectJoints(Protocol):
     joint_sets: Sequence[JointSet]
 
 
+def set_colour(joint_sets: Sequence[JointSet], index: int) -> str:
+    """The colour of set ``index``: a generated set's own, a set of explicit joints' from the
+    palette (its index's), grey for a joint in no set (-1)."""
+    if index < 0:
+        return NEUTRAL_COLOUR
+    return joint_sets[index].colour if index < len(joint_sets) else PALETTE[index % len(PALETTE)]
+
+
 def stereonet_content(project: ProjectJoints) -> StereonetContent:
     """The sets (mean orientation, colour, kappa) and every joint's orientation of a project."""
     keys = _orientation_keys(project.dimension)
@@ -387,12 +396,6 @@ def stereonet_content(project: ProjectJoints) -> StereonetContent:
     ).reshape(-1, len(keys))
     set_of = np.array([-1 if j.joint_set is None else j.joint_set for j in project.joints], dtype=int)
     known = project.joint_sets
-
-    def colour(index: int) -> str:
-        if index < 0:
-            return NEUTRAL_COLOUR
-        return known[index].colour if index < len(known) else PALETTE[index % len(PALETTE)]
-
     sets = tuple(
         StereonetSet(
             index=joint_set.index,
@@ -406,5 +409,5 @@ def stereonet_content(project: ProjectJoints) -> StereonetContent:
         for joint_set in known
     )
     return StereonetContent(
-        project.dimension, sets, orientations, set_of, tuple(colour(int(i)) for i in set_of)
+        project.dimension, sets, orientations, set_of, tuple(set_colour(known, int(i)) for i in set_of)
     )

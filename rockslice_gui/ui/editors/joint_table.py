@@ -21,13 +21,15 @@ from ...bundled import explain
 from ...core.editing import edits
 from ...core.editing.commands import ABSENT, Command
 from ...core.editing.document import ProjectDocument
+from ...core.editing.named_sets import set_words
 from ...core.editing.replay import joint_names
 from ...core.files.project import Project
 from ...core.geometry.joint import Joint
+from ...core.rockmass.stereonet import set_colour
 from .fields import kind_choice, kind_fields
 from .table_model import ProjectTableModel
 
-__all__ = ["CHUNK", "JointTableModel", "extent_text"]
+__all__ = ["CHUNK", "JointTableModel", "extent_text", "project_joint_names"]
 
 _Index = QModelIndex | QPersistentModelIndex
 _NEUTRAL = "#7f7f7f"
@@ -79,13 +81,17 @@ def _set_kind(document: ProjectDocument, row: int, value: str) -> Command:
 _NAMES: dict[int, tuple[Project, list[str]]] = {}
 
 
-def _name(joint: Joint, project: Project) -> str:
-    """``joint_names``, computed once per project (the table asks for every visible row)."""
+def project_joint_names(project: Project) -> list[str]:
+    """``joint_names``, computed once per project (the tables ask for every visible row)."""
     cached = _NAMES.get(id(project))
     if cached is None or cached[0] is not project:
         _NAMES.clear()
         cached = _NAMES[id(project)] = (project, joint_names(project))
-    return cached[1][joint.index]
+    return cached[1]
+
+
+def _name(joint: Joint, project: Project) -> str:
+    return project_joint_names(project)[joint.index]
 
 
 def _set_label(joint: Joint, project: Project) -> str:
@@ -94,6 +100,12 @@ def _set_label(joint: Joint, project: Project) -> str:
     if joint.joint_set < len(project.joint_sets):
         return project.joint_sets[joint.joint_set].name
     return str(project.raw["joints"][joint.index].get("set", joint.joint_set))
+
+
+def _set_text(joint: Joint, project: Project) -> str:
+    """The Set cell: the set's name, ``"set J1"`` where a joint has that name (``set_words``)."""
+    label = _set_label(joint, project)
+    return set_words(label, project_joint_names(project)) if label else ""
 
 
 def _columns(dimension: int) -> tuple[_Column, ...]:
@@ -145,7 +157,7 @@ def _columns(dimension: int) -> tuple[_Column, ...]:
     )
     return (
         _Column("name", "Joint", "joint", "none", _name, _name, None),
-        _Column("set", "Set", "set", "text", _set_label, _set_label, _field("set")),
+        _Column("set", "Set", "set", "text", _set_text, _set_label, _field("set")),
         _Column(
             "kind", "Kind", "kind", "kind", lambda j, p: _kind_text(j), lambda j, p: _kind_text(j), _set_kind
         ),
@@ -216,10 +228,10 @@ class JointTableModel(ProjectTableModel):
         return row < self.session.project.explicit_count
 
     def _colour(self, joint: Joint) -> str:
-        sets = self.session.project.joint_sets
-        if joint.joint_set is not None and joint.joint_set < len(sets):
-            return sets[joint.joint_set].colour
-        return _NEUTRAL
+        """The joint's set's colour, as the stereonet draws its pole (a set of explicit joints too)."""
+        if joint.joint_set is None:
+            return _NEUTRAL
+        return set_colour(self.session.project.joint_sets, joint.joint_set)
 
     def data(self, index: _Index, role: int = Qt.ItemDataRole.DisplayRole) -> Any:
         if not index.isValid() or not 0 <= index.row() < self._rows:

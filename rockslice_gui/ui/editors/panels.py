@@ -25,6 +25,7 @@ from ...core.editing import edits
 from .fields import FieldDelegate
 from .joint_table import JointTableModel
 from .jointset_table import JointSetTableModel
+from .named_set_table import NamedSetTableModel
 
 __all__ = ["JointSetsPanel", "JointsPanel"]
 
@@ -84,11 +85,21 @@ class JointSetsPanel(QWidget):
         for button in (self.add, self.duplicate, self.remove, self.up, self.down):
             buttons.addWidget(button)
         buttons.addStretch(1)
+        self.named_model = NamedSetTableModel(session, self)
+        self.named_table = _table(self.named_model, session.project.dimension)
+        self.named_title = QLabel(
+            "Sets of explicit joints (the Joints table's Set): a new dip turns all their joints"
+        )
+        self.named_title.setWordWrap(True)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
         layout.addWidget(self.description)
         layout.addWidget(self.table, 1)
+        layout.addWidget(self.named_title)
+        layout.addWidget(self.named_table, 1)
         layout.addLayout(buttons)
+        self.named_model.modelReset.connect(self._show_tables)
+        self.model.modelReset.connect(self._show_tables)
         self.table.selectionModel().currentRowChanged.connect(self._row_changed)
         self.model.modelReset.connect(self._after_reset)
         session.selection_changed.connect(self._follow_selection)
@@ -96,9 +107,19 @@ class JointSetsPanel(QWidget):
         session.project_changed.connect(self._update_buttons)
         self._new_document()
 
+    def _show_tables(self) -> None:
+        """The sets of explicit joints when the project has any; the generated sets' table when
+        it has generated sets, or nothing else to show (Add makes the first)."""
+        named = self.named_model.rowCount() > 0
+        self.named_title.setVisible(named)
+        self.named_table.setVisible(named)
+        self.table.setVisible(self.model.rowCount() > 0 or not named)
+
     def _new_document(self) -> None:
         project = self.session.project
         self.table.setItemDelegate(FieldDelegate(project.dimension, self.table))
+        self.named_table.setItemDelegate(FieldDelegate(project.dimension, self.named_table))
+        self._show_tables()
         title = project.title or self.session.document.source
         self.description.setText(
             f"<b>{title}</b><br>{project.description}" if project.description else f"<b>{title}</b>"

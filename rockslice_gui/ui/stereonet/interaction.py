@@ -1,5 +1,6 @@
 """What the mouse does on the stereonet: hit testing (mean pole, joint pole, trace), the hover
-text, clicks and the drag of a mean pole (or 2-D handle), which moves it live. Mixed into
+text, clicks and the drag of a mean pole (or 2-D handle), or of an explicit joint's pole (or
+2-D dot; ``set_draggable_joints``), which moves it live. Mixed into
 ``StereonetWidget`` (``net``), which declares the signals emitted here.
 """
 
@@ -19,9 +20,10 @@ from .style import HIT_TOLERANCE, MEAN_RADIUS
 
 @dataclass
 class Drag:
-    index: int
+    index: int  # the set's, or the joint's for a joint's pole
     offset: QPointF  # the press point minus the mean pole's pixel, kept while dragging
     moved: bool = False
+    joint: bool = False  # an explicit joint's pole, not a set's mean pole
 
 
 class NetInteraction:
@@ -95,6 +97,9 @@ class NetInteraction:
         if kind == "joint":
             joint, index = index, self._real_set(index)
             self.set_selected_set(index)
+            if joint < self._draggable_joints:
+                self._drag = Drag(joint, position - self.net_to_widget(*self._joint_xy[joint]), joint=True)
+                self.setCursor(Qt.CursorShape.ClosedHandCursor)
             self.joint_clicked.emit(joint)
             self.set_clicked.emit(index)
             return
@@ -113,7 +118,7 @@ class NetInteraction:
             hit = self._hit(position)
             if hit is None:
                 self.setCursor(Qt.CursorShape.ArrowCursor)
-            elif hit[0] == "mean":
+            elif hit[0] == "mean" or (hit[0] == "joint" and hit[1] < self._draggable_joints):
                 self.setCursor(Qt.CursorShape.OpenHandCursor)  # it can be dragged
             else:
                 self.setCursor(Qt.CursorShape.PointingHandCursor)
@@ -126,8 +131,15 @@ class NetInteraction:
         else:
             dip, dip_direction = plane_at(x, y, self._projection)
             orientation = values = (float(dip), float(dip_direction))
-        self._dragged = (index, orientation)
         self._drag.moved = True
+        if self._drag.joint:
+            self._joint_xy = self._joint_xy.copy()  # the content's own positions stay as they are
+            self._joint_xy[index] = (x, y)
+            self._set_hover(self._net_text(x, y))
+            self.update()
+            self.joint_dragged.emit(index, *values)
+            return
+        self._dragged = (index, orientation)
         self._shapes = [
             self._shape(marks) if marks.index == index else shape
             for marks, shape in zip(self._content.sets, self._shapes, strict=True)
@@ -142,7 +154,10 @@ class NetInteraction:
             return
         drag, self._drag = self._drag, None
         self.setCursor(Qt.CursorShape.OpenHandCursor)
-        if drag.moved:
+        if drag.joint:
+            if drag.moved:
+                self.joint_drag_finished.emit(drag.index)
+        elif drag.moved:
             self.drag_finished.emit(drag.index)
         else:  # a click on the mean pole: nothing was dragged
             self._dragged = None

@@ -17,6 +17,9 @@ joints a histogram of petals (area-true, 10 deg bins), each set's angle a line f
 ending in a draggable handle, with the 95 % von Mises spread arc outside the rim; the sets'
 names are in a legend under the diameter. Contours are not drawn in 2-D.
 
+**Dragging** an explicit joint's pole (``set_draggable_joints``) moves that pole live and emits
+``joint_dragged`` on every mouse move, ``joint_drag_finished`` at the release.
+
 **Dragging** a mean pole (or 2-D handle) moves it live: the widget redraws that set's pole,
 great circle and cone at once and emits ``set_dragged`` on every mouse move. The orientation the
 user dragged to is shown for that set until the next ``set_content`` after the release, so a
@@ -80,6 +83,10 @@ class StereonetWidget(SetLayers, ContourLayer, NetLabels, NetInteraction, QWidge
     """The mouse was released after dragging that set."""
     joint_clicked = Signal(int)
     """A joint's pole was clicked (its index in ``project.joints``)."""
+    joint_dragged = Signal(int, float, float)
+    """While dragging an explicit joint's pole: (joint, dip, dip direction); 2-D: (joint, angle, nan)."""
+    joint_drag_finished = Signal(int)
+    """The mouse was released after dragging that joint's pole."""
     hover_changed = Signal(str)
     """The hover text changed (``hover_text``); empty when the cursor leaves the net."""
 
@@ -94,6 +101,7 @@ class StereonetWidget(SetLayers, ContourLayer, NetLabels, NetInteraction, QWidge
         self._selected: int | None = None
         self._hover = ""
         self._drag: Drag | None = None
+        self._draggable_joints = 0  # joints 0 .. n-1 (the explicit ones) can be dragged by their poles
         self._dragged: tuple[int, tuple[float, ...]] | None = None  # (set, orientation) shown while dragging
         self._shapes: list[SetShape] = []
         self._joint_xy = np.zeros((0, 2))
@@ -113,7 +121,8 @@ class StereonetWidget(SetLayers, ContourLayer, NetLabels, NetInteraction, QWidge
         self._layers = None
         dimension_kept = content.dimension == self._content.dimension
         self._content = content
-        if self._drag is not None and (not dimension_kept or self._drag.index >= len(content.sets)):
+        count = content.joint_orientations.shape[0] if self._drag and self._drag.joint else len(content.sets)
+        if self._drag is not None and (not dimension_kept or self._drag.index >= count):
             self._drag = None
         if self._drag is None:
             self._dragged = None
@@ -137,6 +146,10 @@ class StereonetWidget(SetLayers, ContourLayer, NetLabels, NetInteraction, QWidge
 
     def markland(self) -> list[MarklandNet]:
         return self._markland
+
+    def set_draggable_joints(self, count: int) -> None:
+        """Let the poles of joints ``0 .. count - 1`` (a project's explicit joints) be dragged."""
+        self._draggable_joints = int(count)
 
     def set_selected_set(self, index: int | None) -> None:
         """Emphasise this set (``None`` or -1: none). Emits nothing: this is the table's selection."""
@@ -287,7 +300,8 @@ class StereonetWidget(SetLayers, ContourLayer, NetLabels, NetInteraction, QWidge
         """Density, net, Markland; cones under the traces; the primitive; poles; mean poles. While
         the selected set's mean pole is dragged, all but that set's marks are pictures drawn once
         (``_drag_layers``): a move repaints only what it moves, in the same order."""
-        dragged = self._drag.index if self._drag is not None and self._drag.index == self._selected else None
+        drag = self._drag
+        dragged = drag.index if drag is not None and not drag.joint and drag.index == self._selected else None
         if dragged is None:
             self._paint_under(painter)
             self._paint_cones(painter, lambda shape: True)

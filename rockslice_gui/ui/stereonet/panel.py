@@ -5,7 +5,9 @@ table is emphasised here). Dragging a set's mean pole edits its dip and dip dire
 angle) live: the latest position is an edit that re-slices from the first step it changes, made
 as soon as no slice is under way (so positions the engine could not have shown are never parsed
 and validated, which would only take the GUI thread from the slicing); the whole drag is one undo
-step ("drag pole of set B").
+step ("drag pole of set B"). An explicit joint's pole is dragged the same way and turns that
+joint ("drag pole of joint 3"); the line under the net says what this project's net lets one
+drag (``drag_hint``).
 """
 
 from __future__ import annotations
@@ -41,6 +43,20 @@ _NET_ALONE, _NET_BESIDE_KEY = 220, 170
 room, so the window's least size stays what it was (1024 × 768 fits)."""
 
 
+def drag_hint(project) -> str:
+    """What can be dragged on this project's net, in words: a set's mean pole (its large marker),
+    an explicit joint's pole (in 2-D its dot on the rim), both, or nothing yet."""
+    pole = "pole" if project.dimension == 3 else "dot"
+    sets, explicit = bool(project.joint_sets), project.explicit_count > 0
+    if sets and explicit:
+        return f"Drag a set's large marker to turn the set, or an explicit joint's {pole} to turn that joint."
+    if sets:
+        return "Drag a set's large marker to change its orientation."
+    if explicit:
+        return f"Drag a joint's {pole} to change its orientation."
+    return "No joints yet: add a joint set or a joint."
+
+
 class StereonetPanel(QWidget):
     """``net`` (the ``StereonetWidget``) with projection, 10° net and contour options."""
 
@@ -68,7 +84,7 @@ class StereonetPanel(QWidget):
         for widget in self.three_d:
             options.addWidget(widget)
         options.addStretch(1)
-        self.hint = QLabel("Drag a set's large marker to change its orientation.")
+        self.hint = QLabel()
         self.hint.setWordWrap(True)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
@@ -87,8 +103,10 @@ class StereonetPanel(QWidget):
         self.net.joint_clicked.connect(lambda joint: session.select(joint=joint))
         self.net.set_dragged.connect(self._dragged)
         self.net.drag_finished.connect(self._drag_finished)
+        self.net.joint_dragged.connect(self._joint_dragged)
+        self.net.joint_drag_finished.connect(self._drag_finished)
         self._dragging = False
-        self._pending: tuple[int, dict[str, float]] | None = None  # the drag's latest position
+        self._pending: tuple[str, int, dict[str, float]] | None = None  # ("set" or "joint", index, angles)
         for ended in (session.outcome_changed, session.slicing_cancelled, session.slicing_failed):
             ended.connect(self._apply_pending)
         session.project_changed.connect(self.show_project)
@@ -103,6 +121,8 @@ class StereonetPanel(QWidget):
         for widget in self.three_d:
             widget.setVisible(project.dimension == 3)
         self.net.set_content(stereonet_content(project))
+        self.net.set_draggable_joints(project.explicit_count)
+        self.hint.setText(drag_hint(project))
         nets = self._markland(project)
         self.markland_scroll.setVisible(bool(nets))
         self.net.setMinimumHeight(_NET_BESIDE_KEY if nets else _NET_ALONE)  # the key's three rows fit
@@ -139,15 +159,23 @@ class StereonetPanel(QWidget):
         self.session.select(joint_set=index if 0 <= index < len(self.session.project.joint_sets) else None)
 
     def _dragged(self, index: int, first: float, second: float) -> None:
-        """One mouse move of a drag: the set's new mean orientation, rounded to 0.1°."""
-        if not 0 <= index < len(self.session.project.joint_sets):
-            return
+        """One mouse move of a set's drag: its new mean orientation."""
+        if 0 <= index < len(self.session.project.joint_sets):
+            self._drag_to("set", index, first, second)
+
+    def _joint_dragged(self, index: int, first: float, second: float) -> None:
+        """One mouse move of an explicit joint's drag: its new orientation."""
+        if 0 <= index < self.session.project.explicit_count:
+            self._drag_to("joint", index, first, second)
+
+    def _drag_to(self, kind: str, index: int, first: float, second: float) -> None:
+        """The drag's latest position, rounded to 0.1°: an edit as soon as no slice is under way."""
         if math.isnan(second):
             angles = {"angle": round(first, 1) % 180.0}
         else:
             angles = {"dip": min(90.0, max(0.0, round(first, 1))), "dip_direction": round(second, 1) % 360.0}
         self._dragging = True
-        self._pending = (index, angles)
+        self._pending = (kind, index, angles)
         if not self.session.busy:
             self._apply_pending()
 
@@ -155,12 +183,16 @@ class StereonetPanel(QWidget):
         """Make the drag's latest position an edit, unless it is the project's already."""
         if self._pending is None:
             return
-        index, angles = self._pending
+        kind, index, angles = self._pending
         self._pending = None
-        current = self.session.project.joint_sets[index].orientation
-        if all(current.get(key) == value for key, value in angles.items()):
+        project, document = self.session.project, self.session.document
+        owner = project.joint_sets[index] if kind == "set" else project.joints[index]
+        if all(owner.orientation.get(key) == value for key, value in angles.items()):
             return
-        command = edits.set_orientation(self.session.document, index, angles, merge_key=("drag", index))
+        if kind == "set":
+            command = edits.set_orientation(document, index, angles, merge_key=("drag", index))
+        else:
+            command = edits.set_joint_orientation(document, index, angles, merge_key=("drag joint", index))
         if not self.session.edit(command, supersede=False):
             self._dragging = False
             self.show_project()  # refused (the loader says why): the pole snaps back
