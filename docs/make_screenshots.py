@@ -26,6 +26,7 @@ from rockslice_gui.core.editing.replay import StepStory, next_step
 
 OUT = Path(__file__).resolve().parent / "screenshots"
 SIZE = (1600, 1000)
+PROJECTOR = (1024, 768)
 
 
 def _window(sample: str, mode: str | None = None, **settings: object) -> MainWindow:
@@ -119,7 +120,7 @@ def projector() -> None:
     """Issue 15: the classroom section at its last step on a 1024 x 768 projector, the block in
     the middle of the left column picked: its redundant faces dashed and named, nothing clipped."""
     window = _window("classroom-2d")
-    window.resize(1024, 768)
+    window.resize(*PROJECTOR)
     window.player.last()
     _settle(window)
     view = window.section_view
@@ -214,6 +215,7 @@ def _key_block(window: MainWindow) -> int:
 def stability_wedge() -> None:
     """Issue 18: the wedge on a slope coloured by stability, the key block picked, its FS written out."""
     window = _window("wedge-slope-3d")
+    window.resize(*PROJECTOR)  # the key of the colours and the sets at a classroom's size
     _colour_by_stability(window)
     window.session.select(block=_key_block(window))
     window.block_dock.raise_()
@@ -225,6 +227,7 @@ def stability_wedge() -> None:
 def stability_planar() -> None:
     """Issue 18: the planar slide coloured by stability, the slab picked, its arrow down the bedding."""
     window = _window("planar-slide-2d")
+    window.resize(*PROJECTOR)  # the key of the colours and the sets at a classroom's size
     _colour_by_stability(window)
     window.session.select(block=_key_block(window))
     window.block_dock.raise_()
@@ -233,8 +236,10 @@ def stability_planar() -> None:
 
 
 def release_roof() -> None:
-    """Issue 18: the tunnel roof's tetrahedron released, falling out of the roof (a kinematic picture)."""
+    """Issue 18: the tunnel roof's tetrahedron released, falling out of the roof (a kinematic picture);
+    issue 24: seen as the lesson's Look N sees it, from the tunnel's opening."""
     window = _window("tunnel-roof-3d")
+    window.resize(*PROJECTOR)  # the key of the colours and the sets at a classroom's size
     _colour_by_stability(window)
     window.session.select(block=_key_block(window))
     window.block_view.view_north()

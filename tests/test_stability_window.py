@@ -171,8 +171,8 @@ def test_the_block_panel_says_in_plain_words_how_to_see_a_blocks_stability(open_
     view, values = window.section_view, window.block_info.values
     window.player.set_animate(False)
     _click(qtbot, view, SLAB)
-    assert values["stability"].text() == "choose Colour by ▸ stability to see whether it can fall"
+    assert values["stability"].text() == "Colour by ▸ stability shows it"
     window.player.go_to(1)  # an earlier step: its blocks are not the ones the analysis judges
     _click(qtbot, view, (5.0, 5.0))
     assert window.session.selection.block is not None
-    assert values["stability"].text() == "judged on the last step only: go to it, then Colour by ▸ stability"
+    assert values["stability"].text() == "judged at the last step only"

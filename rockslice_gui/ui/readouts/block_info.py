@@ -122,11 +122,7 @@ class BlockInfo(QWidget):
         session = self.session
         rows = ("stability", "direction", "factor of safety")
         if not final or not session.stability_known:
-            hint = (
-                "judged on the last step only: go to it, then Colour by ▸ stability"
-                if not final
-                else "choose Colour by ▸ stability to see whether it can fall"
-            )
+            hint = "judged at the last step only" if not final else "Colour by ▸ stability shows it"
             self.values["stability"].setText(hint)
             for term in rows[1:]:
                 self.values[term].setText("—")

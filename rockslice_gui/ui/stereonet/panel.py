@@ -95,7 +95,7 @@ class StereonetPanel(QWidget):
         self.markland_scroll.setFrameShape(QFrame.Shape.NoFrame)
         self.markland_scroll.setWidget(self.markland_key)
         self.markland_scroll.setWidgetResizable(True)
-        self.markland_scroll.setMinimumHeight(self.markland_key.rows_height(3))
+        self.markland_scroll.setMinimumHeight(self.markland_key.rows_height(2))
         self.markland_scroll.setVisible(False)
         layout.addWidget(self.markland_scroll, 1)
         layout.addWidget(self.hint)
@@ -125,7 +125,7 @@ class StereonetPanel(QWidget):
         self.hint.setText(drag_hint(project))
         nets = self._markland(project)
         self.markland_scroll.setVisible(bool(nets))
-        self.net.setMinimumHeight(_NET_BESIDE_KEY if nets else _NET_ALONE)  # the key's three rows fit
+        self.net.setMinimumHeight(_NET_BESIDE_KEY if nets else _NET_ALONE)  # two of the key's rows fit
         lines = self._intersections(project) if nets else []
         self.net.set_markland(
             nets,

@@ -503,7 +503,7 @@ class BlockView3D(FramedView, QWidget):
         """The stability colours' key (``key``) at the bottom right while Colour by is stability."""
         judged = self.session.result is not None and self.session.step == self.session.result.last_step
         wanted = self.options.colour_by == "stability"
-        renderer = self.plotter.renderer
+        renderer = self._overlay  # over the step's marks and the picked block's arrow too
         if self._key is not None and (not wanted or self._key[0] != judged):
             renderer.RemoveViewProp(self._key[1])
             self._key = None
