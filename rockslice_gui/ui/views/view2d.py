@@ -16,7 +16,17 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, QSizeF, Qt, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QTransform
+from PySide6.QtGui import (
+    QBrush,
+    QColor,
+    QFont,
+    QFontInfo,
+    QFontMetricsF,
+    QPainter,
+    QPen,
+    QPolygonF,
+    QTransform,
+)
 from PySide6.QtWidgets import QWidget
 
 from ...core.editing.replay import REFUSAL_WORDS, culling_test, joint_names
@@ -414,6 +424,10 @@ class SectionView(FramedView, QWidget):
         painter.setPen(self._pen(_SELECTED, 4.0))
         painter.drawPolygon(self._shape(block))
 
+    def label_pixels(self) -> int:
+        """The height in pixels of the view's labels (the face count, the banner, the scale bar)."""
+        return QFontInfo(self._font()).pixelSize()
+
     def _font(self, scale: float = 1.0) -> QFont:
         font = QFont(self.font())
         font.setPointSizeF(max(9.0, font.pointSizeF()) * scale * max(1.0, self.options.line_scale * 0.8))
@@ -422,13 +436,15 @@ class SectionView(FramedView, QWidget):
     def _paint_labels(self, painter: QPainter, transform: QTransform) -> None:
         """The picked block's face count ("7 faces, 3 redundant") and its redundant faces' joints,
         a refused cut's reason beside its block, the step's refusal across the top: each label
-        placed where it covers neither the witness point, the step's joint nor the picked block
-        (``label_boxes``)."""
+        placed where it covers neither the witness point, the step's joint, the picked block nor
+        the refusal's banner (``label_boxes``)."""
         frame = self.frame
         painter.setFont(self._font())
         metrics = QFontMetricsF(painter.font())
         self.label_boxes: dict[str, QRectF] = {}
         keep_clear = self._keep_clear(transform)
+        if frame.reason:
+            keep_clear.append(self.reason_box(f"Refused: {frame.reason}"))
         marks = self.picked_marks
         if marks is not None:
             box = self._place(metrics, marks.summary, self._shape(marks.block), transform, keep_clear)
