@@ -5,7 +5,10 @@ opposite outward normals (``n_a = -n_b``, ``d_a = -d_b``): in a sliced rock mass
 sides of one joint, so faces are matched joint by joint. The contact's area is the overlap of
 the two face polygons in that plane: both are written in one orthonormal frame of the joint's
 plane and the first is clipped by the edges of the second (Sutherland–Hodgman, two convex
-polygons); in 2-D a face is a segment and the overlap the intersection of two intervals.
+polygons); in 2-D a face is a segment and the overlap the intersection of two intervals. The
+frame's origin is a corner of one of the joint's faces, not the model's origin: 1e6 m away, the
+products of the shoelace formula in absolute coordinates (1e12 m²) would round areas to
+multiples of 2⁻¹³ m², so that where a model sits would change its contacts.
 
 What of a face no alive block covers is *free*: it faced a block that was excavated (section 3.4:
 the free surface outlined by construction joints, or an opening) — the face's measure less
@@ -14,9 +17,13 @@ with the rock beyond the model (``neighbour`` ``None``). Faces of one body (a cl
 each other but are not contacts: the body moves as one.
 
 Face polygons come from the display geometry, whose vertices are merged within ``tolerance``
-(``geometry.vertices``), so an edge may sit ``tolerance`` off its plane: an overlap, or a face's
-free part, counts when it exceeds ``4 tolerance`` times the face's perimeter (in 2-D, ``4
-tolerance``). A contact along an edge or at a corner has no area at all.
+(``geometry.vertices``), so an edge may sit ``tolerance`` off its plane. An overlap counts when
+its area exceeds ``4 tolerance`` times its own perimeter (in 2-D, its length exceeds ``4
+tolerance``): a sliver along an edge, a few tolerances wide, does not; a small real contact does,
+however small the faces around it (a triangle of 3 mm inscribed radius, 1.2e-4 m², between two
+faces of 20 m² in the Hudson sample). A face's free part, which is no polygon, counts when it
+exceeds ``4 tolerance`` times the face's perimeter. A contact along an edge or at a corner has
+no area at all.
 """
 
 from __future__ import annotations
@@ -62,13 +69,14 @@ def _perimeter(shape: np.ndarray) -> float:
 
 
 def _threshold(shape: np.ndarray, tolerance: float) -> float:
-    """The least overlap or free part of a face that counts (see the module docstring)."""
+    """The least free part of a face that counts (see the module docstring)."""
     return 4.0 * tolerance * (_perimeter(shape) if shape.shape[1] == 3 else 1.0)
 
 
-def _in_plane(shape: np.ndarray, frame: np.ndarray) -> np.ndarray:
-    """The face's corners in the plane's frame, counter-clockwise (3-D), or its interval (2-D)."""
-    local = shape @ frame
+def _in_plane(shape: np.ndarray, origin: np.ndarray, frame: np.ndarray) -> np.ndarray:
+    """The face's corners in the plane's frame about ``origin``, counter-clockwise (3-D), or its
+    interval (2-D)."""
+    local = (shape - origin) @ frame
     if local.shape[1] == 1:
         return np.sort(local[:, 0])
     x, y = local.T
@@ -78,16 +86,21 @@ def _in_plane(shape: np.ndarray, frame: np.ndarray) -> np.ndarray:
 
 
 def _polygon_area(points: list[tuple[float, float]]) -> float:
-    area = 0.0
+    """The shoelace formula about the first corner: about the frame's origin its products would
+    leave a rounding error of ``eps L²`` (L the face's size), which an overlap collapsed to a
+    corner would keep as its area."""
+    (ox, oy), area = points[0], 0.0
     for (x0, y0), (x1, y1) in zip(points, points[1:] + points[:1], strict=True):
-        area += x0 * y1 - x1 * y0
+        area += (x0 - ox) * (y1 - oy) - (x1 - ox) * (y0 - oy)
     return 0.5 * area
 
 
-def _overlap(a: np.ndarray, b: np.ndarray) -> float:
-    """The overlap of two faces in one plane frame: intervals (2-D) or convex polygons (3-D)."""
+def _overlap(a: np.ndarray, b: np.ndarray, tolerance: float) -> float:
+    """The overlap of two faces in one plane frame, intervals (2-D) or convex polygons (3-D),
+    or 0 if it is too thin to count (see the module docstring)."""
     if a.ndim == 1:
-        return max(0.0, min(a[1], b[1]) - max(a[0], b[0]))
+        length = min(a[1], b[1]) - max(a[0], b[0])
+        return length if length > 4.0 * tolerance else 0.0
     polygon = [(float(x), float(y)) for x, y in a]
     corners = [(float(x), float(y)) for x, y in b]
     for (x0, y0), (x1, y1) in zip(corners, corners[1:] + corners[:1], strict=True):
@@ -104,7 +117,10 @@ def _overlap(a: np.ndarray, b: np.ndarray) -> float:
                 t = side / (side - next_side)
                 kept.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
         polygon = kept
-    return max(0.0, _polygon_area(polygon)) if len(polygon) >= 3 else 0.0
+    if len(polygon) < 3:
+        return 0.0
+    area = _polygon_area(polygon)
+    return area if area > 4.0 * tolerance * _perimeter(np.array(polygon)) else 0.0
 
 
 def _joint_faces(pieces: Sequence[Piece]) -> dict[int, list[tuple[int, int]]]:
@@ -133,7 +149,8 @@ def _pairs_on_joint(
     normals = np.array([pieces[p].faces.normals[f] for p, f in faces])
     offsets = np.array([pieces[p].faces.offsets[f] for p, f in faces])
     frame = _frame(normals[0])
-    local = [_in_plane(pieces[p].shapes[f], frame) for p, f in faces]
+    origin = pieces[faces[0][0]].shapes[faces[0][1]][0]
+    local = [_in_plane(pieces[p].shapes[f], origin, frame) for p, f in faces]
     lows = np.array([face.min(axis=0) for face in local]).reshape(len(faces), -1) - tolerance
     highs = np.array([face.max(axis=0) for face in local]).reshape(len(faces), -1) + tolerance
     positive = normals @ normals[0] > 0.0
@@ -158,14 +175,13 @@ def find_contacts(
     positive measure, keyed by (piece id, face), its area and its free area."""
     contacts: list[Contact] = []
     covered: dict[tuple[int, int], float] = defaultdict(float)
-    least = {(p.id, face): _threshold(shape, tolerance) for p in pieces for face, shape in p.shapes.items()}
     for faces in _joint_faces(pieces).values():
         pairs, local = _pairs_on_joint(pieces, faces, tolerance)
         for i, j in pairs:
             (pa, fa), (pb, fb) = faces[i], faces[j]
             a, b = pieces[pa], pieces[pb]
-            area = _overlap(local[i], local[j])
-            if area <= min(least[(a.id, fa)], least[(b.id, fb)]):
+            area = _overlap(local[i], local[j], tolerance)
+            if area == 0.0:
                 continue
             covered[(a.id, fa)] += area
             covered[(b.id, fb)] += area
@@ -182,7 +198,7 @@ def find_contacts(
                     contacts.append(Contact(piece.id, face, None, measure))
             else:
                 free = measure - covered.get((piece.id, face), 0.0)
-                if free <= least[(piece.id, face)]:
+                if free <= _threshold(shape, tolerance):
                     free = 0.0
             cover[(piece.id, face)] = FaceCover(measure, free)
     contacts.sort(key=lambda c: (c.piece, c.face, -1 if c.neighbour is None else c.neighbour))
