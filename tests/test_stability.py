@@ -2,7 +2,10 @@
 and the properties every analysis must keep: rigid motions change nothing, and no block's
 direction pushes into a contact."""
 
+import copy
+import json
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,14 +13,17 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
 
-from rockslice_gui.core.files.project import parse_project, run_project
+from rockslice_gui.core.files.project import load_project, parse_project, run_project
 from rockslice_gui.core.geometry.block import Faces, box_faces
 from rockslice_gui.core.geometry.orientation import normal_from_dip
 from rockslice_gui.core.slicing.slicer import slice_blocks
 from rockslice_gui.core.stability.analysis import analyse_pieces, analyse_result
+from rockslice_gui.core.stability.contacts import _overlap
 from rockslice_gui.core.stability.pieces import domain_face_normals, gravity_of, pieces_of
+from rockslice_gui.core.stability.report import factor_of_safety_text
 
 UNIT_WEIGHT = 26.0
+SAMPLES = Path(__file__).resolve().parents[1] / "samples"
 
 
 def _document(dimension, upper, joints, excavations=(), mode="persistent"):
@@ -32,10 +38,10 @@ def _document(dimension, upper, joints, excavations=(), mode="persistent"):
     }
 
 
-def _analyse(document, free_faces=()):
+def _analyse(document, free_faces=(), release_cohesion=False):
     project = parse_project(document, "test")
     result = run_project(project)
-    return result, analyse_result(result, free_faces, UNIT_WEIGHT)
+    return result, analyse_result(result, free_faces, UNIT_WEIGHT, release_cohesion=release_cohesion)
 
 
 def _body_at(analysis, point):
@@ -108,15 +114,17 @@ _FACE_TOP, _FACE_BOTTOM = 15 + 10 / np.tan(np.radians(70)), 15 - 10 / np.tan(np.
 WEDGE_PHI = 30.0
 
 
-def _wedge_document(dips=(50, 50), directions=(150, 210)):
+def _wedge_document(dips=(50, 50), directions=(150, 210), order=(0, 1)):
+    """The wedge; ``order`` (1, 0) lists its second joint first, which turns their line of
+    intersection, ``n_1 x n_2``, uphill: the mode must orient it downhill itself."""
+    joints = [
+        {"dip": dips[k], "dip_direction": directions[k], "point": [15, 20, 10], "friction": WEDGE_PHI}
+        for k in order
+    ]
     return _document(
         3,
         [40, 40, 20],
-        [
-            {"dip": dips[0], "dip_direction": directions[0], "point": [15, 20, 10], "friction": WEDGE_PHI},
-            {"dip": dips[1], "dip_direction": directions[1], "point": [15, 20, 10], "friction": WEDGE_PHI},
-            {"dip": 70, "dip_direction": 180, "point": [15, 20, 10], "kind": "construction"},
-        ],
+        [*joints, {"dip": 70, "dip_direction": 180, "point": [15, 20, 10], "kind": "construction"}],
         [
             {
                 "vertices": [
@@ -160,8 +168,9 @@ def _hoek_bray_wedge(dips, directions, phi):
     return np.sin(beta) / np.sin(xi / 2) * np.tan(np.radians(phi)) / np.tan(plunge), np.degrees(beta)
 
 
-def test_symmetric_wedge_factor_of_safety_is_the_wedge_factor_times_the_plane_one():
-    _, analysis = _analyse(_wedge_document(), ("top",))
+@pytest.mark.parametrize("order", [(0, 1), (1, 0)])
+def test_symmetric_wedge_factor_of_safety_is_the_wedge_factor_times_the_plane_one(order):
+    _, analysis = _analyse(_wedge_document(order=order), ("top",))
     wedge = _body_at(analysis, WEDGE_POINT)
     expected, beta = _hoek_bray_wedge((50, 50), (150, 210), WEDGE_PHI)
     assert beta == pytest.approx(90.0)  # symmetric: the bisector is vertical in the section
@@ -174,11 +183,13 @@ def test_symmetric_wedge_factor_of_safety_is_the_wedge_factor_times_the_plane_on
     assert wedge.mode.factor_of_safety == pytest.approx(expected, rel=1e-9)
     assert wedge.stability_class == "key-block"
     assert wedge.mode.normal_forces[0] == pytest.approx(wedge.mode.normal_forces[1], rel=1e-9)
+    assert wedge.direction[2] > 0  # down the line of intersection (z down)
 
 
-def test_asymmetric_wedge_with_equal_friction_keeps_hoek_and_brays_factor():
+@pytest.mark.parametrize("order", [(0, 1), (1, 0)])
+def test_asymmetric_wedge_with_equal_friction_keeps_hoek_and_brays_factor(order):
     dips, directions = (45, 65), (140, 215)
-    _, analysis = _analyse(_wedge_document(dips, directions), ("top",))
+    _, analysis = _analyse(_wedge_document(dips, directions, order), ("top",))
     wedge = _body_at(analysis, WEDGE_POINT)
     expected, beta = _hoek_bray_wedge(dips, directions, WEDGE_PHI)
     assert abs(beta - 90.0) > 5.0
@@ -324,11 +335,10 @@ def test_no_direction_pushes_into_a_contact_and_an_lp_apart_agrees_on_removabili
             assert body.removable == _independently_removable(normals, analysis.dimension)
 
 
-def test_a_block_falling_between_vertical_faces_is_held_by_their_cohesion_only():
-    """A column over an opening falls sliding on its four vertical joints: they carry no normal
-    force, so FS = sum c A / W (0 without cohesion, the textbooks' falling block)."""
-    cohesion = 5.0
-    document = _document(
+def _column_document(cohesion):
+    """A 1 x 1 x 2 m column over an opening, between four vertical joints of cohesion ``cohesion``
+    (kPa): they are parallel to its fall and carry no normal force, release faces all."""
+    return _document(
         3,
         [3, 3, 3],
         [{"dip": 90, "dip_direction": 0, "point": [x, 1, 1], "cohesion": cohesion} for x in (1, 2)]
@@ -336,12 +346,227 @@ def test_a_block_falling_between_vertical_faces_is_held_by_their_cohesion_only()
         + [{"dip": 0, "dip_direction": 0, "point": [1, 1, 2]}],
         [{"min": [0, 0, 2], "max": [3, 3, 3]}],  # the opening below z = 2 (z down)
     )
-    _, analysis = _analyse(document)
+
+
+def test_a_falling_block_has_factor_of_safety_zero_whatever_the_cohesion_beside_it():
+    """Goodman & Shi and UnWedge: a falling block is held by nothing; the joints beside it are
+    release faces, their cohesion left out unless ``settings.release_cohesion`` asks for it."""
+    cohesion = 5.0
+    _, analysis = _analyse(_column_document(cohesion))
+    column = _body_at(analysis, np.array([1.5, 1.5, 1.0]))
+    assert column.mode.name == "falling" and column.direction == pytest.approx([0, 0, 1])
+    assert column.mode.planes == () and len(column.mode.release) == 4
+    assert column.mode.factor_of_safety == 0.0 and column.stability_class == "key-block"
+    text = factor_of_safety_text(column, 3)
+    assert (
+        "no face holds it" in text
+        and "4 release faces (parallel to s, no normal force): no resistance" in text
+    )
+    assert text.endswith("W·s = 52 kN → FS = 0.00")
+
+
+def test_release_cohesion_holds_a_falling_column_by_its_cohesion_over_its_weight():
+    """With ``release_cohesion``: FS = sum c A / W over the release faces, and the FS line says so."""
+    cohesion = 5.0
+    _, analysis = _analyse(_column_document(cohesion), release_cohesion=True)
     column = _body_at(analysis, np.array([1.5, 1.5, 1.0]))
     weight = UNIT_WEIGHT * 1 * 1 * 2
-    assert column.mode.name == "falling" and column.direction == pytest.approx([0, 0, 1])
-    assert len(column.mode.planes) == 4 and column.mode.normal_forces == pytest.approx([0.0] * 4, abs=1e-9)
     assert column.mode.factor_of_safety == pytest.approx(4 * cohesion * (1 * 2) / weight, rel=1e-9)
+    assert column.mode.release_force == pytest.approx(4 * cohesion * 2, rel=1e-12)
     assert column.stability_class == "key-block"  # 0.77
+    assert "4 release faces (parallel to s, no normal force): ΣcA = 40 kN (settings.release_cohesion)" in (
+        factor_of_safety_text(column, 3)
+    )
     corner = _body_at(analysis, np.array([0.5, 0.5, 1.0]))  # two of its sides are the model's
     assert corner.mode.factor_of_safety == pytest.approx(2 * cohesion * 2 / weight, rel=1e-9)
+
+
+def test_a_factor_of_safety_of_exactly_one_is_a_potential_key_block_not_a_key_block():
+    """Goodman & Shi: a key block has FS < 1. This cohesion gives FS = 8 c / W = 1.0 exactly."""
+    _, analysis = _analyse(_column_document(6.499999999999997), release_cohesion=True)
+    column = _body_at(analysis, np.array([1.5, 1.5, 1.0]))
+    assert column.mode.factor_of_safety == 1.0
+    assert column.stability_class == "potential-key-block"
+
+
+def test_a_fixed_boundary_block_is_never_removable_though_it_has_a_free_face():
+    """Section 3.4: a boundary block never moves; free on its left, it would slide out if checked."""
+    document = _document(2, [10, 10], [{"angle": 0, "point": [5, 5], "kind": "boundary"}])
+    _, analysis = _analyse(document, ("left",))
+    (fixed,) = [body for body in analysis.bodies.values() if body.fixed]
+    assert fixed.exposed and not fixed.removable and fixed.direction is None
+    assert fixed.stability_class == "non-removable"
+    (free,) = [body for body in analysis.bodies.values() if not body.fixed]
+    assert free.stability_class == "safe-removable"  # the same block, not fixed, slides out left
+
+
+# --- release faces: a planar slide cut by release joints parallel to its dip direction ----------
+
+_T70, _T30 = np.tan(np.radians(70)), np.tan(np.radians(30))
+RELEASE_C, RELEASE_PHI, CRACK_X, SLAB = 10.0, 25.0, 28.0, 10.0
+RELEASE_SLIDE = _document(
+    3,
+    [40, 40, 20],
+    [
+        {
+            "dip": 30,
+            "dip_direction": 180,
+            "point": [15 - 4 / _T70, 20, 14],
+            "friction": RELEASE_PHI,
+            "cohesion": RELEASE_C,
+        },  # bedding, daylighting in the face at depth 14
+        {"dip": 90, "dip_direction": 0, "point": [CRACK_X, 20, 5], "friction": 30},  # tension crack
+        *[
+            {
+                "dip": 90,
+                "dip_direction": 90,
+                "point": [20, y, 5],
+                "friction": RELEASE_PHI,
+                "cohesion": RELEASE_C,
+            }
+            for y in (10, 20, 30)
+        ],  # release joints, vertical, containing the dip direction
+        {"dip": 70, "dip_direction": 180, "point": [15, 20, 10], "kind": "construction"},  # the face
+    ],
+    [
+        {
+            "vertices": [
+                [0, 0, 0],
+                [15 + 10 / _T70, 0, 0],
+                [0, 40, 0],
+                [15 + 10 / _T70, 40, 0],
+                [0, 0, 20],
+                [15 - 10 / _T70, 0, 20],
+                [0, 40, 20],
+                [15 - 10 / _T70, 40, 20],
+            ]
+        }
+    ],
+)
+_TOE = np.array([15 - 4 / _T70, 14.0])  # (x, z) of the slab's section, z down
+RELEASE_SECTION = np.array(
+    [_TOE, [CRACK_X, 14 - (CRACK_X - _TOE[0]) * _T30], [CRACK_X, 0.0], [15 + 10 / _T70, 0.0]]
+)
+
+
+def _slabs(analysis):
+    """The four slabs between the release joints (and the model's sides), south to north... by y."""
+    slabs = [b for b in analysis.bodies.values() if b.mode is not None and b.mode.name == "sliding-one-face"]
+    pieces = {piece.id: piece for piece in analysis.pieces}
+    return sorted(slabs, key=lambda b: pieces[b.members[0]].centroid[1])
+
+
+def test_release_joints_beside_a_planar_slide_hold_nothing_hoek_and_brays_planar_factor():
+    """Hoek & Bray (1981, ch. 7): FS = (c A + W cos psi tan phi) / (W sin psi) for each slab, its
+    release surfaces of no resistance; the default rule gives exactly that, four key blocks."""
+    _, analysis = _analyse(RELEASE_SLIDE, ("top",))
+    slabs = _slabs(analysis)
+    section = _shoelace(RELEASE_SECTION)
+    weight = UNIT_WEIGHT * section * SLAB
+    area = (CRACK_X - _TOE[0]) / np.cos(np.radians(30)) * SLAB  # the bedding under each slab
+    psi, phi = np.radians(30), np.radians(RELEASE_PHI)
+    expected = (RELEASE_C * area + weight * np.cos(psi) * np.tan(phi)) / (weight * np.sin(psi))
+    assert len(slabs) == 4 and expected < 1.0
+    for slab in slabs:
+        assert slab.volume == pytest.approx(section * SLAB, rel=1e-9)
+        assert len(slab.mode.planes) == 1 and len(slab.mode.release) == 2
+        assert slab.mode.release_force is None
+        assert slab.mode.factor_of_safety == pytest.approx(expected, rel=1e-9)
+        assert slab.stability_class == "key-block"
+    assert analysis.summary()["key_block"] == 4
+    assert analysis.summary()["key_block_volume"] == pytest.approx(4 * section * SLAB, rel=1e-9)
+
+
+def test_release_cohesion_adds_the_release_joints_cohesion_and_no_slab_is_a_key_block():
+    """With ``release_cohesion`` each release joint adds c S (S the slab's section) to the
+    resisting force; the model's sides are rock beyond the model, cohesion 0."""
+    _, plain = _analyse(RELEASE_SLIDE, ("top",))
+    _, cemented = _analyse(RELEASE_SLIDE, ("top",), release_cohesion=True)
+    section = _shoelace(RELEASE_SECTION)
+    driving = UNIT_WEIGHT * section * SLAB * np.sin(np.radians(30))
+    joints = [1, 2, 2, 1]  # the outer slabs have one release joint, and a side of the model
+    for slab, before, count in zip(_slabs(cemented), _slabs(plain), joints, strict=True):
+        assert slab.mode.release_force == pytest.approx(count * RELEASE_C * section, rel=1e-9)
+        gained = slab.mode.factor_of_safety - before.mode.factor_of_safety
+        assert gained == pytest.approx(count * RELEASE_C * section / driving, rel=1e-9)
+        assert slab.stability_class == "potential-key-block"
+    assert cemented.summary()["key_block"] == 0
+
+
+# --- areas: where the model sits changes nothing; a small real contact counts ----------------------
+
+
+def _translated(document, shift):
+    """The document moved by ``shift`` (m) along every axis: domain, joints and zones."""
+    moved = copy.deepcopy(document)
+    add = lambda point: [float(v) + shift for v in point]  # noqa: E731
+    moved["domain"] = {key: add(corner) for key, corner in document["domain"].items()}
+    for joint in moved["joints"]:
+        joint["point"] = add(joint["point"])
+    for zone in moved["excavations"]:
+        if "vertices" in zone:
+            zone["vertices"] = [add(vertex) for vertex in zone["vertices"]]
+        else:
+            zone["min"], zone["max"] = add(zone["min"]), add(zone["max"])
+    return moved
+
+
+@pytest.mark.parametrize("sample", ["tunnel-roof-3d", "wedge-slope-3d"])
+def test_every_contact_and_free_area_is_the_same_a_million_metres_from_the_origin(sample):
+    """Far from the origin the shoelace products in absolute coordinates rounded areas to
+    multiples of 2^-13 m² and turned three locked blocks of the roof exposed."""
+    document = json.loads((SAMPLES / f"{sample}.rockslice.json").read_text(encoding="utf-8"))
+    found = []
+    for shift in (0.0, 1e6):
+        project = parse_project(_translated(document, shift), sample)
+        found.append(analyse_result(run_project(project), project.free_faces, project.unit_weight))
+    here, there = found
+    assert {k: v for k, v in here.summary().items() if k != "seconds"} == {
+        k: v for k, v in there.summary().items() if k not in ("seconds", "key_block_volume")
+    } | {"key_block_volume": pytest.approx(here.summary()["key_block_volume"], rel=1e-9)}
+    areas = {(c.piece, c.face, c.neighbour): c.area for c in here.contacts}
+    assert {(c.piece, c.face, c.neighbour): c.area for c in there.contacts} == {
+        key: pytest.approx(area, rel=1e-9) for key, area in areas.items()
+    }
+    assert there.cover.keys() == here.cover.keys()
+    for key, cover in here.cover.items():
+        assert there.cover[key].area == pytest.approx(cover.area, rel=1e-9)
+        assert there.cover[key].free_area == pytest.approx(cover.free_area, rel=1e-9, abs=1e-9 * cover.area)
+
+
+def test_a_contact_of_a_tenth_of_a_square_centimetre_between_large_faces_is_found():
+    """Hudson's blocks 35 and 96 touch over a sliver triangle of 1.16e-4 m² (3 mm inscribed
+    radius) between faces of 20 m²: its width is a thousand tolerances, so it is a contact."""
+    project = load_project(SAMPLES / "hudson-limestone-3d.rockslice.json")
+    analysis = analyse_result(run_project(project), project.free_faces, project.unit_weight)
+    touching = {(c.piece, c.neighbour): c.area for c in analysis.contacts}
+    assert touching[(35, 96)] == pytest.approx(1.1555e-4, rel=1e-3)
+    assert touching[(96, 35)] == touching[(35, 96)]
+
+
+def test_an_overlap_collapsed_to_a_corner_or_a_sliver_is_no_contact():
+    """A triangle reaching 1e-12 m into a square's corner, 10 m from the frame's origin: the
+    shoelace about the origin left 3.6e-15 m² of rounding on a polygon of 4e-12 m perimeter,
+    which passed for a contact; about the polygon's own corner nothing is left. A sliver two
+    tolerances wide along an edge is no contact either; a 1.5e-4 m² triangle is one."""
+    tolerance = 1e-6
+    square = np.array(
+        [
+            [6.160175621568044, 15.65698268851767],
+            [3.4969460351406734, 14.275965610427072],
+            [4.877963113231273, 11.612736023999702],
+            [7.541192699658643, 12.9937531020903],
+        ]
+    )
+    corner = np.array(
+        [
+            [3.0180638732402185, 9.055242169250349],
+            [4.92454003408804, 8.450801396205588],
+            [4.877963113231575, 11.612736024000656],
+        ]
+    )
+    assert _overlap(square, corner, tolerance) == 0.0
+    box = np.array([[10.0, 10.0], [13.0, 10.0], [13.0, 13.0], [10.0, 13.0]])
+    assert _overlap(box, box + np.array([3.0 - 2 * tolerance, 0.0]), tolerance) == 0.0
+    triangle = np.array([[10.0, 10.0], [10.03, 10.0], [10.0, 10.01]])
+    assert _overlap(box, triangle, tolerance) == pytest.approx(1.5e-4, rel=1e-9)

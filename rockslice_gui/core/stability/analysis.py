@@ -10,6 +10,9 @@ The classes (Goodman & Shi 1985, ch. 8):
 * ``potential-key-block``: a mode exists and ``FS >= 1``;
 * ``key-block``: a mode exists and ``FS < 1`` (a falling block, FS 0, among them).
 
+A body is *exposed* when one of its pieces has a free face: a cluster's members are all exposed
+if one is (``summary`` counts both: exposed blocks, and blocks with a free face of their own).
+
 Units: lengths in m, unit weight in kN/m³ (``pieces.DEFAULT_UNIT_WEIGHT``), cohesion in kPa, forces in
 kN; in 2-D everything is per metre of width (areas are lengths x 1 m, weights kN/m).
 """
@@ -72,6 +75,7 @@ class StabilityResult:
 
     dimension: int
     unit_weight: float
+    release_cohesion: bool
     gravity: np.ndarray
     pieces: tuple[Piece, ...]
     contacts: tuple[Contact, ...]
@@ -100,19 +104,27 @@ class StabilityResult:
 
     def summary(self) -> dict[str, float | int]:
         """The counts of ``rockslice stability``'s line, block by block (a cluster's members each
-        count, as in ``rockslice slice``), and the key blocks' volume (m³; m² in 2-D)."""
+        count, as in ``rockslice slice``; ``exposed`` counts every member of an exposed cluster,
+        ``with_free_face`` only the blocks with a free face of their own), and the key blocks' volume
+        (m³; m² in 2-D)."""
         by_piece = self._body_by_piece
         bodies = [self.bodies[by_piece[p.id]] for p in self.pieces]
         key = [p for p, body in zip(self.pieces, bodies, strict=True) if body.stability_class == "key-block"]
         return {
             "blocks": len(self.pieces),
             "exposed": sum(body.exposed for body in bodies),
+            "with_free_face": len(_with_free_face(self.cover)),
             "removable": sum(body.removable for body in bodies),
             **{name.replace("-", "_"): self.count(name) for name in CLASSES},
             "key_block_volume": float(sum(p.volume for p in key)),
             "lp_solves": self.lp_solves,
             "seconds": self.seconds,
         }
+
+
+def _with_free_face(cover: dict[tuple[int, int], FaceCover]) -> set[int]:
+    """The pieces with a free face of their own."""
+    return {piece for (piece, _), face in cover.items() if face.free_area > 0.0}
 
 
 def contact_planes(pieces: dict[int, Piece], contacts: Sequence[Contact]) -> tuple[Plane, ...]:
@@ -160,9 +172,11 @@ def analyse_pieces(
     gravity: np.ndarray,
     unit_weight: float = DEFAULT_UNIT_WEIGHT,
     tolerance: float = 1e-9,
+    release_cohesion: bool = False,
 ) -> StabilityResult:
     """Contacts, removability, mode and class of every body of ``pieces`` under ``gravity``
-    (a unit vector); ``tolerance`` is the length below which two faces' planes coincide."""
+    (a unit vector); ``tolerance`` is the length below which two faces' planes coincide;
+    ``release_cohesion`` counts the release faces' cohesion (``modes``)."""
     started = time.perf_counter()
     gravity = np.asarray(gravity, dtype=float)
     contacts, cover = find_contacts(pieces, tolerance)
@@ -173,7 +187,7 @@ def analyse_pieces(
     body_contacts: dict[int, list[Contact]] = defaultdict(list)
     for contact in contacts:
         body_contacts[by_id[contact.piece].body].append(contact)
-    free_pieces = {piece for (piece, _), face in cover.items() if face.free_area > 0.0}
+    free_pieces = _with_free_face(cover)
     lp = RemovabilityLP()
     bodies = {}
     for body, ids in members.items():
@@ -186,7 +200,7 @@ def analyse_pieces(
             direction = lp.direction(np.array([plane.normal for plane in planes]), gravity)
         removable = direction is not None
         if removable:
-            mode = failure_mode(list(planes), unit_weight * volume, gravity)
+            mode = failure_mode(list(planes), unit_weight * volume, gravity, release_cohesion)
             if mode is not None:
                 direction = mode.direction
         bodies[body] = BodyStability(
@@ -205,6 +219,7 @@ def analyse_pieces(
     return StabilityResult(
         dimension=gravity.shape[0],
         unit_weight=float(unit_weight),
+        release_cohesion=release_cohesion,
         gravity=gravity,
         pieces=tuple(pieces),
         contacts=tuple(contacts),
@@ -230,12 +245,16 @@ def analyse_result(
     unit_weight: float = DEFAULT_UNIT_WEIGHT,
     pieces: Sequence[Piece] | None = None,
     geometry: Callable[[int], BlockGeometry | None] | None = None,
+    release_cohesion: bool = False,
 ) -> StabilityResult:
     """The stability of a slicing result's final blocks, the named domain faces free
-    (``pieces`` if they are already built from it; ``geometry`` as ``pieces_of`` takes it)."""
+    (``pieces`` if they are already built from it; ``geometry`` as ``pieces_of`` takes it;
+    ``release_cohesion`` as ``settings.release_cohesion``)."""
     started = time.perf_counter()
     if pieces is None:
         geometry = _final_geometry(result) if geometry is None else geometry
         pieces = pieces_of(result, domain_face_normals(result.dimension, free_faces), geometry)
-    analysis = analyse_pieces(pieces, gravity_of(result.dimension), unit_weight, result.tolerances.vertex)
+    analysis = analyse_pieces(
+        pieces, gravity_of(result.dimension), unit_weight, result.tolerances.vertex, release_cohesion
+    )
     return replace(analysis, seconds=time.perf_counter() - started)  # the pieces' geometry included

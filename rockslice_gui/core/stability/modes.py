@@ -13,17 +13,22 @@ Goodman & Shi (1985, ch. 8), tried in their order with ``g`` gravity's unit dire
   ``g . s > 0``, admissible against every other plane, with both normal forces compressive — the
   wedge of Londe (1965) and Hoek & Bray (ch. 8).
 
-For a mode with direction ``s`` the block slides on the planes it stays on (``n_p . s = 0``);
+For a mode with direction ``s`` the block stays on the planes parallel to it (``n_p . s = 0``);
 equilibrium across ``s`` gives their normal forces, ``W (g - (g . s) s) = sum_p N_p n_p`` with
-``N_p >= 0`` (non-negative least squares: the decomposition must be exact), and
+``N_p >= 0`` (non-negative least squares: the decomposition must be exact). The planes with
+``N_p > 0`` are those it *slides on*; the others parallel to ``s`` carry no normal force: they
+are *release* faces (release joints parallel to the dip direction, the upper bed of a slab
+between two beds, the vertical joints beside a falling column). Then
 
     FS = (sum_p N_p tan phi_p + sum_p c_p A_p) / (W g . s)        (Goodman & Shi eq. 8.8, 8.12)
 
-which is Hoek & Bray's ``(c A + W cos psi tan phi) / (W sin psi)`` for a planar slide and their
-``K tan phi / tan psi_i`` for a symmetric wedge. A falling block slides on no plane but those
-parallel to gravity, which carry no normal force: its FS is their cohesion over ``W``, 0 when
-there is none. If two modes of one kind are admissible (only through rounding, for a convex
-block), the one of least FS is taken.
+over the planes it slides on: Hoek & Bray's ``(c A + W cos psi tan phi) / (W sin psi)`` for a
+planar slide (1981, ch. 7: release surfaces of negligible resistance) and their
+``K tan phi / tan psi_i`` for a symmetric wedge. A falling block slides on nothing: FS = 0, as
+Goodman & Shi and UnWedge give it. With ``release_cohesion`` (``settings.release_cohesion``) the
+release faces' cohesion is added, ``+ sum_r c_r A_r`` in the numerator, as if the joints beside
+the block were cemented: a falling column is then held by ``sum c A / W``. If two modes of one
+kind are admissible (only through rounding, for a convex block), the one of least FS is taken.
 """
 
 from __future__ import annotations
@@ -35,7 +40,8 @@ import numpy as np
 __all__ = ["ANGLE_TOLERANCE", "Mode", "Plane", "failure_mode"]
 
 ANGLE_TOLERANCE = 1e-9
-"""``|n . s|`` below this is zero: a face parallel to the direction (cosines of unit vectors)."""
+"""``|n . s|`` below this is zero: a face parallel to the direction (cosines of unit vectors).
+A normal force below it (per unit weight) is zero too: the face is a release face."""
 
 
 @dataclass(frozen=True)
@@ -55,18 +61,27 @@ class Plane:
 class Mode:
     """A kinematically admissible mode: its ``name``, unit ``direction``, the ``planes`` it slides
     on (indices into the planes given) with their ``normal_forces`` (kN; kN/m in 2-D), the
-    driving force ``W g . s`` and the factor of safety."""
+    ``release`` planes (parallel to the direction, no normal force) and the cohesion force they
+    add (``release_force``; ``None`` when ``release_cohesion`` leaves it out, the textbook rule),
+    the driving force ``W g . s`` and the factor of safety."""
 
     name: str
     direction: np.ndarray
     planes: tuple[int, ...]
     normal_forces: tuple[float, ...]
+    release: tuple[int, ...]
+    release_force: float | None
     driving: float
     factor_of_safety: float
 
 
 def _mode(
-    name: str, direction: np.ndarray, planes: list[Plane], weight: float, gravity: np.ndarray
+    name: str,
+    direction: np.ndarray,
+    planes: list[Plane],
+    weight: float,
+    gravity: np.ndarray,
+    release_cohesion: bool,
 ) -> Mode | None:
     """The mode along ``direction`` if it is admissible and in equilibrium across it, else None."""
     normals = np.array([plane.normal for plane in planes]).reshape(-1, gravity.shape[0])
@@ -74,27 +89,32 @@ def _mode(
     driving = float(gravity @ direction)
     if np.any(along > ANGLE_TOLERANCE) or driving <= ANGLE_TOLERANCE:
         return None
-    sliding = np.flatnonzero(np.abs(along) <= ANGLE_TOLERANCE)
+    parallel = np.flatnonzero(np.abs(along) <= ANGLE_TOLERANCE)
     across = gravity - driving * direction
-    if len(sliding):
+    if len(parallel):
         from scipy.optimize import nnls  # SciPy's optimize: only when a mode is analysed
 
-        forces, residual = nnls(normals[sliding].T, across)
+        forces, residual = nnls(normals[parallel].T, across)
     else:
         forces, residual = np.zeros(0), float(np.linalg.norm(across))
     if residual > 1e-7:
         return None
+    pressed = forces > ANGLE_TOLERANCE
+    sliding, release = parallel[pressed], parallel[~pressed]
     resisting = sum(
         weight * force * planes[p].tan_friction + planes[p].cohesion_force
-        for p, force in zip(sliding, forces, strict=True)
+        for p, force in zip(sliding, forces[pressed], strict=True)
     )
+    release_force = float(sum(planes[p].cohesion_force for p in release)) if release_cohesion else None
     return Mode(
         name=name,
         direction=direction,
         planes=tuple(int(p) for p in sliding),
-        normal_forces=tuple(float(weight * force) for force in forces),
+        normal_forces=tuple(float(weight * force) for force in forces[pressed]),
+        release=tuple(int(p) for p in release),
+        release_force=release_force,
         driving=weight * driving,
-        factor_of_safety=float(resisting / (weight * driving)),
+        factor_of_safety=float((resisting + (release_force or 0.0)) / (weight * driving)),
     )
 
 
@@ -124,20 +144,27 @@ def _two_face_directions(planes: list[Plane], gravity: np.ndarray) -> list[np.nd
     return directions
 
 
-def failure_mode(planes: list[Plane], weight: float, gravity: np.ndarray) -> Mode | None:
+def failure_mode(
+    planes: list[Plane], weight: float, gravity: np.ndarray, release_cohesion: bool = False
+) -> Mode | None:
     """The mode of a removable body of weight ``weight`` with these contact planes, or ``None``
-    when gravity admits none (the body is safe-removable)."""
+    when gravity admits none (the body is safe-removable); ``release_cohesion`` adds the release
+    faces' cohesion to the resisting force (the module docstring)."""
     gravity = np.asarray(gravity, dtype=float)
-    falling = _mode("falling", gravity, planes, weight, gravity)
+    falling = _mode("falling", gravity, planes, weight, gravity, release_cohesion)
     if falling is not None:
         return falling
     for name, directions in (
         ("sliding-one-face", _one_face_directions(planes, gravity)),
         ("sliding-two-faces", _two_face_directions(planes, gravity)),
     ):
-        modes = [mode for s in directions if (mode := _mode(name, s, planes, weight, gravity)) is not None]
+        modes = [
+            mode
+            for s in directions
+            if (mode := _mode(name, s, planes, weight, gravity, release_cohesion)) is not None
+        ]
         if name == "sliding-two-faces":
-            modes = [mode for mode in modes if len(mode.planes) >= 2 and min(mode.normal_forces) > 0.0]
+            modes = [mode for mode in modes if len(mode.planes) >= 2]
         if modes:
             return min(modes, key=lambda mode: mode.factor_of_safety)
     return None

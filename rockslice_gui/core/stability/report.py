@@ -17,10 +17,20 @@ def _force(value: float, unit: str) -> str:
     return f"{value:,.0f} {unit}" if abs(value) >= 10 else f"{value:.3g} {unit}"
 
 
+def _release_text(count: int, force: float | None, unit: str) -> str:
+    """The release faces' line: what they add to the resisting force (``settings.release_cohesion``),
+    or that they add nothing (``force`` None, the textbook rule)."""
+    faces = f"{count} release {'face' if count == 1 else 'faces'} (parallel to s, no normal force)"
+    if force is None:
+        return f"{faces}: no resistance"
+    return f"{faces}: ΣcA = {'0' if force == 0 else _force(force, unit)} (settings.release_cohesion)"
+
+
 def factor_of_safety_text(body: BodyStability, dimension: int) -> str:
     """``N₁ = 2,938 kN/m, φ₁ = 25°, c₁A₁ = 208 kN/m; W·s = 1,696 kN/m → FS = 0.93`` for a body
-    with a mode (kN in 3-D, kN per metre of width in 2-D), one line per sliding face and one for
-    the driving force; a short reason without a mode."""
+    with a mode (kN in 3-D, kN per metre of width in 2-D), one line per sliding face, one for
+    the release faces if there are any (their ``ΣcA`` when ``settings.release_cohesion`` counts
+    it) and one for the driving force; a short reason without a mode."""
     unit = "kN" if dimension == 3 else "kN/m"
     mode = body.mode
     if mode is None:
@@ -36,5 +46,9 @@ def factor_of_safety_text(body: BodyStability, dimension: int) -> str:
             f"N{k} = {_force(force, unit)}, φ{k} = {friction:.3g}°, "
             f"c{k}A{k} = {'0' if cohesion == 0 else _force(cohesion, unit)}"
         )
-    held = ";\n".join(parts) if parts else "no face holds it"
+    if not parts:
+        parts.append("no face holds it")
+    if mode.release:
+        parts.append(_release_text(len(mode.release), mode.release_force, unit))
+    held = ";\n".join(parts)
     return f"{held};\nW·s = {_force(mode.driving, unit)} → FS = {mode.factor_of_safety:.2f}"
