@@ -405,7 +405,8 @@ def stability_line(source: str, analysis: StabilityResult) -> str:
     summary = analysis.summary()
     unit = "m³" if analysis.dimension == 3 else "m² (per metre)"
     return (
-        f"{source}: {summary['blocks']:,} blocks, {summary['exposed']:,} exposed, "
+        f"{source}: {summary['blocks']:,} blocks, {summary['exposed']:,} exposed "
+        f"({summary['with_free_face']:,} with a free face), "
         f"{summary['removable']:,} removable, {summary['key_block']:,} key "
         f"{'block' if summary['key_block'] == 1 else 'blocks'} (FS < 1), "
         f"key-block volume {summary['key_block_volume']:.3g} {unit}, {summary['seconds']:.2f} s"
@@ -425,7 +426,9 @@ def _run_stability(args: argparse.Namespace) -> int:
     if overrides:
         project = with_settings(project, overrides)
     result = run_project(project)
-    analysis = analyse_result(result, project.free_faces, project.unit_weight)
+    analysis = analyse_result(
+        result, project.free_faces, project.unit_weight, release_cohesion=project.release_cohesion
+    )
     if out:
         _write(out, write_stability, stability_document(analysis, result, project.free_faces))
     print(stability_line(project.source, analysis))

@@ -391,14 +391,27 @@ QUOTES: dict[str, Any] = {
     "must contain a JSON object {...} at the top level": _hostile("a list"),
     "rockslice: joints.json: cannot write (No space left on device)": Call(_full_disk),
     # rockslice stability (README) and the window's block panel
-    "…: 632 blocks, 43 exposed, 14 removable, 5 key blocks (FS < 1), key-block volume 0.612 m²"
-    " (per metre), …": Cli("rockslice stability samples/kim-tunnel-2d.rockslice.json --mode persistent"),
+    "…: 632 blocks, 43 exposed (36 with a free face), 14 removable, 5 key blocks (FS < 1),"
+    " key-block volume 0.612 m² (per metre), …": Cli(
+        "rockslice stability samples/kim-tunnel-2d.rockslice.json --mode persistent"
+    ),
     "N₁ = 2,938 kN/m, φ₁ = 25°, c₁A₁ = 208 kN/m;": Window(
         "test_stability_window.py::test_the_picked_key_block_shows_its_mode_its_fs_written_out_and_an_arrow",
         path="",
     ),
     "W·s = 1,696 kN/m → FS = 0.93": Window(
         "test_stability_window.py::test_the_picked_key_block_shows_its_mode_its_fs_written_out_and_an_arrow",
+        path="",
+    ),
+    "39 blocks, 36 exposed (20 with a free face)": Cli(
+        "rockslice stability samples/tunnel-roof-3d.rockslice.json"
+    ),
+    "4 release faces (parallel to s, no normal force): ΣcA = 40 kN (settings.release_cohesion)": Window(
+        "test_stability.py::test_release_cohesion_holds_a_falling_column_by_its_cohesion_over_its_weight",
+        path="",
+    ),
+    "…: no resistance": Window(
+        "test_stability.py::test_a_falling_block_has_factor_of_safety_zero_whatever_the_cohesion_beside_it",
         path="",
     ),
     "…/mine.rockslice.json: cannot write (Permission denied). The file on disk is unchanged.": Window(

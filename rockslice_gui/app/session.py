@@ -153,7 +153,11 @@ class Session(QObject):
 
         project = self.project
         return analyse_result(
-            outcome.run.result, project.free_faces, project.unit_weight, geometry=outcome.shapes.geometry
+            outcome.run.result,
+            project.free_faces,
+            project.unit_weight,
+            geometry=outcome.shapes.geometry,
+            release_cohesion=project.release_cohesion,
         )
 
     def _on_stability_done(self, outcome: Outcome, analysis: StabilityResult) -> None:

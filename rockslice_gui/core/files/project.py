@@ -44,7 +44,14 @@ from ..slicing.result import SliceResult
 from ..slicing.sequence import SEQUENCES, order_joints
 from ..slicing.settings import LP_BACKENDS, MODES, REDUNDANCY, SliceSettings
 from ..stability.pieces import DEFAULT_UNIT_WEIGHT, DOMAIN_FACES
-from ..validation.limits import MAX_BLOCKS_CEILING, MAX_EXCAVATIONS, MAX_JOINTS_CEILING, MAX_ZONE_VERTICES
+from ..validation.limits import (
+    MAX_BLOCKS_CEILING,
+    MAX_EXCAVATIONS,
+    MAX_JOINTS_CEILING,
+    MAX_UNIT_WEIGHT,
+    MAX_ZONE_VERTICES,
+    MIN_UNIT_WEIGHT,
+)
 from ..validation.validate import Field, Interval
 from .fileheader import check_header
 from .jsonfile import read_json, write_json_atomic
@@ -102,10 +109,20 @@ _SETTING_READERS = {
     "max_joints": lambda f: f.integer(Interval(1.0, MAX_JOINTS_CEILING)),
     "lp_backend": lambda f: f.choice(LP_BACKENDS),
     "free_faces": lambda f: _free_faces(f),
-    "unit_weight": lambda f: f.number(POSITIVE),
+    "unit_weight": lambda f: _unit_weight(f),
+    "release_cohesion": lambda f: f.boolean(),
 }
 SETTING_NAMES = tuple(_SETTING_READERS)
-_PROJECT_SETTINGS = ("sequence", "end_at_earlier_sets", "seed", "max_joints", "free_faces", "unit_weight")
+_PROJECT_SETTINGS = (
+    "sequence",
+    "end_at_earlier_sets",
+    "seed",
+    "max_joints",
+    "free_faces",
+    "unit_weight",
+    "release_cohesion",
+)
+_UNIT_WEIGHTS = Interval(MIN_UNIT_WEIGHT, MAX_UNIT_WEIGHT)
 _FACE_NAMES = tuple(dict.fromkeys(name for names in DOMAIN_FACES.values() for name in names))
 
 
@@ -143,6 +160,7 @@ class Project:
     set_labels: dict[int, int | str] = field(default_factory=dict)
     free_faces: tuple[str, ...] = ()
     unit_weight: float = DEFAULT_UNIT_WEIGHT
+    release_cohesion: bool = False
 
     @property
     def generated_joints(self) -> list[Joint]:
@@ -160,6 +178,14 @@ def check_setting(name: str, value: Any, *, source: str = "", path: str | None =
     if name not in _SETTING_READERS:
         field.fail("is not a known setting", show_value=False)
     return _SETTING_READERS[name](field)
+
+
+def _unit_weight(field: Field) -> float:
+    """The rock's unit weight in kN/m³: > 0, and within ``limits``' bounds for a rock."""
+    value = field.number(POSITIVE)
+    if value not in _UNIT_WEIGHTS:
+        field.fail(f"{_UNIT_WEIGHTS.problem} kN/m³ (rock weighs 15 to 35)")
+    return value
 
 
 def _free_faces(field: Field) -> tuple[str, ...]:
@@ -377,6 +403,7 @@ def parse_project(data: Any, source: str) -> Project:
         set_labels={**explicit_labels, **dict(enumerate(set_names))},
         free_faces=given.get("free_faces", ()),
         unit_weight=given.get("unit_weight", DEFAULT_UNIT_WEIGHT),
+        release_cohesion=given.get("release_cohesion", False),
     )
 
 

@@ -3,21 +3,27 @@
 The layout (docs/files.md)::
 
     {"format": "rockslice-stability", "version": 1, "dimension": 3,
-     "unit_weight": 26.0, "gravity": [0, 0, 1], "free_faces": ["top"],
-     "summary": {"blocks": 59, "exposed": 12, "removable": 4, "non_removable": 55,
+     "unit_weight": 26.0, "release_cohesion": false, "gravity": [0, 0, 1], "free_faces": ["top"],
+     "summary": {"blocks": 59, "exposed": 12, "with_free_face": 11, "removable": 4,
+                 "non_removable": 55,
                  "safe_removable": 1, "potential_key_block": 1, "key_block": 2,
                  "key_block_volume": 3.2, "lp_solves": 60, "seconds": 0.2,
                  "mode": "min-size", "min_size": 0.4},
      "blocks": [{"id": 7, "cluster": null, "exposed": true, "free_faces": [3],
                  "contacts": [{"face": 0, "neighbour": 4, "area": 2.5}, ...],
                  "removable": true, "class": "key-block", "mode": "sliding-one-face",
-                 "sliding_faces": [0], "direction": [...], "factor_of_safety": 0.41,
-                 "volume": 1.2}, ...]}
+                 "sliding_faces": [0], "release_faces": [2, 5], "direction": [...],
+                 "factor_of_safety": 0.41, "volume": 1.2}, ...]}
 
 Face indices are those of the block's ``faces`` in the blocks file (``Block.faces``). A contact's
 ``neighbour`` is a block id, ``null`` for the rock beyond a domain face; its ``area`` is in m²
 (in 2-D a length, per metre of width). The members of a cluster share its class, mode,
-direction and factor of safety; each lists its own faces and contacts.
+direction and factor of safety; each lists its own faces and contacts. ``exposed`` is the
+body's (every member of a cluster with a free face is exposed), ``free_faces`` the block's own;
+the summary counts both (``exposed``, ``with_free_face``). ``sliding_faces`` are the faces the
+block slides on (a normal force presses them), ``release_faces`` those parallel to its direction
+that carry none, whose cohesion counts only with ``release_cohesion``. Every number is finite
+(``validation.limits`` bounds the unit weight and cohesion).
 """
 
 from __future__ import annotations
@@ -54,7 +60,9 @@ def _blocks(analysis: StabilityResult) -> list[dict[str, Any]]:
         body = analysis.body_of(piece.id)
         mode = body.mode
         planes = () if mode is None else mode.planes
+        release = () if mode is None else mode.release
         sliding = [face for p in planes for (block, face) in body.planes[p].faces if block == piece.id]
+        released = [face for p in release for (block, face) in body.planes[p].faces if block == piece.id]
         records.append(
             {
                 "id": piece.id,
@@ -66,6 +74,7 @@ def _blocks(analysis: StabilityResult) -> list[dict[str, Any]]:
                 "class": body.stability_class,
                 "mode": None if mode is None else mode.name,
                 "sliding_faces": sorted(sliding),
+                "release_faces": sorted(released),
                 "direction": _vector(body.direction),
                 "factor_of_safety": body.factor_of_safety,
                 "volume": piece.volume,
@@ -86,6 +95,7 @@ def stability_document(
         "version": VERSION,
         "dimension": analysis.dimension,
         "unit_weight": analysis.unit_weight,
+        "release_cohesion": analysis.release_cohesion,
         "gravity": _vector(analysis.gravity),
         "free_faces": list(free_faces),
         "summary": summary,

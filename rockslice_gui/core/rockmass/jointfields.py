@@ -4,7 +4,7 @@
   x North, y East, z down), ``angle`` in [0, 180) degrees from +x in 2-D (y up).
 * Face properties, which a joint passes to every face it makes (section 2.2): ``kind``
   (``joint``, ``boundary``, ``construction``), ``boundary_side`` (``below``, ``above``),
-  ``friction`` in [0, 90) degrees and ``cohesion`` >= 0.
+  ``friction`` in [0, 90) degrees and ``cohesion`` in [0, ``limits.MAX_COHESION``] kPa.
 * Extents in the project file's form, which is also what ``JointExtent.description`` gives back:
   3-D ``{"shape": "square", "length": L}``, ``{"shape": "rectangle", "length": L, "width": W}`` or
   ``{"shape": "polygon", "sides": N, "radius": r}``; 2-D ``{"length": L}``.
@@ -19,7 +19,7 @@ import numpy as np
 
 from ..geometry.joint import FaceKind, Joint, joint_2d, joint_3d
 from ..geometry.orientation import normal_from_angle, normal_from_dip
-from ..validation.limits import MAX_LENGTH, MAX_POLYGON_SIDES
+from ..validation.limits import MAX_COHESION, MAX_LENGTH, MAX_POLYGON_SIDES
 from ..validation.validate import Field, Interval
 
 __all__ = [
@@ -43,6 +43,7 @@ __all__ = [
 NON_NEGATIVE = Interval(low=0.0)
 POSITIVE = Interval(low=0.0, low_closed=False)
 _NOT_TOO_LONG = Interval(high=MAX_LENGTH)
+_NOT_TOO_COHESIVE = Interval(high=MAX_COHESION)
 DIP = Interval(0.0, 90.0)
 DIP_DIRECTION = Interval(0.0, 360.0, high_closed=False)
 ANGLE = Interval(0.0, 180.0, high_closed=False)
@@ -80,6 +81,14 @@ def length(field: Field) -> float:
     return value
 
 
+def _cohesion(field: Field) -> float:
+    """A joint's cohesion in kPa: >= 0 and at most ``limits.MAX_COHESION`` (0 if absent)."""
+    value = field.number(NON_NEGATIVE, default=0.0)
+    if value not in _NOT_TOO_COHESIVE:
+        field.fail(f"{_NOT_TOO_COHESIVE.problem} kPa (1 GPa, beyond any rock)")
+    return value
+
+
 def face_properties(field: Field) -> dict[str, Any]:
     """``kind``, ``boundary_side``, ``friction``, ``cohesion`` (or their defaults) as ``Joint`` takes them;
     a ``boundary_side`` is refused unless the kind is ``boundary`` (it would mean nothing)."""
@@ -87,7 +96,7 @@ def face_properties(field: Field) -> dict[str, Any]:
         "kind": FaceKind.from_label(field.child("kind").choice(KINDS, default="joint")),
         "boundary_side": field.child("boundary_side").choice(SIDES, default="below"),
         "friction": field.child("friction").number(FRICTION, default=30.0),
-        "cohesion": field.child("cohesion").number(NON_NEGATIVE, default=0.0),
+        "cohesion": _cohesion(field.child("cohesion")),
     }
     if "boundary_side" in field.value and properties["kind"] != FaceKind.BOUNDARY:
         field.child("boundary_side").fail('is only for "kind": "boundary"', show_value=False)

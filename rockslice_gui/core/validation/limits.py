@@ -2,7 +2,9 @@
 
 Loading never executes anything from a file; these bound the work and memory a file can ask for.
 Each is checked before the work it bounds is done, and a file past one is refused with one line
-naming the file, the field and the limit (``InputError``). They are documented in docs/files.md.
+naming the file, the field and the limit (``InputError``). The physical bounds at the end keep
+the stability analysis's forces finite: no infinity or NaN reaches an output. They are
+documented in docs/files.md.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ __all__ = [
     "MAX_BLOCKS_BYTES",
     "MAX_BLOCKS_CEILING",
     "MAX_BLOCKS_VALUES",
+    "MAX_COHESION",
     "MAX_DEPTH",
     "MAX_EXCAVATIONS",
     "MAX_JOINTS_CEILING",
@@ -19,7 +22,9 @@ __all__ = [
     "MAX_POLYGON_SIDES",
     "MAX_PROJECT_BYTES",
     "MAX_PROJECT_VALUES",
+    "MAX_UNIT_WEIGHT",
     "MAX_ZONE_VERTICES",
+    "MIN_UNIT_WEIGHT",
 ]
 
 MAX_PROJECT_BYTES = 50_000_000
@@ -63,3 +68,13 @@ MAX_POLYGON_SIDES = 360
 MAX_LENGTH = 1e12
 """The largest length a joint's size may have (``length``, ``width``, ``radius`` and a set's size
 parameters): areas and volumes of such sizes stay far from overflowing a float."""
+
+MIN_UNIT_WEIGHT = 1.0
+MAX_UNIT_WEIGHT = 250.0
+"""The unit weights ``settings.unit_weight`` may have, kN/m³: rock weighs 15 to 35, the densest
+element (osmium) 221. Outside them a weight is a typing error; at 1e308 the weight overflows to
+infinity and every factor of safety becomes NaN, at 1e-310 (a subnormal) cohesion over it does."""
+
+MAX_COHESION = 1e6
+"""The largest ``cohesion`` a joint may have, kPa (1 GPa): the cohesion of intact granite is
+about 30 MPa, a joint's far less. At 1e308 the cohesion force ``c A`` overflows to infinity."""
