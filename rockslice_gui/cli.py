@@ -400,6 +400,11 @@ def _add_stability_parser(commands: argparse._SubParsersAction) -> None:
     )
 
 
+def _volume(value: float) -> str:
+    """Three significant figures, but ``4,256`` rather than ``4.26e+03``."""
+    return f"{value:,.0f}" if value >= 1000 else f"{value:.3g}"
+
+
 def stability_line(source: str, analysis: StabilityResult) -> str:
     """The one line ``rockslice stability`` prints."""
     summary = analysis.summary()
@@ -409,7 +414,7 @@ def stability_line(source: str, analysis: StabilityResult) -> str:
         f"({summary['with_free_face']:,} with a free face), "
         f"{summary['removable']:,} removable, {summary['key_block']:,} key "
         f"{'block' if summary['key_block'] == 1 else 'blocks'} (FS < 1), "
-        f"key-block volume {summary['key_block_volume']:.3g} {unit}, {summary['seconds']:.2f} s"
+        f"key-block volume {_volume(summary['key_block_volume'])} {unit}, {summary['seconds']:.2f} s"
     )
 
 

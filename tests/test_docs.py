@@ -406,7 +406,7 @@ QUOTES: dict[str, Any] = {
     "39 blocks, 36 exposed (20 with a free face)": Cli(
         "rockslice stability samples/tunnel-roof-3d.rockslice.json"
     ),
-    "4 release faces (parallel to s, no normal force): ΣcA = 40 kN (settings.release_cohesion)": Window(
+    "4 release faces: ΣcA = 40 kN": Window(
         "test_stability.py::test_release_cohesion_holds_a_falling_column_by_its_cohesion_over_its_weight",
         path="",
     ),

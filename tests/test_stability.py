@@ -358,10 +358,7 @@ def test_a_falling_block_has_factor_of_safety_zero_whatever_the_cohesion_beside_
     assert column.mode.planes == () and len(column.mode.release) == 4
     assert column.mode.factor_of_safety == 0.0 and column.stability_class == "key-block"
     text = factor_of_safety_text(column, 3)
-    assert (
-        "no face holds it" in text
-        and "4 release faces (parallel to s, no normal force): no resistance" in text
-    )
+    assert "no face holds it" in text and "4 release faces: no resistance" in text
     assert text.endswith("W·s = 52 kN → FS = 0.00")
 
 
@@ -374,9 +371,7 @@ def test_release_cohesion_holds_a_falling_column_by_its_cohesion_over_its_weight
     assert column.mode.factor_of_safety == pytest.approx(4 * cohesion * (1 * 2) / weight, rel=1e-9)
     assert column.mode.release_force == pytest.approx(4 * cohesion * 2, rel=1e-12)
     assert column.stability_class == "key-block"  # 0.77
-    assert "4 release faces (parallel to s, no normal force): ΣcA = 40 kN (settings.release_cohesion)" in (
-        factor_of_safety_text(column, 3)
-    )
+    assert "4 release faces: ΣcA = 40 kN" in (factor_of_safety_text(column, 3))
     corner = _body_at(analysis, np.array([0.5, 0.5, 1.0]))  # two of its sides are the model's
     assert corner.mode.factor_of_safety == pytest.approx(2 * cohesion * 2 / weight, rel=1e-9)
 

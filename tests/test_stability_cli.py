@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import re
 from pathlib import Path
 
 import pytest
+from test_stability import RELEASE_SLIDE
 
 from rockslice_gui.cli import main
 
@@ -15,7 +17,7 @@ PLANAR = SAMPLES / "planar-slide-2d.rockslice.json"
 WEDGE = SAMPLES / "wedge-slope-3d.rockslice.json"
 LINE = (
     r"(\d+) blocks, (\d+) exposed \((\d+) with a free face\), (\d+) removable, (\d+) key blocks? \(FS < 1\), "
-    r"key-block volume ([\d.]+) (m³|m² \(per metre\)), \d+\.\d\d s"
+    r"key-block volume ([\d.,]+) (m³|m² \(per metre\)), \d+\.\d\d s"
 )
 
 
@@ -28,7 +30,7 @@ def run(capsys, *argv) -> tuple[int, str, str]:
 def _counts(source: Path, out: str) -> tuple:
     match = re.fullmatch(re.escape(str(source)) + ": " + LINE + "\n", out)
     assert match, out
-    return (*(int(g) for g in match.groups()[:5]), float(match.group(6)), match.group(7))
+    return (*(int(g) for g in match.groups()[:5]), float(match.group(6).replace(",", "")), match.group(7))
 
 
 def test_summary_line_counts_the_planar_slide(capsys):
@@ -197,14 +199,25 @@ def test_at_the_limits_every_number_written_is_finite_and_the_key_block_stays(tm
     assert document["summary"]["key_block"] == 0
 
 
-def test_release_cohesion_is_a_project_setting_recorded_in_the_file(tmp_path, capsys):
-    """The wedge has no release face: the setting changes nothing but the file's record of it."""
-    out = tmp_path / "s.json"
-    path = _project_with(tmp_path, WEDGE, {"release_cohesion": True})
-    assert run(capsys, "stability", path, "--out", out)[0] == 0
-    document = _strict(out)
-    assert document["release_cohesion"] is True
-    assert all(b["release_faces"] == [] for b in document["blocks"] if b["class"] == "key-block")
+@pytest.mark.parametrize(("release_cohesion", "keys"), [(False, 4), (True, 0)])
+def test_release_cohesion_is_the_projects_setting_and_the_file_records_it(
+    tmp_path, capsys, release_cohesion, keys
+):
+    """The planar slide cut into four slabs by release joints (test_stability.py): four key
+    blocks by the textbook rule, none once the release joints' cohesion resists."""
+    document = copy.deepcopy(RELEASE_SLIDE)
+    document["settings"].update(free_faces=["top"], release_cohesion=release_cohesion)
+    path, out = tmp_path / "slabs.rockslice.json", tmp_path / "s.json"
+    path.write_text(json.dumps(document), encoding="utf-8")
+    status, line, _ = run(capsys, "stability", path, "--out", out)
+    assert status == 0 and _counts(path, line)[4] == keys
+    assert ("key-block volume 4,256 m³" in line) == (keys == 4)  # not 4.26e+03
+    written = _strict(out)
+    assert written["release_cohesion"] is release_cohesion
+    slabs = [b for b in written["blocks"] if b["mode"] == "sliding-one-face"]
+    assert len(slabs) == 4 and all(
+        len(b["sliding_faces"]) == 1 and len(b["release_faces"]) == 2 for b in slabs
+    )
 
 
 def test_the_line_counts_a_clusters_members_exposed_and_the_blocks_with_a_free_face_apart(tmp_path, capsys):

@@ -122,3 +122,55 @@ def test_compare_modes_gives_each_modes_key_blocks_of_kims_tunnel(open_window, q
     assert labels["persistent"].text().startswith("5 key blocks (FS < 1), 0.612 m²")
     assert labels["non-persistent"].text().startswith("3 key blocks (FS < 1), 0.316 m²")
     assert labels["min-size"].text().startswith("2 key blocks (FS < 1), 0.282 m²")
+
+
+def _column_project(tmp_path, release_cohesion):
+    """A 2-D column (x 2-4, y 2-4) over an opening, between two vertical joints of cohesion 5 kPa."""
+    import json
+
+    document = {
+        "format": "rockslice-project",
+        "version": 1,
+        "dimension": 2,
+        "domain": {"min": [0, 0], "max": [6, 6]},
+        "settings": {"mode": "persistent", "release_cohesion": release_cohesion},
+        "joints": [{"angle": 90, "point": [x, 3], "cohesion": 5} for x in (2, 4)]
+        + [{"angle": 0, "point": [3, y]} for y in (2, 4)],
+        "excavations": [{"min": [0, 0], "max": [6, 2]}],
+    }
+    path = tmp_path / f"column-{release_cohesion}.rockslice.json"
+    path.write_text(json.dumps(document), encoding="utf-8")
+    return path
+
+
+def test_the_fs_line_writes_out_the_release_faces_and_the_setting_that_counts_them(
+    open_window, qtbot, tmp_path
+):
+    """The column falls between its two joints: FS 0 by the textbook rule, the line saying they
+    give no resistance; with settings.release_cohesion their ΣcA = 2 x 5 kPa x 2 m holds it."""
+    for release, lines in (
+        (
+            False,
+            [
+                "no face holds it;",
+                "2 release faces: no resistance;",
+                "W·s = 104 kN/m → FS = 0.00",
+            ],
+        ),
+        (
+            True,
+            [
+                "no face holds it;",
+                "2 release faces: ΣcA = 20 kN/m;",
+                "W·s = 104 kN/m → FS = 0.19",
+            ],
+        ),
+    ):
+        window = open_window(_column_project(tmp_path, release))
+        _colour_by_stability(qtbot, window)
+        _click(qtbot, window.section_view, (3.0, 3.0))
+        values = window.block_info.values
+        assert values["stability"].text() == "key block, falling"
+        assert values["factor of safety"].text().split("\n") == lines
+        corner = (2.3, 3.7)  # clear of the arrow, drawn from the centre
+        assert np.array_equal(_pixel(window.section_view, corner), STABILITY_COLOURS["key-block"])

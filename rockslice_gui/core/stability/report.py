@@ -20,10 +20,10 @@ def _force(value: float, unit: str) -> str:
 def _release_text(count: int, force: float | None, unit: str) -> str:
     """The release faces' line: what they add to the resisting force (``settings.release_cohesion``),
     or that they add nothing (``force`` None, the textbook rule)."""
-    faces = f"{count} release {'face' if count == 1 else 'faces'} (parallel to s, no normal force)"
+    faces = f"{count} release {'face' if count == 1 else 'faces'}"  # parallel to s, no normal force
     if force is None:
         return f"{faces}: no resistance"
-    return f"{faces}: ΣcA = {'0' if force == 0 else _force(force, unit)} (settings.release_cohesion)"
+    return f"{faces}: ΣcA = {'0' if force == 0 else _force(force, unit)}"
 
 
 def factor_of_safety_text(body: BodyStability, dimension: int) -> str:
