@@ -231,3 +231,14 @@ def test_the_line_counts_a_clusters_members_exposed_and_the_blocks_with_a_free_f
     blocks = {b["id"]: b for b in document["blocks"]}
     assert blocks[46]["exposed"] and blocks[46]["free_faces"] == [] and blocks[46]["cluster"] is not None
     assert sum(bool(b["free_faces"]) for b in blocks.values()) == 20
+
+
+def test_a_domain_beyond_a_million_kilometres_is_refused_before_its_volume_overflows(tmp_path, capsys):
+    """A domain of 1e200 m ended the slicer in a NaN traceback; the corners are bounded like sizes."""
+    data = json.loads(PLANAR.read_text(encoding="utf-8"))
+    data["domain"]["max"] = [1e200, 20]
+    path = tmp_path / "huge.rockslice.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    status, out, err = run(capsys, "stability", path)
+    assert (status, out) == (2, "")
+    assert err == f"rockslice: {path}: domain.max[0]: 1e+200 is not in [-1e+12, 1e+12]\n"

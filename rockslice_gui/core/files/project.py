@@ -48,6 +48,7 @@ from ..validation.limits import (
     MAX_BLOCKS_CEILING,
     MAX_EXCAVATIONS,
     MAX_JOINTS_CEILING,
+    MAX_LENGTH,
     MAX_UNIT_WEIGHT,
     MAX_ZONE_VERTICES,
     MIN_UNIT_WEIGHT,
@@ -123,6 +124,9 @@ _PROJECT_SETTINGS = (
     "release_cohesion",
 )
 _UNIT_WEIGHTS = Interval(MIN_UNIT_WEIGHT, MAX_UNIT_WEIGHT)
+_COORDINATES = Interval(-MAX_LENGTH, MAX_LENGTH)
+"""A box's corners (the domain, a zone): beyond, a domain's volume and weight leave a float's range
+(a domain of 1e200 m ended the slicer in a traceback)."""
 _FACE_NAMES = tuple(dict.fromkeys(name for names in DOMAIN_FACES.values() for name in names))
 
 
@@ -208,8 +212,8 @@ def _box(field: Field, dimension: int) -> tuple[np.ndarray, np.ndarray]:
     """An axis-aligned box ``{"min": [...], "max": [...]}`` with min < max on every axis."""
     field.only_keys(("min", "max"))
     what = f"the project is {dimension}-D"
-    lower = field.child("min").vector(dimension, what=what)
-    upper = field.child("max").vector(dimension, what=what)
+    lower = field.child("min").vector(dimension, what=what, allowed=_COORDINATES)
+    upper = field.child("max").vector(dimension, what=what, allowed=_COORDINATES)
     for axis in range(dimension):
         if not lower[axis] < upper[axis]:
             field.fail(

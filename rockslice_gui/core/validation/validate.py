@@ -182,10 +182,10 @@ class Field:
             self.fail(f"is not one of {listed}")
         return self.value
 
-    def vector(self, length: int, *, what: str = "") -> np.ndarray:
-        """A list of exactly ``length`` finite numbers, as a float array (a list of another length
-        is refused before its elements are looked at)."""
+    def vector(self, length: int, *, what: str = "", allowed: Interval = ANY_NUMBER) -> np.ndarray:
+        """A list of exactly ``length`` finite numbers in ``allowed``, as a float array (a list of
+        another length is refused before its elements are looked at)."""
         if isinstance(self.value, list) and len(self.value) != length:
             suffix = f" ({what})" if what else ""
             self.fail(f"must have {length} numbers{suffix}")
-        return np.array([element.number() for element in self.items()], dtype=float)
+        return np.array([element.number(allowed) for element in self.items()], dtype=float)
