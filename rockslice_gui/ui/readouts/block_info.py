@@ -122,9 +122,7 @@ class BlockInfo(QWidget):
         session = self.session
         rows = ("stability", "direction", "factor of safety")
         if not final or not session.stability_known:
-            hint = (
-                "of the final blocks: colour by stability" if not final else "colour by stability to see it"
-            )
+            hint = "judged at the last step only" if not final else "Colour by ▸ stability shows it"
             self.values["stability"].setText(hint)
             for term in rows[1:]:
                 self.values[term].setText("—")
