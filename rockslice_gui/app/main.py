@@ -32,6 +32,7 @@ from .crashguard import install
 from .mainwindow import APP_NAME, MainWindow
 from .recovery import offer_leftovers
 from .session import Session
+from .stalls import StallWatch, wanted
 from .startup import StartupReport
 
 __all__ = ["application", "build_parser", "main", "wait_for_first_paint", "wait_for_slicing"]
@@ -68,6 +69,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     parser.add_argument(  # for benchmarks/end_to_end.py: seconds to first paint and first picture
         "--report-startup", action="store_true", help=argparse.SUPPRESS
+    )
+    parser.add_argument(
+        "--report-stalls",
+        action="store_true",
+        help="print every pause of the window over 50 ms, and what ran (also ROCKSLICE_REPORT_STALLS=1)",
     )
     for flag, (_, text) in DESKTOP_FLAGS.items():
         parser.add_argument(flag, action="store_true", help=text)
@@ -146,6 +152,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     guard = install(window)  # an uncaught exception is logged and shown, never fatal
     if args.report_startup:
         StartupReport(window)
+    if wanted(args.report_stalls):
+        StallWatch(window)
     window.resize(*args.size)
     window.show()
     wait_for_first_paint(window)  # on screen before the slice and the 3-D view start
