@@ -16,17 +16,14 @@ from rockslice_gui.ui.views.exporter import view_frame
 from rockslice_gui.viz.colours import MARKS
 
 from helpers import wait_for_result
+from lecture_steps import activate as _activate
+from lecture_steps import menu_action as _menu_action
 
 
 def _image(widget) -> np.ndarray:
     image = widget.grab().toImage().convertToFormat(widget.grab().toImage().Format.Format_RGB888)
     rows = np.frombuffer(bytes(image.constBits()), dtype=np.uint8).reshape(image.height(), -1)
     return rows[:, : image.width() * 3].reshape(image.height(), image.width(), 3).copy()
-
-
-def _activate(qtbot, window) -> None:
-    window.activateWindow()  # shortcuts fire in the active window
-    qtbot.waitUntil(window.isActiveWindow)
 
 
 def test_presentation_mode_is_left_with_f11_or_esc_and_shows_how(open_window, qtbot):
@@ -77,15 +74,6 @@ def test_every_frame_of_a_3d_animation_is_its_own_step(open_window, qtbot, tmp_p
         others = [_difference(frame, pictures[k]) for k in pictures if k != step]
         assert own < 2.0 and own < min(others), f"frame {step} is not step {step}'s picture"
     assert window.session.step == 8
-
-
-def _menu_action(window, *path: str):
-    """The action at a menu path of the menu bar, by the texts shown (without the & marks)."""
-    actions = window.menuBar().actions()
-    for name in path:
-        action = next(a for a in actions if a.text().replace("&", "") == name)
-        actions = action.menu().actions() if action.menu() is not None else []
-    return action
 
 
 def test_after_a_mode_switch_next_refusal_finds_the_first_and_says_so(open_window, qtbot):

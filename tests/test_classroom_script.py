@@ -9,30 +9,17 @@ import re
 
 import numpy as np
 from PySide6.QtCore import Qt
-from test_classroom import _activate, _menu_action
 
 from rockslice_gui.core.editing.replay import StepStory
 from rockslice_gui.core.files.project import load_project, run_project
 
 from helpers import SAMPLES, wait_for_result
-
-
-def _sample(qtbot, window, title: str) -> None:
-    """File ▸ Samples ▸ the sample whose title starts with ``title``; wait for its slicing."""
-    samples = _menu_action(window, "File", "Samples").menu()
-    next(a for a in samples.actions() if a.text().startswith(title)).trigger()
-    wait_for_result(qtbot, window)
-
-
-def _click(qtbot, window, x: float, y: float) -> None:
-    view = window.section_view
-    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=view.screen_point(x, y).toPoint())
-
-
-def _key(qtbot, window, key, modifier=Qt.KeyboardModifier.NoModifier) -> None:
-    _activate(qtbot, window)
-    window.section_view.setFocus()
-    qtbot.keyClick(window.section_view, key, modifier)
+from lecture_steps import activate as _activate
+from lecture_steps import click_mode
+from lecture_steps import click_section as _click
+from lecture_steps import menu_action as _menu_action
+from lecture_steps import open_sample as _sample
+from lecture_steps import press as _key
 
 
 def _inspector(window) -> str:
@@ -94,8 +81,7 @@ def test_ten_minutes_in_class(open_window, qtbot):
     assert text.count("− s ≤") == len(session.result.blocks[10].faces) + 2
     assert "the joint cuts block 10 into" in text  # the trace still cuts the whole block
     assert _blocks(window) == "15 blocks"
-    qtbot.mouseClick(window.mode_bar.widgetForAction(window.mode_bar.mode_actions["persistent"]),
-                     Qt.MouseButton.LeftButton)  # fmt: skip
+    click_mode(qtbot, window, "persistent")
     wait_for_result(qtbot, window)
     assert _blocks(window) == "17 blocks" and session.step == 6
     assert StepStory.of(session.result, 6).persistent  # the same joint is a full line
@@ -121,8 +107,7 @@ def test_ten_minutes_in_class(open_window, qtbot):
     # 5. Minimum size, Eq. 18. Kim; Minimum size (Ctrl+3; 0.4 m); Jump; Back, Forward.
     _sample(qtbot, window, "Non-persistent joints in a section")
     window.player.set_animate(True)
-    qtbot.mouseClick(window.mode_bar.widgetForAction(window.mode_bar.mode_actions["min-size"]),
-                     Qt.MouseButton.LeftButton)  # fmt: skip
+    click_mode(qtbot, window, "min-size")
     wait_for_result(qtbot, window)
     assert session.project.settings.min_size == 0.4
     menu = bar.jumps.menu()

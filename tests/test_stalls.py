@@ -28,7 +28,8 @@ def test_a_200_ms_sleep_is_reported_naming_the_function(qtbot):
     stall = watch.stalls[0]
     assert 0.18 <= stall.seconds < 0.4
     assert stall.where == ""  # no frame of the package ran: the innermost frame of all says what did
-    assert stall.inside.startswith("tests/test_stalls.py:") and stall.inside.endswith(" _sleeps_on_the_gui_thread")
+    assert stall.inside.startswith("tests/test_stalls.py:")
+    assert stall.inside.endswith(" _sleeps_on_the_gui_thread")
     line = stream.getvalue().strip()
     assert line.startswith("stall: ") and " ms in " in line and line.endswith("_sleeps_on_the_gui_thread")
 

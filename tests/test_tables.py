@@ -6,11 +6,11 @@ from __future__ import annotations
 
 from PySide6.QtCore import Qt
 from shiboken6 import isValid
-from test_window import open_cell_editor
 
 from rockslice_gui.ui.editors.joint_table import CHUNK, JointTableModel
 
 from helpers import wait_for_result
+from lecture_steps import open_cell_editor
 
 
 def _closed(editor) -> bool:

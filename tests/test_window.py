@@ -17,31 +17,11 @@ from rockslice_gui.core.validation.limits import MAX_POLYGON_SIDES
 from rockslice_gui.ui.editors.fields import ExtentEditor, ShapeEditor
 
 from helpers import SAMPLES, edited, wait_for_result
+from lecture_steps import edit_cell as _edit_cell
 
 
 def _blocks_label(window) -> str:
     return window.status.labels["blocks"].text()
-
-
-def open_cell_editor(qtbot, table, row: int, column: int):
-    """Click, then double-click a cell, as a user does; its (one, visible) editor and the cell's rect."""
-    index = table.model().index(row, column)
-    table.scrollTo(index)
-    rect = table.visualRect(index)
-    qtbot.mouseClick(table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
-    qtbot.mouseDClick(table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
-    editors = [w for w in table.viewport().findChildren(QAbstractSpinBox) if w.isVisible()]
-    assert len(editors) == 1, "double-clicking the cell opened no editor"
-    return editors[0], rect
-
-
-def _edit_cell(qtbot, table, row: int, column: int, text: str) -> None:
-    """Double-click a cell, type into its editor and press Enter, as a user does."""
-    editor, _ = open_cell_editor(qtbot, table, row, column)
-    editor.selectAll()
-    qtbot.keyClicks(editor, text)
-    qtbot.keyClick(editor, Qt.Key.Key_Return)
-    qtbot.waitUntil(lambda: not editor.isVisible())  # Qt commits and closes the editor queued
 
 
 def _image(widget) -> np.ndarray:

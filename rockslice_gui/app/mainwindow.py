@@ -4,12 +4,17 @@ section (2-D) or block (3-D) view in the middle, the slicing toolbar above and i
 The window only lays out widgets and actions; every one of them reads and edits the ``Session``.
 
 Cold start (issue 16): the window paints its tables, stereonet and a placeholder where the 3-D
-view goes before pyvista and VTK are imported; the 3-D view is built just after that first paint
-(``first_painted``) or when something needs it (``ensure_block_view``).
+view goes before pyvista and VTK are imported; after that first paint (``first_painted``) a
+worker thread imports them (seconds), and the 3-D view is built in the GUI thread once they are
+in (issue 24: VTK's objects must be made there, its imports need not), or at once when something
+needs it (``ensure_block_view``).
 """
 
 from __future__ import annotations
 
+import importlib
+import sys
+import threading
 from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QEvent, QSize, Qt, QTimer, Signal
@@ -52,6 +57,7 @@ if TYPE_CHECKING:
 __all__ = ["MainWindow"]
 
 APP_NAME = "rockslice"
+_VIEW_MODULE = "rockslice_gui.ui.views.view3d"
 
 
 def _ancestors(widget: QWidget | None):
@@ -65,10 +71,13 @@ class MainWindow(QMainWindow):
 
     first_painted = Signal()  # the window is on screen, drawn once (the 3-D view is built next)
     block_view_ready = Signal()  # the 3-D view was built and shows the session's outcome
+    _view_imported = Signal()  # a worker thread has imported the 3-D view's modules
 
     def __init__(self, session: Session | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.painted = False
+        self._view_importing = False
+        self._view_imported.connect(self._build_block_view)
         self.session = session or Session(parent=self)
         self._saved_layout = None
         self._was_maximised = False
@@ -264,7 +273,7 @@ class MainWindow(QMainWindow):
     def _new_document(self) -> None:
         dimension = self.session.project.dimension
         if dimension == 3 and self.painted:
-            self.ensure_block_view()
+            self._prepare_block_view()
         self.views.setCurrentWidget(self._view_for(dimension))
         self.view_bar.show_for(dimension)
         self.setWindowTitle(f"{self.session.document.source}[*] — {APP_NAME}")
@@ -284,7 +293,31 @@ class MainWindow(QMainWindow):
     def _after_first_paint(self) -> None:
         self.first_painted.emit()
         if self.session.project.dimension == 3:
-            QTimer.singleShot(0, self.ensure_block_view)  # after first_painted's slots have run
+            QTimer.singleShot(0, self._prepare_block_view)  # after first_painted's slots have run
+
+    def _prepare_block_view(self) -> None:
+        """Have the 3-D view built without the window waiting for its imports: a worker thread
+        imports pyvista and VTK, then ``_build_block_view`` makes the view in the GUI thread."""
+        if self.block_view is not None or self._view_importing:
+            return
+        if _VIEW_MODULE in sys.modules:
+            QTimer.singleShot(0, self._build_block_view)  # after the slots of the signal under way
+            return
+        self._view_importing = True
+        threading.Thread(target=self._import_view, name="rockslice-import-3d", daemon=True).start()
+
+    def _import_view(self) -> None:
+        """In the worker thread."""
+        try:
+            importlib.import_module(_VIEW_MODULE)
+        except Exception:  # ensure_block_view imports it again in the GUI thread, which reports it
+            pass
+        self._view_imported.emit()
+
+    def _build_block_view(self) -> None:
+        self._view_importing = False
+        if self.session.project.dimension == 3:
+            self.ensure_block_view()
 
     def ensure_block_view(self) -> BlockView3D:
         """The 3-D view, built now if it was not yet (pyvista and VTK load here, ~1.5 s) and made

@@ -20,6 +20,7 @@ import time
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
 from PySide6.QtCore import QCoreApplication, QObject, Signal
 
 from ..core.files.project import Project
@@ -28,6 +29,7 @@ from ..core.slicing.progress import Cancelled, Progress, SliceMonitor
 
 if TYPE_CHECKING:
     from ..core.editing.reslicing import Run
+    from ..viz.blockmesh import BlockSurfaces
 
 __all__ = ["Outcome", "SliceRunner"]
 
@@ -38,11 +40,14 @@ the window (costly on a software OpenGL renderer) takes little of the GUI thread
 
 @dataclass(frozen=True)
 class Outcome:
-    """A finished slice: the ``run``, its blocks' ``block_shapes`` and the wall-clock ``seconds`` it took."""
+    """A finished slice: the ``run``, its blocks' ``shapes``, the wall-clock ``seconds`` it took
+    and, for a 3-D run, its final blocks' ``surfaces`` packed for the 3-D view (``None``: the view
+    packs them itself)."""
 
     run: Run
     shapes: BlockShapes
     seconds: float
+    surfaces: BlockSurfaces | None = None
 
 
 class _Job:
@@ -128,6 +133,7 @@ class SliceRunner(QObject):
     def _work(self, job: _Job, base: Outcome | None) -> None:
         """In the worker thread: slice, then the final blocks' geometry; report the end."""
         from ..core.editing.reslicing import reslice  # the compiled kernels load here, not in the GUI thread
+        from ..viz.blockmesh import BlockSurfaces  # and pyvista
 
         began = time.perf_counter()
         last_report = [0.0]
@@ -157,8 +163,13 @@ class SliceRunner(QObject):
                     "geometry",
                 )
             )
-            shapes.prepare((block.id for block in final), monitor)
-            outcome = Outcome(run, shapes, time.perf_counter() - began)
+            final_ids = np.fromiter((block.id for block in final), dtype=np.int64, count=len(final))
+            shapes.prepare(final_ids, monitor)
+            surfaces = None
+            if job.project.dimension == 3:  # the 3-D view's mesh, built here, not in the GUI thread
+                surfaces = BlockSurfaces(shapes)
+                surfaces.prepare(final_ids, monitor.check)
+            outcome = Outcome(run, shapes, time.perf_counter() - began, surfaces)
             self._ended.emit(job, outcome, None)
         except Cancelled as error:
             self._ended.emit(job, None, error)

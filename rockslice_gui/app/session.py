@@ -59,10 +59,15 @@ def _same_place(before: SliceResult | None, block_id: int, after: SliceResult, s
         return None
     point = np.asarray(point, dtype=float)
     slack = 1e-9 * after.tolerances.length
-    for block in after.alive_after(step):
-        faces = block.faces
+    store = after.blocks.store
+    alive = store.alive_after(step)
+    outside = np.any(store.lower[alive] > point + slack, axis=1) | np.any(
+        store.upper[alive] < point - slack, axis=1
+    )  # blocks whose extents (Eq. 17) miss the point: a few left to test, not 100,000
+    for block in alive[~outside].tolist():
+        faces = store.faces(block)
         if np.all(faces.normals @ point <= faces.offsets + slack):
-            return block.id
+            return block
     return None
 
 

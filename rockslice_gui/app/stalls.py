@@ -2,7 +2,7 @@
 variable ``ROCKSLICE_REPORT_STALLS=1``) prints, on standard error, one line for every pause of
 the GUI thread over 50 ms, with what it was running::
 
-    stall: 212 ms in rockslice_gui/ui/views/view3d.py:301 _new_outcome (numpy/core/fromnumeric.py:57 _wrapfunc)
+    stall: 212 ms in rockslice_gui/ui/views/view3d.py:301 _new_outcome (numpy/linalg/linalg.py:57 inv)
 
 The GUI thread beats a 10 ms timer that stamps the time; a daemon thread looks at the stamp
 every 10 ms and, while it is older than two beats, samples the GUI thread's Python stack. When

@@ -9,7 +9,7 @@ or an explode factor only concatenates arrays: thousands of blocks in a few mill
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -117,6 +117,14 @@ class BlockSurfaces:
         self._slot = np.full(len(shapes.result.blocks), _UNKNOWN, dtype=np.int64)  # id -> packed row
         self._packed = _Packed.of([], [])
 
+    def prepare(self, block_ids: np.ndarray, check: Callable[[], None] = lambda: None) -> None:
+        """Build and pack these blocks' surfaces now, ``check`` called between batches (a worker
+        thread packs a result's final blocks before a view gets them: ``SliceRunner``)."""
+        ids = np.asarray(block_ids, dtype=np.int64)
+        for first in range(0, len(ids), _PREPARE_BATCH):
+            check()
+            self._add(ids[first : first + _PREPARE_BATCH])
+
     def _add(self, block_ids: np.ndarray) -> None:
         """Build and pack the surfaces of the blocks never asked for before."""
         new: list[tuple[int, _Pieces]] = []
@@ -207,6 +215,7 @@ class BlockSurfaces:
 
 
 _UNKNOWN = -1  # a block whose surface was never asked for
+_PREPARE_BATCH = 4096  # blocks packed between two checks for a cancel
 _NO_SHAPE = -2  # a block without geometry (``BlockShapes.failed``)
 
 

@@ -61,6 +61,10 @@ class SliceResult:
         store = self.blocks.store
         return [store.view(b) for b in store.alive_after(step)]
 
+    def final_count(self) -> int:
+        """How many blocks ``final_blocks`` has, without making them."""
+        return len(self.blocks.store.alive_after(self.last_step))
+
     def final_blocks(self) -> list[Block]:
         """The blocks of the finished rock mass: alive after the last step, excavated ones gone."""
         return self.alive_after(self.last_step)

@@ -98,8 +98,7 @@ class SliceStatus(QWidget):
             self.labels["blocks"].setText("slicing…")
             self.warnings.setText("")
             return
-        final = result.final_blocks()
-        self.labels["blocks"].setText(f"{len(final):,} blocks")
+        self.labels["blocks"].setText(f"{result.final_count():,} blocks")
         self.labels["joints"].setText(f"{len(result.joints):,} joints")
         self.labels["clusters"].setText(f"{result.cluster_count} clusters")
         self.labels["removed"].setText(f"{result.removed_count} removed")

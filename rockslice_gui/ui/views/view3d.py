@@ -111,9 +111,14 @@ class BlockView3D(FramedView, QWidget):
         )
 
     def _new_outcome(self) -> None:
-        shapes = self.session.shapes
+        outcome = self.session.outcome
         self._step_joint = None
-        self._surfaces = None if shapes is None else BlockSurfaces(shapes)
+        if outcome is None:
+            self._surfaces = None
+        elif outcome.surfaces is not None:  # packed by the slicing's worker thread (``SliceRunner``)
+            self._surfaces = outcome.surfaces
+        else:
+            self._surfaces = BlockSurfaces(outcome.shapes)
         self._draw_joints()
         self.refresh()
 
