@@ -26,8 +26,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
-from PySide6.QtCore import QCoreApplication, QSettings, Qt
-from PySide6.QtWidgets import QFileDialog
+import test_classroom_script
+import test_stability_window
+from PySide6.QtCore import QCoreApplication, QSettings, Qt, QTimer
+from PySide6.QtWidgets import QApplication, QFileDialog
 from pytestqt.qt_compat import qt_api
 from pytestqt.qtbot import QtBot
 
@@ -39,7 +41,7 @@ from rockslice_gui.bundled import bundled_folder
 from rockslice_gui.core.editing.document import ProjectDocument
 
 from helpers import drag_pole, wait_for_result
-from lecture_steps import activate, edit_cell, press
+from lecture_steps import activate, edit_cell, open_window_on, press
 
 _LONG = 180_000  # ms: Ctrl+1 slices to 100,000 blocks
 
@@ -49,16 +51,36 @@ def _load() -> str:
         return average.read().split()[0]
 
 
-class Lecture:
-    """Runs actions one by one on a window, noting each one's stalls and the window's width."""
+_STABILITY = test_stability_window
+_LESSONS = (  # the README's lessons, as the tests drive them (their checks run on too)
+    ("Ten minutes in class", test_classroom_script.test_ten_minutes_in_class),
+    ("Which blocks can fall: colour", _STABILITY.test_colour_by_stability_paints_the_key_block_red_and_the_locked_rock_grey),  # noqa: E501
+    ("Which blocks can fall: pick", _STABILITY.test_the_picked_key_block_shows_its_mode_its_fs_written_out_and_an_arrow),  # noqa: E501
+    ("Which blocks can fall: release", _STABILITY.test_release_slides_the_key_block_out_along_its_direction_and_back),  # noqa: E501
+)
 
-    def __init__(self, qtbot: QtBot, watch: StallWatch, window: MainWindow) -> None:
-        self.qtbot, self.watch, self.window = qtbot, watch, window
-        self.rows: list[tuple[str, list[float], float]] = []
-        self.widest = window.frameGeometry().width()
+
+class Lecture:
+    """Runs actions one by one, noting each one's stalls; the widest any window was, every 100 ms."""
+
+    def __init__(self, qtbot: QtBot, watch: StallWatch) -> None:
+        self.qtbot, self.watch = qtbot, watch
+        self.rows: list[tuple[str, list[float], float, int]] = []
+        self.widest = 0
+        self._widest_now = 0  # during the action under way
+        self._measure = QTimer()
+        self._measure.timeout.connect(self._widths)
+        self._measure.start(100)
+
+    def _widths(self) -> None:
+        for widget in QApplication.topLevelWidgets():
+            if isinstance(widget, MainWindow) and widget.isVisible():
+                self._widest_now = max(self._widest_now, widget.frameGeometry().width())
+                self.widest = max(self.widest, self._widest_now)
 
     def __call__(self, name: str, action: Callable[[], None]) -> None:
         seen = len(self.watch.stalls)
+        self._widest_now = 0
         began = time.perf_counter()
         action()
         self.qtbot.wait(150)  # a stall at the very end is reported when the beat resumes
@@ -66,8 +88,22 @@ class Lecture:
         stalls = self.watch.stalls[seen:]
         for stall in stalls:
             print(f"  {name}: {stall}", flush=True)
-        self.rows.append((name, [stall.seconds for stall in stalls], seconds))
-        self.widest = max(self.widest, self.window.frameGeometry().width())
+        self._widths()
+        self.rows.append((name, [stall.seconds for stall in stalls], seconds, self._widest_now))
+
+    def lesson(self, name: str, test: Callable[..., None]) -> None:
+        """A lesson as its test drives it, on maximised windows closed after it."""
+        windows: list[MainWindow] = []
+
+        def open_window(project, size=None, wait=True) -> MainWindow:
+            windows.append(open_window_on(self.qtbot, project, None, wait))
+            return windows[-1]
+
+        try:
+            self(name, lambda: test(open_window, self.qtbot))
+        finally:
+            for window in windows:
+                window.close_discarding()
 
 
 def _table3(lecture: Lecture, qtbot: QtBot, window: MainWindow, folder: Path) -> None:
@@ -126,11 +162,10 @@ def _table3(lecture: Lecture, qtbot: QtBot, window: MainWindow, folder: Path) ->
     assert session.document.path == saved and len(session.result.final_blocks()) > 0
 
 
-def _start(qtbot: QtBot, watch: StallWatch, sample: str) -> tuple[Lecture, MainWindow]:
+def _start(lecture: Lecture, qtbot: QtBot, sample: str) -> MainWindow:
     """The window on ``sample``, maximised, up to its first picture of the blocks."""
     document = ProjectDocument.open(bundled_folder("samples") / f"{sample}.rockslice.json", read_only=True)
     window = MainWindow(Session(document))
-    lecture = Lecture(qtbot, watch, window)
 
     def start() -> None:
         window.setGeometry(window.screen().availableGeometry())  # Xvfb has no window manager to maximise it
@@ -143,15 +178,15 @@ def _start(qtbot: QtBot, watch: StallWatch, sample: str) -> tuple[Lecture, MainW
         activate(qtbot, window)
 
     lecture(f"start on {sample}", start)
-    return lecture, window
+    return window
 
 
 def _report(lecture: Lecture, screen_width: int, load: str) -> None:
-    print(f"\n{'action':<28} {'pauses > 50 ms':>14} {'longest ms':>11} {'action s':>9}")
-    for name, pauses, seconds in lecture.rows:
+    print(f"\n{'action':<32} {'pauses > 50 ms':>14} {'longest ms':>11} {'action s':>9} {'widest px':>9}")
+    for name, pauses, seconds, widest in lecture.rows:
         longest = f"{max(pauses) * 1000:.0f}" if pauses else "–"
-        print(f"{name:<28} {len(pauses):>14} {longest:>11} {seconds:>9.2f}")
-    every = [p for _, pauses, _ in lecture.rows for p in pauses]
+        print(f"{name:<32} {len(pauses):>14} {longest:>11} {seconds:>9.2f} {widest:>9}")
+    every = [p for _, pauses, _, _ in lecture.rows for p in pauses]
     longest = max(every, default=0.0)
     print(
         f"\n{len(every)} pauses over 50 ms, {sum(p > 0.25 for p in every)} over 250 ms; "
@@ -163,7 +198,7 @@ def _report(lecture: Lecture, screen_width: int, load: str) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", choices=("table3",), help="only the Table 3 part")
-    parser.parse_args()
+    args = parser.parse_args()
     load = _load()
     private = tempfile.mkdtemp(prefix="rockslice-lecture-")  # the window's settings and logs, not the user's
     os.environ["ROCKSLICE_DATA_DIR"] = private
@@ -176,8 +211,12 @@ def main() -> None:
     qt_api.set_qt_api("pyside6")  # what pytest-qt does before its first test
     qtbot = QtBot(None)
     watch = StallWatch(app, stream=None)
+    lecture = Lecture(qtbot, watch)
+    if args.only != "table3":
+        for name, test in _LESSONS:
+            lecture.lesson(name, test)
     with tempfile.TemporaryDirectory() as folder:
-        lecture, window = _start(qtbot, watch, "table3-box")
+        window = _start(lecture, qtbot, "table3-box")
         _table3(lecture, qtbot, window, Path(folder))
         window.close_discarding()
     watch.stop()

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import SAMPLES, wait_for_result
+from lecture_steps import open_window_on
 
 
 @pytest.fixture(scope="session")
@@ -59,25 +59,14 @@ def open_window(qtbot) -> Iterator[Callable[..., object]]:
 
     from rockslice_gui.app.main import application
     from rockslice_gui.app.mainwindow import MainWindow
-    from rockslice_gui.app.session import Session
-    from rockslice_gui.core.editing.document import ProjectDocument
 
     application()
     plotters_before = set(_ALL_PLOTTERS)
     windows: list[MainWindow] = []
 
     def make(project: str | Path, size: tuple[int, int] = (1400, 900), wait: bool = True) -> MainWindow:
-        path = Path(project)
-        if not path.exists():
-            path = SAMPLES / f"{project}.rockslice.json"
-        window = MainWindow(Session(ProjectDocument.open(path)))
+        window = open_window_on(qtbot, project, size, wait)
         windows.append(window)
-        window.resize(*size)
-        window.show()
-        qtbot.waitExposed(window)
-        window.session.reslice()
-        if wait:
-            wait_for_result(qtbot, window)
         return window
 
     yield make

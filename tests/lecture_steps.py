@@ -4,10 +4,38 @@ and by ``benchmarks/lecture.py``, which times the same lessons."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QAbstractSpinBox
 
-from helpers import wait_for_result
+from helpers import SAMPLES, wait_for_result
+
+
+def open_window_on(qtbot, project: str | Path, size: tuple[int, int] | None = (1400, 900), wait: bool = True):
+    """A shown window on ``project`` (a sample's name, or a path), sliced once ``wait`` says so,
+    its 3-D view built; ``size`` ``None``: maximised on its screen (a projector's, say)."""
+    from rockslice_gui.app.mainwindow import MainWindow
+    from rockslice_gui.app.session import Session
+    from rockslice_gui.core.editing.document import ProjectDocument
+
+    path = Path(project)
+    if not path.exists():
+        path = SAMPLES / f"{project}.rockslice.json"
+    window = MainWindow(Session(ProjectDocument.open(path)))
+    if size is None:
+        window.setGeometry(window.screen().availableGeometry())  # Xvfb has no window manager to do it
+        window.showMaximized()
+    else:
+        window.resize(*size)
+        window.show()
+    qtbot.waitExposed(window)
+    window.session.reslice()
+    if wait:
+        wait_for_result(qtbot, window)
+        if window.session.project.dimension == 3:  # built once a worker has imported VTK
+            qtbot.waitUntil(lambda: window.block_view is not None, timeout=30000)
+    return window
 
 
 def activate(qtbot, window) -> None:

@@ -48,6 +48,8 @@ def test_file_open_shows_exactly_the_files_blocks_and_measures_a_picked_one(
     open_through_the_menu(window, monkeypatch, path)
     session, bar = window.session, window.step_bar
     three_d = name.endswith("3d")
+    if three_d:  # built once a worker thread has imported VTK, the window live meanwhile
+        qtbot.waitUntil(lambda: window.block_view is not None, timeout=30000)
     view = window.block_view if three_d else window.section_view
     assert window.views.currentWidget() is view and session.project.dimension == (3 if three_d else 2)
     moment = view.frame.moment

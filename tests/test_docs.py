@@ -258,6 +258,15 @@ def _warning(folder: Path, capsys, monkeypatch) -> str:
     return "\n".join(f"rockslice: warning: {warning}" for warning in step.warnings)
 
 
+def _stall(folder: Path, capsys, monkeypatch) -> str:
+    """The line ``--report-stalls`` prints for a pause in the 3-D view's render (``app/stalls.py``;
+    tests/test_stalls.py makes a real one)."""
+    from rockslice_gui.app.stalls import Stall
+
+    where, inside = "rockslice_gui/ui/views/view3d.py:204 _render", "pyvista/plotting/plotter.py:2566 render"
+    return str(Stall(0.212, where, inside))
+
+
 def _workers_auto(load: float) -> Call:
     """What ``--workers auto`` adds to the summary line of a 1,500-joint project on 2 cores at
     ``load`` (the load average decides; a real run of that size would take minutes)."""
@@ -331,6 +340,10 @@ QUOTES: dict[str, Any] = {
     "rockslice: warning: joint 12: block 40: Eq. 7/16 ended 'unknown'; the block was left uncut": Call(
         _warning
     ),
+    (
+        "stall: 212 ms in rockslice_gui/ui/views/view3d.py:204 _render "
+        "(pyvista/plotting/plotter.py:2566 render)"
+    ): Call(_stall),
     "2 processes (--workers auto)": _workers_auto(0.0),
     "one process (--workers auto): 1 of 2 cores idle": _workers_auto(1.0),
     # the progress line

@@ -80,8 +80,17 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_SWITCH_INTERVAL = 0.0005
+"""Seconds a thread may hold the interpreter lock while another waits for it (Python's default
+is 0.005). Every call into Qt lets go of the lock, so while a worker slices in Python, each one
+the GUI thread makes waits up to this long to get it back: a paint of a thousand poles waited
+seconds at the default (issue 24)."""
+
+
 def application(argv: Sequence[str] | None = None) -> QApplication:
-    """The QApplication (made once), with the program's name, style and stylesheet."""
+    """The QApplication (made once), with the program's name, style and stylesheet; the
+    interpreter lock handed to the GUI thread soon when a worker holds it (``_SWITCH_INTERVAL``)."""
+    sys.setswitchinterval(_SWITCH_INTERVAL)
     app = QApplication.instance()
     if app is None:
         app = QApplication(list(argv or [PROGRAM]))

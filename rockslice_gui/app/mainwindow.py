@@ -76,6 +76,7 @@ class MainWindow(QMainWindow):
     def __init__(self, session: Session | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.painted = False
+        self._closed = False  # closed for good: no 3-D view is built any more
         self._view_importing = False
         self._view_imported.connect(self._build_block_view)
         self.session = session or Session(parent=self)
@@ -300,8 +301,8 @@ class MainWindow(QMainWindow):
         imports pyvista and VTK, then ``_build_block_view`` makes the view in the GUI thread."""
         if self.block_view is not None or self._view_importing:
             return
-        if _VIEW_MODULE in sys.modules:
-            QTimer.singleShot(0, self._build_block_view)  # after the slots of the signal under way
+        if _VIEW_MODULE in sys.modules:  # imported already: nothing to wait for
+            self.ensure_block_view()
             return
         self._view_importing = True
         threading.Thread(target=self._import_view, name="rockslice-import-3d", daemon=True).start()
@@ -316,7 +317,7 @@ class MainWindow(QMainWindow):
 
     def _build_block_view(self) -> None:
         self._view_importing = False
-        if self.session.project.dimension == 3:
+        if self.session.project.dimension == 3 and not self._closed:
             self.ensure_block_view()
 
     def ensure_block_view(self) -> BlockView3D:
@@ -444,6 +445,7 @@ class MainWindow(QMainWindow):
         if not getattr(self, "_discard", False) and not self.files.confirm_discard():
             event.ignore()
             return
+        self._closed = True
         self.session.cancel()
         self.session.runner.wait(5.0)
         self.autosave.discard()  # closed on purpose: nothing to recover

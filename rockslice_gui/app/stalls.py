@@ -8,8 +8,9 @@ The GUI thread beats a 10 ms timer that stamps the time; a daemon thread looks a
 every 10 ms and, while it is older than two beats, samples the GUI thread's Python stack. When
 the beat resumes, the pause is reported with the innermost frame of this package seen most
 often among the samples (and, in brackets, the innermost frame of all when that is elsewhere).
-Native code that holds the interpreter lock lets no sample be taken: such a pause is reported
-with the frame the GUI thread was in when the lock came free, or ``in native code``.
+Native code that holds the interpreter lock lets no sample be taken. When the watchdog itself
+wakes that late, it looks at the other threads: the one that held the lock is where its native
+call returned to, and the pause says so (``in native code; the lock held by slice-3 at ...``).
 """
 
 from __future__ import annotations
@@ -51,11 +52,14 @@ class Stall:
     seconds: float
     where: str
     inside: str
+    holder: str = ""
+    """The thread that held the interpreter lock (``name at file:line function``), when known."""
 
     def __str__(self) -> str:
         where = self.where or self.inside or "native code"
         inside = f" ({self.inside})" if self.where and self.inside != self.where else ""
-        return f"stall: {self.seconds * 1000:.0f} ms in {where}{inside}"
+        holder = f"; the lock held by {self.holder}" if self.holder else ""
+        return f"stall: {self.seconds * 1000:.0f} ms in {where}{inside}{holder}"
 
 
 def _place(frame: FrameType) -> str:
@@ -83,6 +87,19 @@ def _sample(frame: FrameType | None) -> tuple[str, str]:
     return ("" if frame is None else _place(frame)), inside
 
 
+def _holder(frames: dict[int, FrameType], besides: tuple[int, ...]) -> str:
+    """The first other thread running the package's code, as ``name at file:line function``:
+    when the watchdog wakes late, the interpreter lock was held, most likely by it."""
+    names = {thread.ident: thread.name for thread in threading.enumerate()}
+    for ident, frame in frames.items():
+        if ident in besides:
+            continue
+        place, _ = _sample(frame)
+        if place:
+            return f"{names.get(ident, ident)} at {place}"
+    return ""
+
+
 class StallWatch(QObject):
     """Watches the thread it is made in (the GUI thread); see the module docstring.
 
@@ -96,6 +113,7 @@ class StallWatch(QObject):
         self._gui = threading.get_ident()
         self._lock = threading.Lock()
         self._samples: Counter[tuple[str, str]] = Counter()
+        self._holders: Counter[str] = Counter()
         self._beat = time.monotonic()
         self._stop = threading.Event()
         self._timer = QTimer(self)
@@ -122,24 +140,34 @@ class StallWatch(QObject):
         with self._lock:
             self._beat = now
             samples, self._samples = self._samples, Counter()
+            holders, self._holders = self._holders, Counter()
         if pause <= THRESHOLD:
             return
         where = Counter({place: count for (place, _), count in samples.items() if place})
         most = where.most_common(1)[0][0] if where else ""
         insides = Counter({inside: n for (place, inside), n in samples.items() if place == most})
-        stall = Stall(pause, most, insides.most_common(1)[0][0] if insides else "")
+        holder = holders.most_common(1)[0][0] if holders else ""
+        stall = Stall(pause, most, insides.most_common(1)[0][0] if insides else "", holder)
         self.stalls.append(stall)
         if self.stream is not None:
             print(stall, file=self.stream, flush=True)
 
     def _watch(self) -> None:
         """In the watchdog thread: sample the GUI thread's stack while its beat is late."""
+        me = threading.get_ident()
+        slept = time.monotonic()
         while not self._stop.wait(_BEAT_MS / 1000):
+            woke = time.monotonic()
+            overslept, slept = woke - slept > 4 * _BEAT_MS / 1000, woke
             with self._lock:
-                late = time.monotonic() - self._beat > 2 * _BEAT_MS / 1000
+                late = woke - self._beat > 2 * _BEAT_MS / 1000
             if not late:
                 continue
-            sample = _sample(sys._current_frames().get(self._gui))
+            frames = sys._current_frames()
+            sample = _sample(frames.get(self._gui))
+            holder = _holder(frames, (self._gui, me)) if overslept else ""
             with self._lock:
                 if time.monotonic() - self._beat > 2 * _BEAT_MS / 1000:  # still the same pause
                     self._samples[sample] += 1
+                    if holder:
+                        self._holders[holder] += 1

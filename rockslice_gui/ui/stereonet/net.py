@@ -664,16 +664,20 @@ class StereonetWidget(QWidget):
         if self._joint_xy.shape[0] == 0:
             return
         pixels = self._pixels(self._joint_xy)
-        painter.setPen(Qt.PenStyle.NoPen)
         colours = np.asarray(self._content.joint_colours)
         emphasised = np.zeros(colours.shape, dtype=bool)
         if self._selected is not None:
             emphasised = self._content.joint_sets == self._selected  # the selected set's poles are larger
         for colour in dict.fromkeys(self._content.joint_colours):
-            painter.setBrush(QColor(colour))
-            for i in np.flatnonzero(colours == colour):
-                r = POLE_RADIUS + (1.0 if emphasised[i] else 0.0)
-                painter.drawEllipse(QPointF(*pixels[i]), r, r)
+            for larger in (False, True):
+                rows = np.flatnonzero((colours == colour) & (emphasised == larger))
+                if not len(rows):
+                    continue
+                # a round point as wide as the pole: one call for a thousand poles, not one each
+                # (each call into Qt lets a slicing thread take the interpreter lock: issue 24)
+                width = 2.0 * (POLE_RADIUS + (1.0 if larger else 0.0))
+                painter.setPen(QPen(QColor(colour), width, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
+                painter.drawPoints(_polygon(pixels[rows]))
 
     def _paint_means(self, painter: QPainter, keep=lambda shape: True) -> None:
         _, normal, _ = self._fonts()
