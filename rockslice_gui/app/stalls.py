@@ -130,10 +130,6 @@ class StallWatch(QObject):
         self._stop.set()
         self._watcher.join(1.0)
 
-    @property
-    def longest(self) -> Stall | None:
-        return max(self.stalls, key=lambda stall: stall.seconds, default=None)
-
     def _on_beat(self) -> None:
         now = time.monotonic()
         pause = now - self._beat - _BEAT_MS / 1000
