@@ -33,6 +33,7 @@ from .crashguard import install
 from .mainwindow import APP_NAME, MainWindow
 from .recovery import offer_leftovers
 from .session import Session
+from .stalls import StallWatch, wanted
 from .startup import StartupReport
 
 __all__ = ["application", "build_parser", "main", "wait_for_first_paint", "wait_for_slicing"]
@@ -70,13 +71,27 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(  # for benchmarks/end_to_end.py: seconds to first paint and first picture
         "--report-startup", action="store_true", help=argparse.SUPPRESS
     )
+    parser.add_argument(
+        "--report-stalls",
+        action="store_true",
+        help="print every pause of the window over 50 ms, and what ran (also ROCKSLICE_REPORT_STALLS=1)",
+    )
     for flag, (_, text) in DESKTOP_FLAGS.items():
         parser.add_argument(flag, action="store_true", help=text)
     return parser
 
 
+_SWITCH_INTERVAL = 0.0005
+"""Seconds a thread may hold the interpreter lock while another waits for it (Python's default
+is 0.005). Every call into Qt lets go of the lock, so while a worker slices in Python, each one
+the GUI thread makes waits up to this long to get it back: a paint of a thousand poles waited
+seconds at the default (issue 24)."""
+
+
 def application(argv: Sequence[str] | None = None) -> QApplication:
-    """The QApplication (made once), with the program's name, style and stylesheet."""
+    """The QApplication (made once), with the program's name, style and stylesheet; the
+    interpreter lock handed to the GUI thread soon when a worker holds it (``_SWITCH_INTERVAL``)."""
+    sys.setswitchinterval(_SWITCH_INTERVAL)
     app = QApplication.instance()
     if app is None:
         if sys.platform.startswith("linux") and os.environ.get("DISPLAY"):
@@ -151,6 +166,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     guard = install(window)  # an uncaught exception is logged and shown, never fatal
     if args.report_startup:
         StartupReport(window)
+    if wanted(args.report_stalls):
+        StallWatch(window)
     window.resize(*args.size)
     window.show()
     wait_for_first_paint(window)  # on screen before the slice and the 3-D view start
