@@ -4,10 +4,14 @@ loaded as the view scrolls, so a mode switch never measures a thousand rows."""
 
 from __future__ import annotations
 
+import time
+
 from PySide6.QtCore import Qt
 from shiboken6 import isValid
 
+from rockslice_gui.core.editing import edits
 from rockslice_gui.ui.editors.joint_table import CHUNK, JointTableModel
+from rockslice_gui.ui.editors.table_model import REPAINT_MS
 
 from helpers import wait_for_result
 from lecture_steps import open_cell_editor
@@ -90,3 +94,27 @@ def test_a_mode_switch_on_table_3_measures_a_few_rows_not_a_thousand(open_window
     generated = window.session.project.generated_joints
     last = model.index(total - 1, model.column("name"))
     assert model.data(last) == f"C-{sum(j.joint_set == 2 for j in generated)}"
+
+
+def test_a_dragged_set_repaints_the_tables_a_few_times_a_second_and_ends_on_its_last_values(
+    open_window, qtbot
+):
+    window = open_window("hudson-limestone-3d")
+    session, model = window.session, window.joints_panel.model
+    repaints: list[int] = []
+    model.dataChanged.connect(lambda *_: repaints.append(len(edited)))
+    model.modelReset.connect(lambda: repaints.append(len(edited)))  # a set's dip may change the rows
+    edited: list[int] = []
+    began = time.monotonic()
+    for k in range(12):  # a drag: an edit every 20 ms, one undo step
+        edited.append(k)
+        session.edit(edits.set_orientation(session.document, 0, {"dip": 40.0 + k}, merge_key="drag"), False)
+        qtbot.wait(20)
+    lasted = 1000 * (time.monotonic() - began)
+    qtbot.waitUntil(lambda: repaints and repaints[-1] == len(edited), timeout=2000)  # the last values shown
+    assert repaints[0] == 1  # the first edit is shown at once
+    assert len(repaints) <= 2 + lasted / REPAINT_MS  # then once per REPAINT_MS, not once an edit
+    project = session.project  # the rows follow the generated joints the new dip gives, no reset
+    assert model.rowCount() == min(len(project.joints), project.explicit_count + CHUNK)
+    sets = window.sets_panel.model
+    assert sets.data(sets.index(0, sets.column("dip"))) == "51°"  # the tables read the project as it is now

@@ -14,7 +14,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from PySide6.QtCore import QModelIndex, QPersistentModelIndex, Qt, QTimer
+from PySide6.QtCore import QModelIndex, QPersistentModelIndex, Qt
 from PySide6.QtGui import QColor
 
 from ...bundled import explain
@@ -199,13 +199,21 @@ class JointTableModel(ProjectTableModel):
 
     def __init__(self, session, parent=None) -> None:  # session: app.session.Session
         super().__init__(session, parent)
-        self._repaint = QTimer(self)
-        self._repaint.setSingleShot(True)
-        self._repaint.setInterval(150)
-        self._repaint.timeout.connect(super()._values_changed)
+        self._explicit = session.project.explicit_count
 
     def _columns(self) -> tuple[_Column, ...]:
         return _columns(self.session.project.dimension)
+
+    def _reset(self) -> None:
+        self._explicit = self.session.project.explicit_count
+        super()._reset()
+
+    def _only_the_end_changed(self) -> bool:
+        """A joint set's new placement or orientation changes only the generated joints, listed
+        after the explicit ones: the same explicit count means the rows before them stand."""
+        explicit = self.session.project.explicit_count
+        same, self._explicit = explicit == self._explicit, explicit
+        return same
 
     def _count(self) -> int:
         return len(self.session.project.joints)
@@ -265,11 +273,4 @@ class JointTableModel(ProjectTableModel):
             flags |= Qt.ItemFlag.ItemIsEditable
         return flags
 
-    def _reset(self) -> None:
-        self._repaint.stop()
-        super()._reset()
 
-    def _values_changed(self) -> None:
-        """New values are repainted a moment later, once for a burst of edits (a pole drag
-        changes hundreds of joints on every mouse move)."""
-        self._repaint.start()

@@ -7,7 +7,9 @@ editing: a new value becomes the column's command (``Session.edit``); a value th
 refuses changes nothing, and the loader's reason is said in the table's own words — the row
 number and the column's title, "Row 2, Dip: 95 is not in [0, 90]" — not the file's
 ``joint_sets[1].dip``; ``refusal`` keeps it (the editor shows it beside the cell) until a value
-is accepted. A model follows the project: a new row count resets it, new values repaint it.
+is accepted. A model follows the project: a new row count resets it, new values repaint it —
+at once, then at most once every ``REPAINT_MS`` while edits keep coming (a dragged pole edits the
+project at the mouse's rate; a cell reads the project as it is whenever it is painted).
 """
 
 from __future__ import annotations
@@ -15,12 +17,15 @@ from __future__ import annotations
 import re
 from typing import Any
 
-from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt, Signal
+from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt, QTimer, Signal
 
 from ...bundled import explain
 from ...core.editing.commands import Command
 
-__all__ = ["ProjectTableModel", "loader_reason"]
+__all__ = ["REPAINT_MS", "ProjectTableModel", "loader_reason"]
+
+REPAINT_MS = 150
+"""While the project changes faster than this, the tables repaint its values once per this many ms."""
 
 _Index = QModelIndex | QPersistentModelIndex
 
@@ -48,6 +53,11 @@ class ProjectTableModel(QAbstractTableModel):
         self._total = self._count()
         self._rows = self._first_rows(self._total)  # the rows loaded (all, unless lazy)
         self.refusal = ""
+        self._repaint_due = False  # values changed since the last repaint, within REPAINT_MS
+        self._repainted = QTimer(self)
+        self._repainted.setSingleShot(True)
+        self._repainted.setInterval(REPAINT_MS)
+        self._repainted.timeout.connect(self._repaint_if_due)
         session.document_replaced.connect(self._reset)
         session.project_changed.connect(self._refresh)
 
@@ -123,17 +133,51 @@ class ProjectTableModel(QAbstractTableModel):
 
     # ---- following the project -----------------------------------------------------------------
     def _reset(self) -> None:
+        self._repainted.stop()
+        self._repaint_due = False
         self.beginResetModel()
         self.columns = self._columns()
         self._total = self._count()
         self._rows = self._first_rows(self._total)
         self.endResetModel()
 
+    def _only_the_end_changed(self) -> bool:
+        """Whether a new row count only added or took rows at the end (a set's generated joints
+        after the explicit ones): then the rows before keep their place and the model need not
+        be reset. A subclass that can tell says so; by default every new count resets."""
+        return False
+
+    def _resize(self, count: int) -> None:
+        """Rows added or taken at the end, as many as are loaded (``_first_rows``) or fewer."""
+        rows = min(count, max(self._rows, self._first_rows(count)))
+        if rows > self._rows:
+            self.beginInsertRows(QModelIndex(), self._rows, rows - 1)
+            self._rows, self._total = rows, count
+            self.endInsertRows()
+        elif rows < self._rows:
+            self.beginRemoveRows(QModelIndex(), rows, self._rows - 1)
+            self._rows, self._total = rows, count
+            self.endRemoveRows()
+        self._total = count
+
     def _refresh(self) -> None:
-        if self._count() != self._total:
-            self._reset()
+        count = self._count()
+        if count != self._total:
+            if not self._only_the_end_changed():
+                self._reset()
+                return
+            self._resize(count)
+        if self._repainted.isActive():
+            self._repaint_due = True
         else:
             self._values_changed()
+            self._repainted.start()
+
+    def _repaint_if_due(self) -> None:
+        if self._repaint_due:
+            self._repaint_due = False
+            self._values_changed()
+            self._repainted.start()
 
     def _values_changed(self) -> None:
         """Repaint the rows loaded (a view asks only for those it shows)."""
