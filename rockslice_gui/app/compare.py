@@ -22,12 +22,13 @@ import copy
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QCloseEvent, QFont
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QSizePolicy, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QTabBar, QVBoxLayout, QWidget
 
 from ..core.editing.document import ProjectDocument
 from ..core.editing.replay import StepStory, joint_names
 from ..core.slicing.settings import MODES
 from ..ui.editors.modebar import MODE_TITLES
+from ..ui.player.fitted import FittedLabel
 from ..ui.player.player import StepPlayer
 from ..ui.player.stepbar import StepBar
 from ..ui.views.view2d import SectionView
@@ -37,6 +38,12 @@ from .runner import Outcome
 from .session import Session
 
 __all__ = ["ModeColumn", "ModeComparison"]
+
+SIDE_BY_SIDE = 1200
+"""The narrowest comparison window that shows the three columns side by side (each view ~390
+pixels wide); narrower (a 1024-pixel projector), tabs show one column at a time (issue 24)."""
+_OPENS_AT = (1800, 820)
+"""The size the window opens at, within the screen's free area."""
 
 
 def _camera_state(camera) -> tuple:
@@ -77,25 +84,21 @@ class ModeColumn(QWidget):
             self.view = BlockView3D(self.session, options, self.player)
         else:
             self.view = SectionView(self.session, options, self.player)
-        self.title = QLabel()
+        # each text a fixed number of lines, never wider than the column (the views stay alike)
+        self.title = FittedLabel()
         self.title.setObjectName("mode-title")
         font = QFont(self.title.font())
         font.setPointSizeF(font.pointSizeF() * 1.6)
         font.setBold(True)
         self.title.setFont(font)
+        self.title.set_lines(1)
         self.title.setAlignment(Qt.AlignmentFlag.AlignCenter)
-        self.key_blocks = QLabel()  # the paper's point after Fig. 23: what can fall, in this mode
+        self.key_blocks = FittedLabel()  # the paper's point after Fig. 23: what can fall, in this mode
         self.key_blocks.setObjectName("key-blocks")
         self.key_blocks.setAlignment(Qt.AlignmentFlag.AlignCenter)
-        self.note = QLabel()  # what the mode does, like the paper's caption of Fig. 23, or a warning
-        self.note.setWordWrap(True)
+        self.note = FittedLabel(lines=2)  # what the mode does, like the caption of Fig. 23, or a warning
         self.note.setAlignment(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop)
-        self.note.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
-        self.note.setFixedHeight(2 * self.note.fontMetrics().lineSpacing() + 4)  # the views stay alike
-        self.status = QLabel()
-        self.status.setWordWrap(True)
-        self.status.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
-        self.status.setFixedHeight(3 * self.status.fontMetrics().lineSpacing() + 4)
+        self.status = FittedLabel(lines=3)
         self.status.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
@@ -184,7 +187,6 @@ class ModeColumn(QWidget):
 
     def _say(self, text: str, warning: bool = False) -> None:
         self.note.setText(text)
-        self.note.setToolTip(text)
         self.note.setStyleSheet("color: #a04000; font-weight: bold" if warning else "color: #444444")
 
     def _failed(self, message: str) -> None:
@@ -210,6 +212,9 @@ class ModeColumn(QWidget):
         close_view = getattr(self.view, "close_view", None)
         if close_view is not None:
             close_view()
+
+
+_DRAWN_LIKE = ("colour_by", "show_joints", "explode", "clip_axis", "clip_at")
 
 
 class _CameraLink(QObject):
@@ -258,12 +263,18 @@ class ModeComparison(QWidget):
     closed = Signal()
 
     def __init__(
-        self, document: ProjectDocument, base: Outcome | None = None, parent: QWidget | None = None
+        self,
+        document: ProjectDocument,
+        base: Outcome | None = None,
+        parent: QWidget | None = None,
+        like: ViewOptions | None = None,
     ) -> None:
         super().__init__(parent, Qt.WindowType.Window)
         self.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
         self.setWindowTitle(f"Comparing modes — {document.source}")
         self.options = ViewOptions(self)
+        if like is not None:  # drawn as the window draws: its colouring, joints, explode and clip
+            self.options.set(**{name: getattr(like, name) for name in _DRAWN_LIKE})
         dimension = document.dimension
         self.view_bar = ViewBar(self.options, self)
         self.view_bar.show_for(dimension)
@@ -274,6 +285,11 @@ class ModeComparison(QWidget):
             for mode in MODES
         ]
         self.camera_link = _CameraLink([c.view for c in self.columns], self) if dimension == 3 else None
+        self.tabs = QTabBar(self)  # only while the window is narrower than SIDE_BY_SIDE
+        for column in self.columns:
+            self.tabs.addTab(MODE_TITLES[column.mode])
+            column.session.outcome_changed.connect(self._name_tabs)
+        self.tabs.currentChanged.connect(lambda _: self._arrange())
         row = QHBoxLayout()
         row.setSpacing(6)
         for column in self.columns:
@@ -284,13 +300,36 @@ class ModeComparison(QWidget):
         self._layout = QVBoxLayout(self)
         self._layout.setContentsMargins(0, 0, 0, 0)
         self._layout.addWidget(self.view_bar)
+        self._layout.addWidget(self.tabs)
         self._layout.addLayout(row, 1)
         self._layout.addWidget(self.waiting)
         for column in self.columns:
             column.session.outcome_changed.connect(self._column_done)
             column.session.slicing_failed.connect(self._column_done)
-        self.resize(1800, 820)
+        free = (parent or self).screen().availableGeometry()
+        self.resize(min(_OPENS_AT[0], free.width()), min(_OPENS_AT[1], free.height()))
+        self._arrange()
         self._column_done()
+
+    # ---- side by side, or tabs when narrow ----------------------------------------------------
+    @property
+    def tabbed(self) -> bool:
+        return self.width() < SIDE_BY_SIDE
+
+    def _arrange(self) -> None:
+        """Side by side when the window is wide enough, else the tab's column alone."""
+        tabbed = self.tabbed
+        self.tabs.setVisible(tabbed)
+        for index, column in enumerate(self.columns):
+            column.setVisible(not tabbed or index == self.tabs.currentIndex())
+
+    def _name_tabs(self) -> None:
+        for index, column in enumerate(self.columns):
+            self.tabs.setTabText(index, column.title.text())
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        self._arrange()
 
     # ---- stepping together --------------------------------------------------------------------
     def _column_done(self, *_: object) -> None:
@@ -300,8 +339,7 @@ class ModeComparison(QWidget):
             return
         leader = self.leader = max(reversed(self.columns), key=lambda column: column.last_step)
         self.step_bar = StepBar(leader.session, leader.player, self)
-        self.step_bar.caption.hide()  # each column says what its own step did
-        self.step_bar.explanation.hide()
+        self.step_bar.compact()  # each column says what its own step did
         self.step_bar.add_shortcuts(self, self)
         self._layout.replaceWidget(self.waiting, self.step_bar)
         self.waiting.deleteLater()

@@ -21,6 +21,7 @@ from PySide6.QtWidgets import (
     QMainWindow,
     QMessageBox,
     QStackedWidget,
+    QToolBar,
     QToolTip,
     QVBoxLayout,
     QWidget,
@@ -52,6 +53,9 @@ if TYPE_CHECKING:
 __all__ = ["MainWindow"]
 
 APP_NAME = "rockslice"
+_DOCK_WIDTHS = (240, 560)
+"""The narrowest and widest a panel may be dragged: on a 1024-pixel projector the two columns of
+panels leave the view ~450 pixels; on a wide screen no panel takes the view's room (issue 24)."""
 
 
 def _ancestors(widget: QWidget | None):
@@ -121,6 +125,8 @@ class MainWindow(QMainWindow):
         dock = QDockWidget(title, self)
         dock.setObjectName(name)
         dock.setWidget(widget)
+        dock.setMinimumWidth(_DOCK_WIDTHS[0])
+        dock.setMaximumWidth(_DOCK_WIDTHS[1])
         dock.setFeatures(
             QDockWidget.DockWidgetFeature.DockWidgetMovable
             | QDockWidget.DockWidgetFeature.DockWidgetFloatable
@@ -161,7 +167,7 @@ class MainWindow(QMainWindow):
         self.cancel_action = QAction("Cancel slicing", self)
         self.cancel_action.setShortcut("Esc")
         self.cancel_action.triggered.connect(self._escape)
-        files = self.file_bar = self.addToolBar("File")
+        files = self.file_bar = QToolBar("File", self)
         files.setObjectName("file")
         files.setIconSize(QSize(20, 20))
         style = self.style()
@@ -173,6 +179,7 @@ class MainWindow(QMainWindow):
         ):
             action.setIcon(style.standardIcon(icon))
             files.addAction(action)
+        self.menuBar().setCornerWidget(files)  # the slicing toolbar has the whole row for itself
         self.mode_bar = ModeBar(self.session, self)
         self.addToolBar(self.mode_bar)
 
@@ -376,7 +383,9 @@ class MainWindow(QMainWindow):
         """Open the three-mode comparison on the project as it is now (replacing one already open)."""
         if self.comparison is not None:
             self.comparison.close()
-        self.comparison = ModeComparison(self.session.document, self.session.outcome, self)
+        self.comparison = ModeComparison(
+            self.session.document, self.session.outcome, self, like=self.options
+        )
         self.comparison.closed.connect(self._comparison_closed)
         self.comparison.show()
 

@@ -19,7 +19,6 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QMenu,
-    QSizePolicy,
     QSlider,
     QStyle,
     QStyleOptionSlider,
@@ -31,6 +30,7 @@ from PySide6.QtWidgets import (
 from ...bundled import explain
 from ...core.editing.replay import StepStory, joint_names
 from ...core.slicing.steplog import JointStep
+from .fitted import FittedLabel
 from .player import SPEEDS, StepPlayer
 
 __all__ = ["StepBar", "Timeline"]
@@ -134,6 +134,8 @@ class StepBar(QWidget):
             menu.addAction(f"Next step that {title}", lambda w=what: player.jump(w))
             menu.addAction(f"Previous step that {title}", lambda w=what: player.jump(w, backwards=True))
         self.jumps.setMenu(menu)
+        indicator = self.style().pixelMetric(QStyle.PixelMetric.PM_MenuButtonIndicator)
+        self.jumps.setMinimumWidth(self.jumps.sizeHint().width() + indicator)  # the arrow beside "Jump"
         self.badge = QLabel(self)
         self.badge.setObjectName("badge")
         self.badge.setStyleSheet(
@@ -141,21 +143,25 @@ class StepBar(QWidget):
         )
         self.badge.setToolTip(explain("warnings"))
         self.badge.hide()
-        self.caption = QLabel(self)
+        self.caption = FittedLabel("", 2, parent=self)  # two lines, the rest in its tooltip
         self.caption.setObjectName("caption")
-        self.caption.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)  # never widen
-        self.caption.setWordWrap(True)  # a long caption takes a second line, never clipped
         self.caption.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-        self.explanation = QLabel(self)
+        self._compact = False
+        story = QWidget(self)  # the note and the explanation: five lines, whatever they say
+        self.story = story
+        self.explanation = FittedLabel("", None, parent=story)  # the lines the note leaves it
         self.explanation.setObjectName("explanation")
-        self.explanation.setWordWrap(True)
         self.explanation.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
-        self._fix_explanation_height()
-        self.note = QLabel(self)  # what a jump found, until the step changes again
+        self.note = FittedLabel("", 1, parent=story)  # what a jump found, until the step changes again
         self.note.setObjectName("note")
         self.note.setStyleSheet("QLabel#note { color: #1f4e79; font-style: italic; }")
-        self.note.setWordWrap(True)
         self.note.hide()
+        story_layout = QVBoxLayout(story)
+        story_layout.setContentsMargins(0, 0, 0, 0)
+        story_layout.setSpacing(0)
+        story_layout.addWidget(self.note)
+        story_layout.addWidget(self.explanation, 1)
+        self._fix_heights()
         self._note_step = -1
         player.said.connect(self._say)
         controls = QHBoxLayout()
@@ -173,8 +179,7 @@ class StepBar(QWidget):
         heading.addWidget(self.badge)
         heading.addWidget(self.caption, 1)
         layout.addLayout(heading)
-        layout.addWidget(self.note)
-        layout.addWidget(self.explanation)
+        layout.addWidget(story)
         self._names: list[str] = []
         session.outcome_changed.connect(self._new_result)
         session.step_changed.connect(lambda _: self._show_step())
@@ -183,29 +188,34 @@ class StepBar(QWidget):
         self._new_result()
 
     def set_text_scale(self, scale: float) -> None:
-        """Larger caption and explanation (presentation mode), the explanation keeping five lines."""
-        for label, base in ((self.caption, 11.0), (self.explanation, 9.5)):
+        """Larger caption and explanation (presentation mode), still two and five lines."""
+        for label, base in ((self.caption, 11.0), (self.explanation, 9.5), (self.note, 9.5)):
             font = label.font()
             font.setPointSizeF(base * scale)
             label.setFont(font)
         for button in (self.first, self.back, self.play, self.forward, self.last):
             button.setIconSize(QSize(round(22 * scale), round(22 * scale)))
-        self._fix_explanation_height()
+        self._fix_heights()
 
-    def _fix_explanation_height(self) -> None:
-        """Five lines, so that the view does not change size from step to step; more only when
-        the text needs them at this width (a narrow window, presentation mode): never clipped."""
-        label = self.explanation
-        metrics = QFontMetrics(label.font())
-        five = 5 * metrics.lineSpacing() + 4
-        width = max(1, label.contentsRect().width())
-        flags = int(Qt.AlignmentFlag.AlignLeft | Qt.TextFlag.TextWordWrap)
-        needed = metrics.boundingRect(QRect(0, 0, width, 100000), flags, label.text()).height() + 4
-        label.setFixedHeight(max(five, needed))
+    def compact(self) -> None:
+        """Only the buttons and a line for what a jump found (Compare modes, whose columns each
+        say what their step did)."""
+        self._compact = True
+        self.caption.hide()
+        self.explanation.hide()
+        self._fix_heights()
 
-    def resizeEvent(self, event) -> None:
-        super().resizeEvent(event)
-        self._fix_explanation_height()
+    def _fix_heights(self) -> None:
+        """The caption two lines, the note and the explanation five, so that the buttons and the
+        view stay where they are from step to step (issue 24); what does not fit is elided, the
+        whole text in the label's tooltip."""
+        self.caption.set_lines(2)
+        self.note.set_lines(1)
+        if self._compact:
+            self.story.setFixedHeight(self.note.height())
+            return
+        spacing = QFontMetrics(self.explanation.font()).lineSpacing()
+        self.story.setFixedHeight(5 * spacing + 4)
 
     def add_shortcuts(self, area: QWidget, window: QWidget) -> None:
         """Left / Right / Space / Home / End while ``area`` has the focus; Page Up / Down anywhere."""
@@ -272,7 +282,6 @@ class StepBar(QWidget):
             self.badge.setToolTip("<br>".join(html.escape(w, quote=False) for w in story.warnings))
         self.badge.setVisible(bool(story.warnings))
         self.explanation.setText(story.explanation(names, sets))
-        self._fix_explanation_height()
         self.back.setEnabled(step > 0)
         self.first.setEnabled(step > 0)
         self.forward.setEnabled(step < result.last_step)

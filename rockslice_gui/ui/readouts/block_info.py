@@ -11,17 +11,33 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from PySide6.QtWidgets import QFormLayout, QLabel, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import (
+    QFormLayout,
+    QFrame,
+    QLabel,
+    QScrollArea,
+    QSizePolicy,
+    QTreeWidget,
+    QTreeWidgetItem,
+    QVBoxLayout,
+    QWidget,
+)
 
 from ...bundled import explain
 from ...core.editing.replay import joint_names
 from ...core.geometry.joint import FaceKind
 from ...core.stability.report import factor_of_safety_text
+from ..player.fitted import FittedLabel
 
 if TYPE_CHECKING:
     from ...core.lp.highs import LPSolver
 
 __all__ = ["BlockInfo"]
+
+_TWO_LINES = ("stability", "factor of safety")
+"""The values that are sentences ("removable, but gravity presses it onto its contacts: …"); the
+others take one line. Either is elided, never wider than the panel (issue 24)."""
 
 _ROWS = (
     ("block", "Block"),
@@ -45,20 +61,32 @@ class BlockInfo(QWidget):
         super().__init__(parent)
         self.session = session
         layout = QVBoxLayout(self)
-        form = QFormLayout()
-        self.values: dict[str, QLabel] = {}
+        layout.setContentsMargins(4, 4, 4, 4)
+        measures = QWidget()
+        form = QFormLayout(measures)
+        form.setContentsMargins(0, 0, 0, 0)
+        form.setVerticalSpacing(1)
+        self.values: dict[str, FittedLabel] = {}
         for term, title in _ROWS:
             label = QLabel(title)
             label.setToolTip(explain(term))
-            value = QLabel("—")
-            value.setToolTip(explain(term))
+            value = FittedLabel("—", 2 if term in _TWO_LINES else 1, explain(term))
+            value.setAlignment(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop)
             form.addRow(label, value)
             self.values[term] = value
-        layout.addLayout(form)
+        self.measures = QScrollArea()  # on a short screen the rows scroll, the window never grows
+        self.measures.setWidget(measures)
+        self.measures.setWidgetResizable(True)
+        self.measures.setFrameShape(QFrame.Shape.NoFrame)
+        self.measures.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.measures.setMinimumHeight(4 * value.height())
+        self.measures.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
+        layout.addWidget(self.measures, 3)
         self.faces = QTreeWidget()
         self.faces.setHeaderLabels(["Face", "Kind", "Joint", "Friction", "Redundant"])
         self.faces.setRootIsDecorated(False)
         self.faces.setToolTip(explain("face"))
+        self.faces.setMinimumHeight(70)
         layout.addWidget(self.faces, 1)
         self._solver: LPSolver | None = None
         session.selection_changed.connect(self.refresh)
