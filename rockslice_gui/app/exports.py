@@ -61,6 +61,14 @@ class Animation:
         return self.frame_count / self.fps
 
 
+def _room_for(dialog: QWidget, title: str, longest: str) -> int:
+    """A width in which neither the title (beside the title bar's buttons) nor the longest text
+    of the dialog is cut, within the screen (issue 24: "Anima… steps")."""
+    metrics = dialog.fontMetrics()
+    wanted = max(metrics.horizontalAdvance(title) + 160, metrics.horizontalAdvance(longest) + 60)
+    return min(wanted, dialog.screen().availableGeometry().width())
+
+
 def _spin(low: int, high: int, value: int, suffix: str = "", step: int = 1) -> QSpinBox:
     box = QSpinBox()
     box.setRange(low, high)
@@ -229,6 +237,7 @@ class ViewExports(QObject):
         total = animation.frame_count
         progress = QProgressDialog(f"Drawing frame 1 of {total}…", "Cancel", 0, total, self.window)
         progress.setWindowTitle("Animation of the steps")
+        progress.setMinimumWidth(_room_for(progress, progress.windowTitle(), f"Writing {path.name}…"))
         progress.setWindowModality(Qt.WindowModality.WindowModal)
         progress.setMinimumDuration(0)
         progress.setAutoClose(False)

@@ -34,6 +34,7 @@ from ..ui.player.player import StepPlayer
 from ..ui.player.stepbar import StepBar
 from ..ui.readouts.block_info import BlockInfo
 from ..ui.readouts.inspector import LPInspector
+from ..ui.readouts.messagebar import MessageBar
 from ..ui.readouts.slicestatus import SliceStatus, SlicingBanner
 from ..ui.stereonet.panel import StereonetPanel
 from ..ui.views.presentation_hint import PresentationHint
@@ -86,6 +87,7 @@ class MainWindow(QMainWindow):
         self._build_docks()
         self._build_toolbars()
         self._build_menus()
+        self.setStatusBar(MessageBar(self))
         self.status = SliceStatus(self.session, self.statusBar(), self)
         self.statusBar().addPermanentWidget(self.status)
         self.session.document_replaced.connect(self._new_document)

@@ -72,7 +72,14 @@ class SliceStatus(QWidget):
         session.outcome_changed.connect(self._finished)
         session.slicing_cancelled.connect(self._cancelled)
         session.slicing_failed.connect(self._failed)
+        status_bar.messageChanged.connect(self._make_room)
         self._finished()
+
+    def _make_room(self, message: str) -> None:
+        """A message (a refusal, a cancelled slice) takes the counts' room while it shows: on a
+        1024-pixel projector they leave it too little to be read (issue 24)."""
+        for label in (*self.labels.values(), self.warnings):
+            label.setVisible(not message)
 
     def _running(self, running: bool) -> None:
         # shown and hidden without changing the layout: a re-laid-out window is a redrawn one
@@ -161,6 +168,8 @@ class ProgressStrip(QWidget):
 
     def show_progress(self, fraction: float, text: str) -> None:
         if (fraction, text) != (self.fraction, self.text):
+            if text != self.text:
+                self.setToolTip(text)  # the whole text, when the strip shows it elided
             self.fraction, self.text = fraction, text
             self.update()
 
@@ -176,7 +185,8 @@ class ProgressStrip(QWidget):
         done.setWidth(int((frame.width() - 1) * self.fraction))
         painter.fillRect(done, QColor("#9cc3e6"))
         painter.setPen(QColor("#1a1a1a"))
-        painter.drawText(frame, Qt.AlignmentFlag.AlignCenter, self.text)
+        shown = self.fontMetrics().elidedText(self.text, Qt.TextElideMode.ElideMiddle, frame.width() - 8)
+        painter.drawText(frame, Qt.AlignmentFlag.AlignCenter, shown)
         painter.end()
 
 
