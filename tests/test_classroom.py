@@ -313,12 +313,26 @@ def test_the_words_the_class_reads_are_right(open_window, qtbot, monkeypatch):
 
 def _clipped(window) -> list[str]:
     """The visible labels of the window whose text does not fit them (plain text: its width;
-    wrapped text: its height at the label's width)."""
+    wrapped text: its height at the label's width); a ``FittedLabel`` may elide its text to its
+    lines, if its tooltip has the whole of it (issue 24)."""
+    import html
+
     from PySide6.QtWidgets import QLabel
+
+    from rockslice_gui.ui.player.fitted import FittedLabel
 
     found = []
     for label in window.findChildren(QLabel):
         text = label.text()
+        if isinstance(label, FittedLabel):
+            if label.cut and html.escape(text, quote=False) not in label.toolTip():
+                found.append(f"{label.objectName()}: {text!r} is elided without a tooltip")
+            text = QLabel.text(label)  # the lines it paints
+            if label.isVisible() and label.fontMetrics().boundingRect(
+                label.contentsRect(), 0, text
+            ).width() > label.contentsRect().width() + 1:
+                found.append(f"{label.objectName()}: {text!r} is cut")
+            continue
         if not label.isVisible() or not text or "<" in text:
             continue
         room = label.contentsRect()

@@ -243,7 +243,7 @@ def test_the_step_bar_buttons_stay_put_whatever_the_step_says(projector, qtbot):
     assert_labels_fit(bar)
 
 
-def test_compare_modes_fits_a_projector_in_tabs_and_starts_with_the_windows_colours(projector, qtbot):
+def test_compare_modes_fits_a_projector_and_starts_with_the_windows_colours(projector, qtbot):
     window = projector("kim-tunnel-2d")
     window.view_bar.colour_by.setCurrentIndex(window.view_bar.colour_by.findData("stability"))
     window.compare_action.trigger()
@@ -253,26 +253,32 @@ def test_compare_modes_fits_a_projector_in_tabs_and_starts_with_the_windows_colo
     assert comparison.width() <= free.width() and comparison.height() <= free.height()
     assert comparison.options.colour_by == "stability"
     assert comparison.view_bar.colour_by.currentData() == "stability"
-    assert not comparison.tabs.isVisible()  # wide: side by side
-    comparison.resize(*PROJECTOR)
+    comparison.resize(*PROJECTOR)  # the three side by side, as in Fig. 23
+    qtbot.waitUntil(lambda: all(c.session.stability_known for c in comparison.columns), timeout=60000)
     settle()
     assert (comparison.width(), comparison.height()) == PROJECTOR
-    assert comparison.minimumSizeHint().width() <= PROJECTOR[0]
-    assert comparison.tabs.isVisible()
+    hint = comparison.minimumSizeHint()
+    assert hint.width() <= PROJECTOR[0] and hint.height() <= PROJECTOR[1]
+    assert not comparison.tabs.isVisible()
+    for column in comparison.columns:
+        for part in (column.title, column.key_blocks, column.view, column.status):
+            assert on_screen(comparison, part), part
+        assert not column.title.cut, column.title.text()  # the block count is read whole
+        assert_labels_fit(column)
+    assert on_screen(comparison, comparison.step_bar.forward)
+    comparison.resize(800, 600)  # narrower: one column at a time, under tabs
+    settle()
+    assert comparison.tabs.isVisible() and comparison.width() == 800
     for index, column in enumerate(comparison.columns):
-        qtbot.mouseClick(
-            comparison.tabs, Qt.MouseButton.LeftButton, pos=comparison.tabs.tabRect(index).center()
-        )
+        tab = comparison.tabs.tabRect(index).center()
+        qtbot.mouseClick(comparison.tabs, Qt.MouseButton.LeftButton, pos=tab)
         settle()
         assert [c.isVisible() for c in comparison.columns] == [c is column for c in comparison.columns]
         assert on_screen(comparison, column.view) and on_screen(comparison, column.status)
-        assert column.title.text().split(" — ")[0] in comparison.tabs.tabText(index)
+        assert comparison.tabs.tabText(index) == column.title.text()
         assert_labels_fit(column)
     qtbot.mouseClick(comparison.step_bar.back, Qt.MouseButton.LeftButton)
-    assert on_screen(comparison, comparison.step_bar.forward)
-    comparison.resize(1600, 820)
-    settle()
-    assert all(column.isVisible() for column in comparison.columns) and not comparison.tabs.isVisible()
+    assert [c.session.step for c in comparison.columns] == [c.last_step - 1 for c in comparison.columns]
 
 
 def test_a_refusal_in_the_status_bar_is_read_whole_at_1024(projector, qtbot):

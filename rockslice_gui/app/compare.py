@@ -22,7 +22,7 @@ import copy
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QCloseEvent, QFont
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QTabBar, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QSizePolicy, QTabBar, QVBoxLayout, QWidget
 
 from ..core.editing.document import ProjectDocument
 from ..core.editing.replay import StepStory, joint_names
@@ -39,9 +39,9 @@ from .session import Session
 
 __all__ = ["ModeColumn", "ModeComparison"]
 
-SIDE_BY_SIDE = 1200
-"""The narrowest comparison window that shows the three columns side by side (each view ~390
-pixels wide); narrower (a 1024-pixel projector), tabs show one column at a time (issue 24)."""
+SIDE_BY_SIDE = 1000
+"""The narrowest comparison window that shows the three columns side by side (each view at least
+its 320 pixels, as on a 1024-pixel projector); narrower, tabs show one column at a time (issue 24)."""
 _OPENS_AT = (1800, 820)
 """The size the window opens at, within the screen's free area."""
 
@@ -88,12 +88,12 @@ class ModeColumn(QWidget):
         self.title = FittedLabel()
         self.title.setObjectName("mode-title")
         font = QFont(self.title.font())
-        font.setPointSizeF(font.pointSizeF() * 1.6)
+        font.setPointSizeF(font.pointSizeF() * 1.4)
         font.setBold(True)
         self.title.setFont(font)
         self.title.set_lines(1)
         self.title.setAlignment(Qt.AlignmentFlag.AlignCenter)
-        self.key_blocks = FittedLabel()  # the paper's point after Fig. 23: what can fall, in this mode
+        self.key_blocks = FittedLabel(lines=2)  # the paper's point after Fig. 23: what can fall here
         self.key_blocks.setObjectName("key-blocks")
         self.key_blocks.setAlignment(Qt.AlignmentFlag.AlignCenter)
         self.note = FittedLabel(lines=2)  # what the mode does, like the caption of Fig. 23, or a warning
@@ -293,6 +293,8 @@ class ModeComparison(QWidget):
         row = QHBoxLayout()
         row.setSpacing(6)
         for column in self.columns:
+            # the window may be made narrower than three views: then _arrange shows one
+            column.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
             row.addWidget(column, 1)
         self.waiting = QLabel("Slicing the project in the three modes…")
         self.step_bar: StepBar | None = None  # once the three are sliced

@@ -102,7 +102,7 @@ class BlockInfo(QWidget):
         if result is None or block_id is None or block_id >= len(result.blocks):
             for value in self.values.values():
                 value.setText("—")
-            self.values["block"].setText("none picked: click a block")
+            self.values["block"].setText("click a block")
             return
         block = result.blocks[block_id]
         geometry = shapes.geometry(block_id)
