@@ -25,7 +25,7 @@ from rockslice_gui.core.editing.document import ProjectDocument
 from rockslice_gui.core.editing.replay import StepStory, next_step
 
 OUT = Path(__file__).resolve().parent / "screenshots"
-SIZE = (1600, 1000)
+SIZE = (1024, 768)  # a classroom projector (issue 24)
 
 
 def _window(sample: str, mode: str | None = None, **settings: object) -> MainWindow:
@@ -183,7 +183,7 @@ def modes_compared() -> None:
     window = _window("kim-2d")
     window.compare_modes()
     comparison = window.comparison
-    comparison.resize(1800, 700)
+    comparison.resize(*SIZE)
     while comparison.step_bar is None:
         QCoreApplication.processEvents()
         time.sleep(0.02)
@@ -249,7 +249,7 @@ def stability_compared() -> None:
     window = _window("kim-tunnel-2d")
     window.compare_modes()
     comparison = window.comparison
-    comparison.resize(1800, 700)
+    comparison.resize(*SIZE)
     comparison.view_bar.colour_by.setCurrentIndex(comparison.view_bar.colour_by.findData("stability"))
     while comparison.step_bar is None:
         QCoreApplication.processEvents()

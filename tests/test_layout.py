@@ -72,8 +72,10 @@ def assert_labels_fit(root: QWidget) -> None:
             continue
         assert label.width() <= label.parentWidget().width(), label.objectName() or label.text()
         painted = QLabel.text(label)  # what it draws; text() is its whole text
-        shown = label.fontMetrics().boundingRect(label.contentsRect(), 0, painted).width()
-        assert shown <= label.contentsRect().width() + 1, f"{label.text()!r} is drawn wider than its label"
+        shown = label.fontMetrics().boundingRect(label.contentsRect(), 0, painted)
+        room = label.contentsRect()
+        assert shown.width() <= room.width() + 1, f"{label.text()!r} is drawn wider than its label"
+        assert shown.height() <= room.height() + 1, f"{label.text()!r} has lines below its label"
         if label.cut:
             assert html.escape(label.text(), quote=False) in label.toolTip()
         else:

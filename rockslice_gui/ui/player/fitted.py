@@ -88,8 +88,11 @@ class FittedLabel(QLabel):
 
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
-        if event.type() == event.Type.FontChange:
-            self._fit()
+        if event.type() == event.Type.FontChange:  # a style sheet's font arrives when polished
+            if self._lines is not None:
+                self.set_lines(self._lines)
+            else:
+                self._fit()
 
     def _room(self) -> int:
         """The lines the label's height holds."""

@@ -35,9 +35,10 @@ if TYPE_CHECKING:
 
 __all__ = ["BlockInfo"]
 
-_TWO_LINES = ("stability", "factor of safety")
-"""The values that are sentences ("removable, but gravity presses it onto its contacts: …"); the
-others take one line. Either is elided, never wider than the panel (issue 24)."""
+_TWO_LINES = ("inscribed radius", "born", "stability", "factor of safety")
+"""The values that can be sentences ("removable, but gravity presses it onto its contacts: …") or
+long ("17, cut from block 9"); the others take one line. Either is elided, never wider than the
+panel (issue 24)."""
 
 _ROWS = (
     ("block", "Block"),
