@@ -251,7 +251,7 @@ def stability_compared() -> None:
     comparison = window.comparison
     comparison.resize(*SIZE)
     comparison.view_bar.colour_by.setCurrentIndex(comparison.view_bar.colour_by.findData("stability"))
-    while comparison.step_bar is None:
+    while comparison.step_bar is None or not all(c.session.stability_known for c in comparison.columns):
         QCoreApplication.processEvents()
         time.sleep(0.02)
     for _ in range(20):
