@@ -157,7 +157,7 @@ class MainWindow(QMainWindow):
         self.block_dock.raise_()
         self.resizeDocks([self.sets_dock, self.joints_dock], [420, 300], Qt.Orientation.Vertical)
         # the Block panel's rows before the stereonet's size: on a 768-pixel screen both still fit
-        self.resizeDocks([self.stereonet_dock, self.block_dock], [380, 520], Qt.Orientation.Vertical)
+        self.resizeDocks([self.stereonet_dock, self.block_dock], [440, 400], Qt.Orientation.Vertical)
         self.resizeDocks([self.sets_dock, self.stereonet_dock], [560, 400], Qt.Orientation.Horizontal)
 
     def _build_toolbars(self) -> None:

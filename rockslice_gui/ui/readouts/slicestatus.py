@@ -172,7 +172,7 @@ class ProgressStrip(QWidget):
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
-        self.setFixedSize(260, 20)  # the status bar fits a 1024-pixel projector
+        self.setFixedSize(220, 20)  # the status bar fits a 1024-pixel projector; the text elides
         self.fraction = 0.0
         self.text = ""
 
