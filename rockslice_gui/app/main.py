@@ -11,6 +11,7 @@ exits 2 with its one-line message; a picture that cannot be written exits 1.
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 from collections.abc import Sequence
@@ -32,6 +33,7 @@ from .crashguard import install
 from .mainwindow import APP_NAME, MainWindow
 from .recovery import offer_leftovers
 from .session import Session
+from .stalls import StallWatch, wanted
 from .startup import StartupReport
 
 __all__ = ["application", "build_parser", "main", "wait_for_first_paint", "wait_for_slicing"]
@@ -69,15 +71,33 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(  # for benchmarks/end_to_end.py: seconds to first paint and first picture
         "--report-startup", action="store_true", help=argparse.SUPPRESS
     )
+    parser.add_argument(
+        "--report-stalls",
+        action="store_true",
+        help="print every pause of the window over 50 ms, and what ran (also ROCKSLICE_REPORT_STALLS=1)",
+    )
     for flag, (_, text) in DESKTOP_FLAGS.items():
         parser.add_argument(flag, action="store_true", help=text)
     return parser
 
 
+_SWITCH_INTERVAL = 0.0005
+"""Seconds a thread may hold the interpreter lock while another waits for it (Python's default
+is 0.005). Every call into Qt lets go of the lock, so while a worker slices in Python, each one
+the GUI thread makes waits up to this long to get it back: a paint of a thousand poles waited
+seconds at the default (issue 24)."""
+
+
 def application(argv: Sequence[str] | None = None) -> QApplication:
-    """The QApplication (made once), with the program's name, style and stylesheet."""
+    """The QApplication (made once), with the program's name, style and stylesheet; the
+    interpreter lock handed to the GUI thread soon when a worker holds it (``_SWITCH_INTERVAL``)."""
+    sys.setswitchinterval(_SWITCH_INTERVAL)
     app = QApplication.instance()
     if app is None:
+        if sys.platform.startswith("linux") and os.environ.get("DISPLAY"):
+            # The 3-D view is a native window VTK draws into through X11 (GLX): on a Wayland
+            # desktop the window runs through XWayland, as VTK's render window needs.
+            os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
         app = QApplication(list(argv or [PROGRAM]))
     app.setApplicationName(APP_NAME)
     app.setOrganizationName(APP_NAME)
@@ -146,6 +166,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     guard = install(window)  # an uncaught exception is logged and shown, never fatal
     if args.report_startup:
         StartupReport(window)
+    if wanted(args.report_stalls):
+        StallWatch(window)
     window.resize(*args.size)
     window.show()
     wait_for_first_paint(window)  # on screen before the slice and the 3-D view start
@@ -171,13 +193,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _screenshot(app: QApplication, window: MainWindow, path: Path) -> int:
+    from ..ui.views.exporter import window_picture  # imageio with it: not before the window shows
+
     if window.session.project.dimension == 3:
         window.ensure_block_view()
-    app.processEvents()
-    if window.block_view is not None:
-        window.block_view.plotter.render()
-    app.processEvents()
-    image = window.grab().toImage()
+    for _ in range(2):  # the 3-D view built, then the window laid out around it
+        app.processEvents()
+    image = window_picture(window)
     if not image.save(str(path)):
         print(f"{PROGRAM}: {path}: cannot write the picture", file=sys.stderr)
         window.close_discarding()

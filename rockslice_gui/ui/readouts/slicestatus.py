@@ -106,8 +106,7 @@ class SliceStatus(QWidget):
             self.labels["blocks"].setText("slicing…")
             self.warnings.setText("")
             return
-        final = result.final_blocks()
-        self.labels["blocks"].setText(f"{len(final):,} blocks")
+        self.labels["blocks"].setText(f"{result.final_count():,} blocks")
         self.labels["joints"].setText(f"{len(result.joints):,} joints")
         self.labels["clusters"].setText(f"{result.cluster_count} clusters")
         self.labels["removed"].setText(f"{result.removed_count} removed")
@@ -212,9 +211,12 @@ class SlicingBanner(QLabel):
         self.view = view
         self.setObjectName("banner")
         self.setStyleSheet(
-            "QLabel#banner { background: rgba(40, 40, 40, 190); color: white; padding: 8px 14px;"
-            " border-radius: 6px; font-size: 11pt; }"
+            # Opaque: over the 3-D view's native window Qt makes this one native too, and a
+            # translucent background would be drawn over its own previous text.
+            "QLabel#banner { background: rgb(40, 40, 40); color: white; padding: 8px 14px;"
+            " font-size: 11pt; }"
         )
+        self.setProperty("over_views", True)  # ui.views.exporter.window_picture paints it
         self.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents)
         self.setWordWrap(True)  # within the view's width, never clipped
         self.hide()

@@ -1,4 +1,5 @@
-"""The 3-D view: the blocks alive after the session's step, drawn with VTK through pyvistaqt.
+"""The 3-D view: the blocks alive after the session's step, drawn with VTK in a native window
+(``native_plotter``).
 
 All blocks are one mesh (``viz.blockmesh``) with colours as cell data, redrawn by swapping its
 arrays, never by adding actors; edges drawn, the domain's outline, the joints as translucent
@@ -17,7 +18,6 @@ import pyvista as pv
 from PySide6.QtCore import QPoint, Qt, QTimer
 from PySide6.QtGui import QFont, QImage
 from PySide6.QtWidgets import QVBoxLayout, QWidget
-from pyvistaqt import QtInteractor
 from vtkmodules.util.numpy_support import numpy_to_vtk
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPlane
 from vtkmodules.vtkRenderingCore import vtkActor2D, vtkCellPicker, vtkImageMapper, vtkRenderer
@@ -33,6 +33,7 @@ from ...viz.overlays import sphere_circles, step_joint
 from ...viz.selection import face_circle
 from .framed import FramedView
 from .key import key_image
+from .native_plotter import NativePlotter
 from .view_options import ViewOptions
 
 __all__ = ["BlockView3D"]
@@ -62,7 +63,7 @@ class BlockView3D(FramedView, QWidget):
         self._init_frames()
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        self.plotter = QtInteractor(self, auto_update=False)
+        self.plotter = NativePlotter(self)
         layout.addWidget(self.plotter.interactor)
         self._software_checked = False
         self.plotter.set_background("white")
@@ -117,9 +118,14 @@ class BlockView3D(FramedView, QWidget):
         )
 
     def _new_outcome(self) -> None:
-        shapes = self.session.shapes
+        outcome = self.session.outcome
         self._step_joint = None
-        self._surfaces = None if shapes is None else BlockSurfaces(shapes)
+        if outcome is None:
+            self._surfaces = None
+        elif outcome.surfaces is not None:  # packed by the slicing's worker thread (``SliceRunner``)
+            self._surfaces = outcome.surfaces
+        else:
+            self._surfaces = BlockSurfaces(outcome.shapes)
         self._draw_joints()
         self.refresh()
 
@@ -678,7 +684,7 @@ class BlockView3D(FramedView, QWidget):
         return int(self.blocks_mesh.cell_data["block"][cell])
 
     def close_view(self) -> None:
-        """Release VTK's window (pyvistaqt needs an explicit close)."""
+        """Release VTK's render window and its native window (they need an explicit close)."""
         self._smooth.stop()
         self.plotter.close()
 
