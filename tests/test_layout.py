@@ -18,11 +18,11 @@ import pytest
 from PySide6.QtCore import QPoint, QRect, Qt, QTimer
 from PySide6.QtGui import QWheelEvent
 from PySide6.QtWidgets import QApplication, QLabel, QTabBar, QWidget
-from test_window import open_cell_editor
 
 from rockslice_gui.ui.player.fitted import FittedLabel
 
 from helpers import SAMPLES
+from lecture_steps import open_cell_editor
 
 PROJECTOR = (1024, 768)
 ALL_SAMPLES = sorted(p.name.removesuffix(".rockslice.json") for p in SAMPLES.glob("*.rockslice.json"))
