@@ -26,8 +26,8 @@ from rockslice_gui.core.editing.replay import StepStory, next_step
 from rockslice_gui.ui.views.exporter import window_picture
 
 OUT = Path(__file__).resolve().parent / "screenshots"
-SIZE = (1600, 1000)
 PROJECTOR = (1024, 768)
+SIZE = PROJECTOR  # every picture of the window at a classroom projector's size (issue 24)
 
 
 def _window(sample: str, mode: str | None = None, **settings: object) -> MainWindow:
@@ -183,7 +183,7 @@ def modes_compared() -> None:
     window = _window("kim-2d")
     window.compare_modes()
     comparison = window.comparison
-    comparison.resize(1800, 700)
+    comparison.resize(*SIZE)
     while comparison.step_bar is None:
         QCoreApplication.processEvents()
         time.sleep(0.02)
@@ -253,9 +253,9 @@ def stability_compared() -> None:
     window = _window("kim-tunnel-2d")
     window.compare_modes()
     comparison = window.comparison
-    comparison.resize(1800, 700)
+    comparison.resize(*SIZE)
     comparison.view_bar.colour_by.setCurrentIndex(comparison.view_bar.colour_by.findData("stability"))
-    while comparison.step_bar is None:
+    while comparison.step_bar is None or not all(c.session.stability_known for c in comparison.columns):
         QCoreApplication.processEvents()
         time.sleep(0.02)
     for _ in range(20):

@@ -26,6 +26,7 @@ from PySide6.QtWidgets import (
     QMainWindow,
     QMessageBox,
     QStackedWidget,
+    QToolBar,
     QToolTip,
     QVBoxLayout,
     QWidget,
@@ -38,6 +39,7 @@ from ..ui.player.player import StepPlayer
 from ..ui.player.stepbar import StepBar
 from ..ui.readouts.block_info import BlockInfo
 from ..ui.readouts.inspector import LPInspector
+from ..ui.readouts.messagebar import MessageBar
 from ..ui.readouts.slicestatus import SliceStatus, SlicingBanner
 from ..ui.stereonet.panel import StereonetPanel
 from ..ui.views.presentation_hint import PresentationHint
@@ -57,6 +59,9 @@ if TYPE_CHECKING:
 __all__ = ["MainWindow"]
 
 APP_NAME = "rockslice"
+_DOCK_WIDTHS = (240, 560)
+"""The narrowest and widest a panel may be dragged: on a 1024-pixel projector the two columns of
+panels leave the view ~450 pixels; on a wide screen no panel takes the view's room (issue 24)."""
 _VIEW_MODULE = "rockslice_gui.ui.views.view3d"
 
 LESSON_VIEW_OPTIONS = {"redundant_faces": "selected", "show_spheres": False, "show_block_spheres": False}
@@ -95,6 +100,7 @@ class MainWindow(QMainWindow):
         self._build_docks()
         self._build_toolbars()
         self._build_menus()
+        self.setStatusBar(MessageBar(self))
         self.status = SliceStatus(self.session, self.statusBar(), self)
         self.statusBar().addPermanentWidget(self.status)
         self.session.document_replaced.connect(self._new_document)
@@ -135,6 +141,8 @@ class MainWindow(QMainWindow):
         dock = QDockWidget(title, self)
         dock.setObjectName(name)
         dock.setWidget(widget)
+        dock.setMinimumWidth(_DOCK_WIDTHS[0])
+        dock.setMaximumWidth(_DOCK_WIDTHS[1])
         dock.setFeatures(
             QDockWidget.DockWidgetFeature.DockWidgetMovable
             | QDockWidget.DockWidgetFeature.DockWidgetFloatable
@@ -158,7 +166,8 @@ class MainWindow(QMainWindow):
         self.tabifyDockWidget(self.block_dock, self.inspector_dock)
         self.block_dock.raise_()
         self.resizeDocks([self.sets_dock, self.joints_dock], [420, 300], Qt.Orientation.Vertical)
-        self.resizeDocks([self.stereonet_dock, self.block_dock], [460, 300], Qt.Orientation.Vertical)
+        # the Block panel's rows before the stereonet's size: on a 768-pixel screen both still fit
+        self.resizeDocks([self.stereonet_dock, self.block_dock], [440, 400], Qt.Orientation.Vertical)
         self.resizeDocks([self.sets_dock, self.stereonet_dock], [560, 400], Qt.Orientation.Horizontal)
 
     def _build_toolbars(self) -> None:
@@ -175,7 +184,7 @@ class MainWindow(QMainWindow):
         self.cancel_action = QAction("Cancel slicing", self)
         self.cancel_action.setShortcut("Esc")
         self.cancel_action.triggered.connect(self._escape)
-        files = self.file_bar = self.addToolBar("File")
+        files = self.file_bar = QToolBar("File", self)
         files.setObjectName("file")
         files.setIconSize(QSize(20, 20))
         style = self.style()
@@ -187,6 +196,7 @@ class MainWindow(QMainWindow):
         ):
             action.setIcon(style.standardIcon(icon))
             files.addAction(action)
+        self.menuBar().setCornerWidget(files)  # the slicing toolbar has the whole row for itself
         self.mode_bar = ModeBar(self.session, self)
         self.addToolBar(self.mode_bar)
 
@@ -433,7 +443,9 @@ class MainWindow(QMainWindow):
         """Open the three-mode comparison on the project as it is now (replacing one already open)."""
         if self.comparison is not None:
             self.comparison.close()
-        self.comparison = ModeComparison(self.session.document, self.session.outcome, self)
+        self.comparison = ModeComparison(
+            self.session.document, self.session.outcome, self, like=self.options
+        )
         self.comparison.closed.connect(self._comparison_closed)
         self.comparison.show()
 
