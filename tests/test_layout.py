@@ -331,3 +331,20 @@ def test_the_animation_progress_dialog_is_wide_enough_for_its_title_and_text(pro
     assert seen
     width, title, spare = seen[0]
     assert width >= title + 150 and spare >= 0
+
+
+def test_the_stereonet_s_caption_cut_beside_a_small_net_is_whole_in_its_tooltip(projector, qtbot):
+    window = projector("hudson-limestone-3d")
+    net = window.stereonet.net
+    net.grab()  # painted: the captions placed
+    rows = net.corner_rows["bottom-left"]
+    whole = ["Equal-area (Schmidt)", "lower hemisphere", "dashed: 95 % Fisher cone"]
+    assert len(rows) == len(whole)
+    assert all(row == line or line.startswith(row.rstrip("…")) for row, line in zip(rows, whole, strict=True))
+    if rows != whole:  # at 1024 the net leaves its corner too little room for every word
+        assert net.toolTip().splitlines() == whole
+    window.resize(1600, 1000)
+    window.stereonet_dock.setMinimumWidth(520)
+    settle()
+    net.grab()
+    assert net.corner_rows["bottom-left"] == whole and net.toolTip() == ""  # room: whole, no tooltip

@@ -43,11 +43,14 @@ class NetLabels:
         return max(0.0, limit - 6.0)
 
     def _corner_text(self, painter: QPainter, lines: list[str], corner: str, font: QFont) -> None:
-        """Lines of text in a corner ("bottom-left", "bottom-right"), each elided to the room it has."""
+        """Lines of text in a corner ("bottom-left", "bottom-right"), each elided to the room it has
+        beside the net; ``corner_rows`` keeps what was drawn, and the whole text of a corner any
+        row of which was cut is the net's tooltip (a small net on a projector leaves little room)."""
         metrics = QFontMetricsF(font)
         painter.setFont(font)
         painter.setPen(QColor("#505050"))
         pad, height = 6.0, metrics.height()
+        drawn: list[str] = []
         for row, text in enumerate(reversed(lines)):
             bottom = self.height() - pad - row * height
             if self._content.dimension == 3:
@@ -57,6 +60,10 @@ class NetLabels:
             shown = metrics.elidedText(text, Qt.TextElideMode.ElideRight, room)
             x = pad if corner.endswith("left") else self.width() - pad - metrics.horizontalAdvance(shown)
             painter.drawText(QPointF(x, bottom - metrics.descent()), shown)
+            drawn.append(shown)
+        self.corner_rows[corner] = drawn[::-1]
+        self._cut_corners[corner] = "\n".join(lines) if drawn[::-1] != lines else ""
+        self.setToolTip("\n".join(text for text in self._cut_corners.values() if text))
 
     def _paint_hover(self, painter: QPainter, font: QFont) -> None:
         """The hover text in a box at the top left, on two lines when one does not fit beside the net."""

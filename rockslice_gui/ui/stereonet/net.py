@@ -95,6 +95,8 @@ class StereonetWidget(SetLayers, ContourLayer, NetLabels, NetInteraction, QWidge
         self.setMouseTracking(True)
         self.setMinimumSize(220, 220)
         self._content = StereonetContent.empty()
+        self.corner_rows: dict[str, list[str]] = {}  # the corner captions' rows as last painted
+        self._cut_corners: dict[str, str] = {}  # a corner's whole text where its rows were cut
         self._projection = "equal-area"
         self._net_visible = False
         self._contours = "none"
