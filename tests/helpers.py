@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import copy
 import json
+import os
+import subprocess
+import sys
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -143,6 +147,30 @@ def wait_for_result(qtbot, window, timeout: int = 60000) -> None:
     )
     window.repaint()
     qtbot.wait(10)
+
+
+def window_script_output(script: str) -> str:
+    """The last line ``script`` (a window's session, indented as in the test) prints when run in a
+    fresh Python on the tests' X screen: what a cold process loads, or how it builds its views."""
+    process = subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(script)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "QT_QPA_PLATFORM": os.environ.get("QT_QPA_PLATFORM", "xcb")},
+    )
+    assert process.returncode == 0, process.stderr
+    return process.stdout.splitlines()[-1]
+
+
+def show_kims_refused_cut(qtbot, window) -> None:
+    """Kim's section (a window on ``kim-2d``) in minimum-size mode at step 7, at rest: the cut
+    refused there ("child inscribed diameters 0.2382 and 0.7196; min_size is 0.4") and its banner."""
+    session = window.session
+    session.edit(edits.set_setting(session.document, "mode", "min-size"))
+    wait_for_result(qtbot, window)
+    window.player.set_animate(False)
+    window.player.go_to(7)
 
 
 def drag_pole(

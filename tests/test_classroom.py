@@ -15,7 +15,7 @@ from rockslice_gui.ui.readouts.slicestatus import SlicingBanner
 from rockslice_gui.ui.views.exporter import view_frame
 from rockslice_gui.viz.colours import MARKS
 
-from helpers import wait_for_result
+from helpers import show_kims_refused_cut, wait_for_result
 from lecture_steps import activate as _activate
 from lecture_steps import menu_action as _menu_action
 
@@ -51,10 +51,7 @@ def test_presentation_mode_is_left_with_f11_or_esc_and_shows_how(open_window, qt
 def test_in_presentation_mode_nothing_covers_a_refusal_s_reason(open_window, qtbot):
     window = open_window("kim-2d")
     session, view = window.session, window.section_view
-    session.edit(edits.set_setting(session.document, "mode", "min-size"))
-    wait_for_result(qtbot, window)
-    window.player.set_animate(False)
-    window.player.go_to(7)
+    show_kims_refused_cut(qtbot, window)
     _activate(qtbot, window)
     qtbot.keyClick(view, Qt.Key.Key_F11)
     qtbot.waitUntil(window.isFullScreen)
@@ -128,10 +125,7 @@ def test_after_a_mode_switch_next_refusal_finds_the_first_and_says_so(open_windo
 def test_a_refusal_s_reason_stays_on_screen_at_rest_in_2d_and_3d(open_window, qtbot):
     window = open_window("kim-2d")
     session, view = window.session, window.section_view
-    session.edit(edits.set_setting(session.document, "mode", "min-size"))
-    wait_for_result(qtbot, window)
-    window.player.set_animate(False)
-    window.player.go_to(7)
+    show_kims_refused_cut(qtbot, window)
     reason = "child inscribed diameters 0.2382 and 0.7196; min_size is 0.4"
     assert view.frame.reason.startswith(reason) and not view.frame.animating
     image = _image(view)

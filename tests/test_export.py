@@ -14,7 +14,6 @@ from PySide6.QtWidgets import QDialog, QFileDialog, QInputDialog, QPushButton
 from test_window import _view_image
 
 from rockslice_gui.app.exports import Animation, AnimationDialog
-from rockslice_gui.core.editing import edits
 from rockslice_gui.core.editing.replay import StepStory
 from rockslice_gui.ui.views.exporter import (
     animation_frames,
@@ -25,7 +24,7 @@ from rockslice_gui.ui.views.exporter import (
     view_frame,
 )
 
-from helpers import wait_for_result
+from helpers import show_kims_refused_cut
 
 
 def _difference(a: np.ndarray, b: np.ndarray) -> float:
@@ -142,11 +141,8 @@ def test_a_gif_at_12_frames_a_second_lasts_as_long_as_the_dialog_says(open_windo
 
 def test_a_frame_twice_the_view_s_width_is_the_view_enlarged_labels_and_all(open_window, qtbot):
     window = open_window("kim-2d")
-    session, view = window.session, window.section_view
-    session.edit(edits.set_setting(session.document, "mode", "min-size"))
-    wait_for_result(qtbot, window)
-    window.player.set_animate(False)
-    window.player.go_to(7)  # a refused cut: its banner across the top, the scale bar, the axes
+    view = window.section_view
+    show_kims_refused_cut(qtbot, window)  # its banner across the top, the scale bar, the axes
     _settled(qtbot, view)
     screen = _view_image(window).astype(float)
     height, width = screen.shape[:2]

@@ -5,10 +5,6 @@ ready — showing exactly the result's blocks, and never an older project's afte
 from __future__ import annotations
 
 import io
-import os
-import subprocess
-import sys
-import textwrap
 import threading
 
 from PySide6.QtCore import Qt
@@ -17,7 +13,7 @@ from rockslice_gui.app.stalls import StallWatch
 from rockslice_gui.core.files.project import run_project
 from rockslice_gui.viz.blockmesh import BlockSurfaces
 
-from helpers import SAMPLES, wait_for_result
+from helpers import SAMPLES, wait_for_result, window_script_output
 from lecture_steps import edit_cell
 
 HUDSON = SAMPLES / "hudson-limestone-3d.rockslice.json"
@@ -122,15 +118,7 @@ def test_the_3d_view_s_modules_are_imported_in_a_worker_thread_then_the_view_is_
         print(importers, window.views.currentWidget() is window.block_view)
         window.close_discarding()
     """
-    process = subprocess.run(
-        [sys.executable, "-c", textwrap.dedent(script)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env={**os.environ, "QT_QPA_PLATFORM": os.environ.get("QT_QPA_PLATFORM", "xcb")},
-    )
-    assert process.returncode == 0, process.stderr
-    line = process.stdout.splitlines()[-1]
+    line = window_script_output(script)
     assert line == "[('rockslice_gui.ui.views.view3d', 'rockslice-import-3d')] True"
 
 

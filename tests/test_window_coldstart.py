@@ -5,11 +5,7 @@ and draws the blocks of the slice."""
 from __future__ import annotations
 
 import json
-import os
 import re
-import subprocess
-import sys
-import textwrap
 
 import numpy as np
 
@@ -18,7 +14,7 @@ from rockslice_gui.app.mainwindow import MainWindow
 from rockslice_gui.app.session import Session
 from rockslice_gui.core.editing.document import ProjectDocument
 
-from helpers import SAMPLES, wait_for_result
+from helpers import SAMPLES, wait_for_result, window_script_output
 
 HUDSON = SAMPLES / "hudson-limestone-3d.rockslice.json"
 
@@ -94,15 +90,7 @@ def test_nothing_heavy_is_imported_before_the_first_paint_and_it_all_is_after_th
         print(json.dumps([at_paint, loaded()]))
         window.close_discarding()
     """
-    process = subprocess.run(
-        [sys.executable, "-c", textwrap.dedent(script)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env={**os.environ, "QT_QPA_PLATFORM": os.environ.get("QT_QPA_PLATFORM", "xcb")},
-    )
-    assert process.returncode == 0, process.stderr
-    at_paint, after = json.loads(process.stdout.splitlines()[-1])
+    at_paint, after = json.loads(window_script_output(script))
     assert at_paint == []
     tops = {name.split(".")[0] for name in after}
     assert {"numba", "pyvista", "vtkmodules"} <= tops

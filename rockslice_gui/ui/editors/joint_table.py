@@ -265,12 +265,7 @@ class JointTableModel(ProjectTableModel):
             return explain(column.term)
         return None
 
-    def flags(self, index: _Index) -> Qt.ItemFlag:
-        if not index.isValid():
-            return Qt.ItemFlag.NoItemFlags
-        flags = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
-        if self.is_explicit(index.row()) and self.columns[index.column()].makes is not None:
-            flags |= Qt.ItemFlag.ItemIsEditable
-        return flags
+    def _editable(self, row: int) -> bool:
+        return self.is_explicit(row)  # a generated joint is edited through its set
 
 

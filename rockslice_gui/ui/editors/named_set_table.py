@@ -95,10 +95,3 @@ class NamedSetTableModel(ProjectTableModel):
             return explain(column.term)
         return None
 
-    def flags(self, index: _Index) -> Qt.ItemFlag:
-        if not index.isValid():
-            return Qt.ItemFlag.NoItemFlags
-        flags = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
-        if self.columns[index.column()].makes is not None:
-            flags |= Qt.ItemFlag.ItemIsEditable
-        return flags

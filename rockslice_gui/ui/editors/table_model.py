@@ -77,6 +77,20 @@ class ProjectTableModel(QAbstractTableModel):
     def columnCount(self, parent: _Index = QModelIndex()) -> int:  # noqa: B008
         return 0 if parent.isValid() else len(self.columns)
 
+    def flags(self, index: _Index) -> Qt.ItemFlag:
+        """Enabled and selectable; editable where the column makes a command and the row may be
+        edited (``_editable``)."""
+        if not index.isValid():
+            return Qt.ItemFlag.NoItemFlags
+        flags = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
+        if self._editable(index.row()) and self.columns[index.column()].makes is not None:
+            flags |= Qt.ItemFlag.ItemIsEditable
+        return flags
+
+    def _editable(self, row: int) -> bool:
+        """Whether a row's cells may be edited (every row, unless a subclass says otherwise)."""
+        return True
+
     def column(self, key: str) -> int:
         """The column number of a field (``"dip"``, ``"placement"``, ...)."""
         return next(i for i, column in enumerate(self.columns) if column.key == key)
